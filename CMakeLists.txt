@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.16)
+project(penumbra VERSION 0.1.0 LANGUAGES CXX)
+
+# Options (all prefixed PENUMBRA_; listed in README.md).
+option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PENUMBRA_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(PENUMBRA_USE_CCACHE "Use ccache when it is installed" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(PENUMBRA_USE_CCACHE)
+  find_program(PENUMBRA_CCACHE ccache)
+  if(PENUMBRA_CCACHE)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${PENUMBRA_CCACHE})
+  endif()
+endif()
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# The library: one translation unit per concept (small units keep CGAL builds within memory and time).
+add_library(penumbra_lib
+  src/kernel.cpp
+  src/json_tree.cpp
+  src/polytope.cpp
+  src/scene.cpp
+  src/scene_io.cpp
+  src/separation.cpp
+  src/view.cpp
+  src/raster.cpp
+  src/generate.cpp
+  src/progress.cpp
+)
+target_include_directories(penumbra_lib PUBLIC include PRIVATE src)
+target_link_libraries(penumbra_lib PUBLIC CGAL::CGAL PNG::PNG Threads::Threads nlohmann_json::nlohmann_json)
+target_compile_options(penumbra_lib PRIVATE -Wall -Wextra)
+# Interval filters need the compiler to respect rounding modes.
+target_compile_options(penumbra_lib PUBLIC -frounding-math)
+
+add_executable(penumbra src/cli/main.cpp)
+target_link_libraries(penumbra PRIVATE penumbra_lib)
+set_target_properties(penumbra PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(PENUMBRA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test cli_test)
+  foreach(t ${PENUMBRA_TESTS})
+    add_executable(${t} tests/${t}.cpp tests/test_support.cpp)
+    target_link_libraries(${t} PRIVATE penumbra_lib GTest::gtest_main)
+    target_include_directories(${t} PRIVATE tests src)
+    target_compile_definitions(${t} PRIVATE
+      PENUMBRA_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+      PENUMBRA_BINARY="$<TARGET_FILE:penumbra>")
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
+  endforeach()
+  add_dependencies(cli_test penumbra)
+endif()
+
+if(PENUMBRA_BUILD_BENCH)
+  execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE PENUMBRA_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT PENUMBRA_GIT_COMMIT)
+    set(PENUMBRA_GIT_COMMIT unknown)
+  endif()
+  add_executable(classify_bench bench/classify_bench.cpp)
+  target_compile_definitions(classify_bench PRIVATE PENUMBRA_GIT_COMMIT="${PENUMBRA_GIT_COMMIT}")
+  target_link_libraries(classify_bench PRIVATE penumbra_lib)
+  set_target_properties(classify_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endif()

@@ -1,0 +1,33 @@
+# penumbra: top-level wrapper. `make` installs missing Debian packages, configures and builds into build/.
+# `make demo` runs the main job on the built-in scene; `make test` runs every test.
+BUILD ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+DEB_PACKAGES := cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libboost-dev libpng-dev \
+                nlohmann-json3-dev libgtest-dev ccache
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@bash tools/install-deps.sh $(DEB_PACKAGES)
+
+$(BUILD)/CMakeCache.txt: CMakeLists.txt | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+configure: $(BUILD)/CMakeCache.txt
+
+build: deps configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	./$(BUILD)/penumbra demo --out demo-output
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	./$(BUILD)/bench/classify_bench --k 30 --p 32 --points 1000000 --threads 2
+
+clean:
+	rm -rf $(BUILD)

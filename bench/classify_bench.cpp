@@ -1,0 +1,129 @@
+// Benchmark of the exact point classifier on a generated scene.
+// Prints a header and one CSV line per run: the machine, the build, the scene and the time of
+// each phase (generate, precompute, classify). Plots and tables are made from this CSV elsewhere.
+#include "penumbra/generate.h"
+#include "penumbra/view.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#ifndef PENUMBRA_GIT_COMMIT
+#define PENUMBRA_GIT_COMMIT "unknown"
+#endif
+
+using namespace penumbra;
+
+namespace {
+std::string cpu_model() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) {
+      auto p = line.find(':');
+      std::string m = line.substr(p + 2);
+      for (char& c : m)
+        if (c == ',') c = ' ';
+      return m;
+    }
+  return "unknown";
+}
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  Generator_options g;
+  g.k = 30;
+  g.p = 32;
+  long points = 1000000;
+  int threads = 2;
+  std::string family = "cube";
+  bool header = true;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "classify_bench: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--k") g.k = std::stoi(next());
+    else if (a == "--p") g.p = std::stoi(next());
+    else if (a == "--seed") g.seed = std::stoull(next());
+    else if (a == "--family") family = next();
+    else if (a == "--points") points = std::stol(next());
+    else if (a == "--threads") threads = std::stoi(next());
+    else if (a == "--no-header") header = false;
+    else {
+      std::cerr << "usage: classify_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] "
+                   "[--threads T] [--no-header]\n";
+      return 2;
+    }
+  }
+  g.family = parse_family(family);
+  auto t0 = std::chrono::steady_clock::now();
+  const Generated_scene gs = generate_scene_with_centres(g);
+  const double t_generate = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const View_classifier vc(gs.scene);
+  const double t_precompute = seconds_since(t0);
+  // Query points: uniform on a grid of step 1/1024 in the window spanned by the centres,
+  // widened by half its size on each side (where the shadows fall).
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const Point_3& c : gs.centres)
+    for (int i = 0; i < 2; ++i) {
+      lo[i] = std::min(lo[i], CGAL::to_double(c[i]));
+      hi[i] = std::max(hi[i], CGAL::to_double(c[i]));
+    }
+  std::mt19937_64 rng(g.seed);
+  std::vector<std::pair<Rational, Rational>> q;
+  q.reserve(static_cast<std::size_t>(points));
+  for (long n = 0; n < points; ++n) {
+    long c[2];
+    for (int i = 0; i < 2; ++i) {
+      const double w = hi[i] - lo[i] + 2;
+      const long a = static_cast<long>((lo[i] - w / 2) * 1024), b = static_cast<long>((hi[i] + w / 2) * 1024);
+      c[i] = a + static_cast<long>(rng() % static_cast<unsigned long>(b - a + 1));
+    }
+    q.emplace_back(Rational(static_cast<int>(c[0]), 1024), Rational(static_cast<int>(c[1]), 1024));
+  }
+  std::atomic<long> next{0};
+  std::atomic<long> counts[4] = {0, 0, 0, 0};
+  t0 = std::chrono::steady_clock::now();
+  auto work = [&]() {
+    long local[4] = {0, 0, 0, 0};
+    for (long i = next.fetch_add(1024); i < points; i = next.fetch_add(1024))
+      for (long j = i; j < std::min(points, i + 1024); ++j)
+        ++local[static_cast<int>(vc.classify(q[j].first, q[j].second).combined)];
+    for (int i = 0; i < 4; ++i) counts[i] += local[i];
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  const double t_classify = seconds_since(t0);
+  if (header)
+    std::cout << "machine,cores,build,commit,family,k,p,seed,points,threads,generate_s,precompute_s,classify_s,"
+                 "us_per_point_per_thread,umbra,penumbra,full,penumbra_full\n";
+  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld\n", cpu_model().c_str(),
+              std::thread::hardware_concurrency(),
+#ifdef NDEBUG
+              "release",
+#else
+              "debug",
+#endif
+              PENUMBRA_GIT_COMMIT, family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), points, threads,
+              t_generate, t_precompute, t_classify, 1e6 * t_classify * threads / static_cast<double>(points),
+              counts[0].load(), counts[1].load(), counts[2].load(), counts[3].load());
+  return 0;
+}

@@ -1,0 +1,82 @@
+// penumbra/scene.h -- the scene: a receiving plane and disjoint convex objects, some of them lights.
+//
+// Concept: objects are stored in the *canonical frame* of the receiving plane Pi: Pi is z = 0,
+// the receiving side (where every object lies) is z > 0, and plane coordinates (x, y) of a point
+// of Pi are its affine coordinates along the plane's axes u, v. The map from the file's (world)
+// frame to the canonical frame is the exact rational affine map X = origin + x u + y v + z (u x v);
+// visibility is invariant under affine maps, so every result computed in the canonical frame
+// holds in the world frame.
+// Invariants of a validated scene (validate_scene; all tests exact):
+//   - at least one object is a light; names are unique and non-empty;
+//   - every vertex of every object has z > 0 (no object touches or crosses Pi);
+//   - objects are pairwise disjoint (closed sets: touching objects are rejected).
+// General-position defects (collinear vertex triples, coplanar vertex quadruples across
+// objects) do not make a scene invalid; general_position_report names them.
+#pragma once
+
+#include "penumbra/kernel.h"
+#include "penumbra/polytope.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+struct Receiving_plane {
+  Point_3 origin = Point_3(0, 0, 0);
+  Vector_3 u = Vector_3(1, 0, 0);
+  Vector_3 v = Vector_3(0, 1, 0);
+  // World point of plane coordinates (x, y, height z along u x v).
+  Point_3 to_world(const Point_3& canonical) const;
+  // Canonical coordinates of a world point (exact; u and v must be linearly independent).
+  Point_3 to_canonical(const Point_3& world) const;
+};
+
+struct Scene_object {
+  std::string name;
+  bool light = false;
+  Polytope shape;       // canonical frame
+  std::string origin;   // where it came from, for messages: "scene.json:12" or "generated"
+};
+
+struct Scene {
+  std::string source;  // file name, or a description for generated scenes
+  Receiving_plane plane;
+  std::vector<Scene_object> objects;
+  std::vector<std::string> warnings;  // non-fatal remarks made while reading (convex position ...)
+
+  std::vector<int> light_indices() const;
+  int find(const std::string& name) const;  // index of the object called `name`, or -1
+};
+
+// A scene that breaks an invariant. `what()` is the whole message; it names the file, the
+// line where known, the object(s) and the problem.
+class Scene_error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Checks the invariants above exactly; throws Scene_error naming the first violation.
+void validate_scene(const Scene& scene);
+
+// One defect of general position: `kind` is a short tag ("collinear-vertices",
+// "coplanar-vertices"), `description` names the objects and vertices.
+struct Degeneracy {
+  std::string kind;
+  std::string description;
+};
+
+struct General_position_report {
+  std::vector<Degeneracy> defects;  // at most `limit` of them
+  bool complete = true;             // false when a check was skipped (scene too large) or cut
+  std::vector<std::string> skipped;  // which checks were skipped and why
+};
+
+// Exact checks of the general-position assumptions of the later steps (the paper's: no three
+// collinear vertices, no four coplanar vertices unless all on one object). The coplanarity
+// check costs O(n^3 log n) in the number n of vertices and is skipped above `max_coplanar_n`.
+General_position_report general_position_report(const Scene& scene, std::size_t limit = 20,
+                                                std::size_t max_coplanar_n = 400);
+
+}  // namespace penumbra

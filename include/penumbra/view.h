@@ -1,0 +1,75 @@
+// penumbra/view.h -- the exact view of the lights from a point of the receiving plane.
+//
+// Concept (method.md section 2): from q in the plane, central projection maps every object to a
+// convex polygon. An object O is in front of a light L where their projections overlap iff q lies
+// on O's side of a plane strictly separating O and L. For each light L:
+//   full      no object in front of L meets proj(L) (q sees all of L);
+//   umbra     proj(L) is covered by the union of the projections of the objects in front of L;
+//   penumbra  otherwise.
+// Points exactly on the penumbra/full boundary (an object in front of L touches proj(L) without
+// covering any of its area) are labelled penumbra_full. Points exactly on the umbra/penumbra
+// boundary are labelled umbra (the umbra is closed); they are not singled out.
+// Combined over lights: umbra iff umbra for every light, full iff full for every light,
+// penumbra_full iff every light is full or penumbra_full and one is penumbra_full, else penumbra.
+//
+// Exactness: every decision is an exact sign. Each query runs first in interval arithmetic; if
+// any comparison is uncertain it reruns in rationals. Precomputed per (light, occluder): the
+// exact region of the plane not fully lit by the occluder (an intersection of half-planes, bounded
+// by traces of separating planes through a vertex of one and an edge of the other), used to
+// discard occluders that cannot matter at q and to certify those that overlap the light.
+#pragma once
+
+#include "penumbra/kernel.h"
+#include "penumbra/scene.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+enum class Label : std::uint8_t { umbra = 0, penumbra = 1, full = 2, penumbra_full = 3 };
+
+const char* label_name(Label l);  // "umbra", "penumbra", "full", "penumbra/full"
+
+struct Classification {
+  Label combined = Label::full;
+  std::vector<Label> per_light;  // in the order of Scene::light_indices()
+};
+
+Label combine_labels(const std::vector<Label>& per_light);
+
+class View_classifier {
+ public:
+  // Precomputes separating planes and not-fully-lit regions. The scene must be valid
+  // (validate_scene) and must outlive the classifier.
+  explicit View_classifier(const Scene& scene);
+  ~View_classifier();
+  View_classifier(const View_classifier&) = delete;
+  View_classifier& operator=(const View_classifier&) = delete;
+
+  // Exact classification of the plane point (x, y). Thread-safe (const; no shared mutable state).
+  Classification classify(const Rational& x, const Rational& y) const;
+  // Only light number `light` (a position in Scene::light_indices()).
+  Label classify_light(int light, const Rational& x, const Rational& y) const;
+
+  const Scene& scene() const { return scene_; }
+  const std::vector<int>& lights() const { return lights_; }
+
+  // Statistics of the last queries are not kept (the classifier is stateless); these count the
+  // precomputation: half-planes of all not-fully-lit regions.
+  std::size_t region_half_planes() const;
+
+  struct Impl;
+
+ private:
+  const Scene& scene_;
+  std::vector<int> lights_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-off convenience: builds a classifier and classifies one point.
+Classification classify(const Scene& scene, const Rational& x, const Rational& y);
+
+}  // namespace penumbra

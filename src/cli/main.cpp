@@ -1,0 +1,329 @@
+// penumbra: the command-line tool. Parses arguments and calls the library; nothing else.
+#include "penumbra/generate.h"
+#include "penumbra/io.h"
+#include "penumbra/raster.h"
+#include "penumbra/scene.h"
+#include "penumbra/view.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace penumbra;
+
+namespace {
+
+const char* kUsage = R"(penumbra -- exact umbra, penumbra and full-light regions cast on a plane
+
+usage:
+  penumbra classify SCENE [--points FILE] [-o FILE]
+      classify plane points (lines "x y", exact decimals or fractions; from FILE or stdin);
+      prints "x y COMBINED NAME=LABEL ..." per point
+  penumbra raster SCENE --window X0 Y0 X1 Y1 --size W [H] [--light NAME] [--threads N] -o OUT.png
+      reference image: one exact classification per pixel centre
+  penumbra generate cube|slices|cone --k K --p P --seed S [--lights N] -o SCENE.json
+      random scene of the paper's experiments
+  penumbra check SCENE
+      validate a scene and report what breaks general position
+  penumbra demo [--out DIR]
+      run on the built-in scene (four triangles, one of them the light)
+
+Labels: umbra, penumbra, full, penumbra/full (exactly on the penumbra/full-light boundary).
+Exit status: 0 success, 2 bad input or usage (message on stderr, no output file written).
+)";
+
+struct Usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Minimal argument scanner: positional arguments and --options with a fixed number of values.
+struct Args {
+  std::vector<std::string> positional;
+  std::map<std::string, std::vector<std::string>> options;
+};
+
+Args scan(int argc, char** argv, int first, const std::map<std::string, std::pair<int, int>>& spec) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.'))) {
+      auto it = spec.find(s);
+      if (it == spec.end()) throw Usage_error("unknown option '" + s + "'");
+      auto& vals = a.options[s];
+      const int lo = it->second.first, hi = it->second.second;
+      int n = 0;
+      while (n < hi && i + 1 < argc) {
+        std::string v = argv[i + 1];
+        if (n >= lo && v.size() > 1 && v[0] == '-' && !std::isdigit(static_cast<unsigned char>(v[1]))) break;
+        vals.push_back(v);
+        ++i;
+        ++n;
+      }
+      if (n < lo) throw Usage_error("option '" + s + "' needs " + std::to_string(lo) + " value(s)");
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+const std::string* opt1(const Args& a, const std::string& k) {
+  auto it = a.options.find(k);
+  return it == a.options.end() || it->second.empty() ? nullptr : &it->second[0];
+}
+
+int to_int(const std::string& s, const std::string& what) {
+  try {
+    std::size_t n = 0;
+    const int v = std::stoi(s, &n);
+    if (n != s.size()) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    throw Usage_error(what + ": '" + s + "' is not an integer");
+  }
+}
+
+Rational to_rational(const std::string& s, const std::string& what) {
+  try {
+    return parse_rational(s);
+  } catch (const std::invalid_argument& e) {
+    throw Usage_error(what + ": " + e.what());
+  }
+}
+
+void print_warnings(const Scene& s) {
+  for (const auto& w : s.warnings) std::cerr << w << "\n";
+}
+
+int light_position(const Scene& scene, const std::string& name) {
+  const auto lights = scene.light_indices();
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    if (scene.objects[lights[i]].name == name) return static_cast<int>(i);
+  std::string names;
+  for (int l : lights) names += (names.empty() ? "" : ", ") + scene.objects[l].name;
+  throw Usage_error("--light: '" + name + "' is not a light of " + scene.source + " (lights: " + names + ")");
+}
+
+std::string classify_lines(const View_classifier& vc, std::istream& in, const std::string& src) {
+  const Scene& scene = vc.scene();
+  std::vector<std::pair<std::string, std::string>> text;
+  std::vector<std::pair<Rational, Rational>> pts;
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    std::istringstream ls(line);
+    std::string xs, ys, extra;
+    if (!(ls >> xs)) continue;
+    if (!(ls >> ys) || (ls >> extra))
+      throw Scene_error(src + ":" + std::to_string(no) + ": expected two numbers \"x y\"");
+    try {
+      pts.emplace_back(parse_rational(xs), parse_rational(ys));
+    } catch (const std::invalid_argument& e) {
+      throw Scene_error(src + ":" + std::to_string(no) + ": " + e.what());
+    }
+    text.emplace_back(xs, ys);
+  }
+  std::ostringstream out;
+  const auto lights = scene.light_indices();
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Classification c = vc.classify(pts[k].first, pts[k].second);
+    out << text[k].first << " " << text[k].second << " " << label_name(c.combined);
+    for (std::size_t i = 0; i < lights.size(); ++i)
+      out << " " << scene.objects[lights[i]].name << "=" << label_name(c.per_light[i]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+int cmd_classify(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {{"--points", {1, 1}}, {"-o", {1, 1}}});
+  if (a.positional.size() != 1) throw Usage_error("classify needs one SCENE");
+  Scene scene = read_scene(a.positional[0]);
+  print_warnings(scene);
+  View_classifier vc(scene);
+  std::string out;
+  if (const std::string* f = opt1(a, "--points")) {
+    std::ifstream in(*f);
+    if (!in) throw Scene_error(*f + ": cannot open the points file");
+    out = classify_lines(vc, in, *f);
+  } else {
+    out = classify_lines(vc, std::cin, "<stdin>");
+  }
+  if (const std::string* o = opt1(a, "-o"))
+    write_file_atomically(*o, out);
+  else
+    std::cout << out;
+  return 0;
+}
+
+Raster_options window_options(const Args& a) {
+  Raster_options o;
+  auto w = a.options.find("--window");
+  if (w == a.options.end()) throw Usage_error("raster needs --window X0 Y0 X1 Y1");
+  o.x0 = to_rational(w->second[0], "--window");
+  o.y0 = to_rational(w->second[1], "--window");
+  o.x1 = to_rational(w->second[2], "--window");
+  o.y1 = to_rational(w->second[3], "--window");
+  if (!(o.x0 < o.x1) || !(o.y0 < o.y1)) throw Usage_error("--window: need X0 < X1 and Y0 < Y1");
+  auto s = a.options.find("--size");
+  if (s == a.options.end()) throw Usage_error("raster needs --size W [H]");
+  o.width = to_int(s->second[0], "--size");
+  o.height = s->second.size() > 1 ? to_int(s->second[1], "--size") : o.width;
+  if (o.width <= 0 || o.height <= 0 || o.width > 20000 || o.height > 20000)
+    throw Usage_error("--size: width and height must be between 1 and 20000");
+  if (const std::string* t = opt1(a, "--threads")) o.threads = to_int(*t, "--threads");
+  return o;
+}
+
+int cmd_raster(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {{"--window", {4, 4}}, {"--size", {1, 2}}, {"--light", {1, 1}}, {"--threads", {1, 1}}, {"-o", {1, 1}}});
+  if (a.positional.size() != 1) throw Usage_error("raster needs one SCENE");
+  const std::string* out = opt1(a, "-o");
+  if (!out) throw Usage_error("raster needs -o OUT.png");
+  Raster_options o = window_options(a);
+  Scene scene = read_scene(a.positional[0]);
+  print_warnings(scene);
+  if (const std::string* l = opt1(a, "--light")) o.light = light_position(scene, *l);
+  o.progress = true;
+  View_classifier vc(scene);
+  Raster r = rasterize(vc, o);
+  write_png(r, *out);
+  std::size_t count[4] = {0, 0, 0, 0};
+  for (Label l : r.labels) ++count[static_cast<int>(l)];
+  std::cerr << "penumbra: wrote " << *out << " (" << r.width << "x" << r.height << "): umbra " << count[0]
+            << ", penumbra " << count[1] << ", full " << count[2] << ", penumbra/full " << count[3] << " pixels\n";
+  return 0;
+}
+
+int cmd_generate(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {{"--k", {1, 1}}, {"--p", {1, 1}}, {"--seed", {1, 1}}, {"--lights", {1, 1}}, {"-o", {1, 1}}});
+  if (a.positional.size() != 1) throw Usage_error("generate needs a family: cube, slices or cone");
+  Generator_options g;
+  try {
+    g.family = parse_family(a.positional[0]);
+  } catch (const std::invalid_argument& e) {
+    throw Usage_error(e.what());
+  }
+  if (const std::string* s = opt1(a, "--k")) g.k = to_int(*s, "--k");
+  if (const std::string* s = opt1(a, "--p")) g.p = to_int(*s, "--p");
+  if (const std::string* s = opt1(a, "--seed")) g.seed = static_cast<std::uint64_t>(to_int(*s, "--seed"));
+  if (const std::string* s = opt1(a, "--lights")) g.lights = to_int(*s, "--lights");
+  const std::string* out = opt1(a, "-o");
+  if (!out) throw Usage_error("generate needs -o SCENE.json");
+  Scene s;
+  try {
+    s = generate_scene(g);
+  } catch (const std::invalid_argument& e) {
+    throw Usage_error(e.what());
+  }
+  write_file_atomically(*out, scene_to_json(s));
+  std::cerr << "penumbra: wrote " << *out << " (" << s.source << ")\n";
+  return 0;
+}
+
+int cmd_check(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {});
+  if (a.positional.size() != 1) throw Usage_error("check needs one SCENE");
+  Scene scene = read_scene(a.positional[0]);
+  print_warnings(scene);
+  std::size_t nv = 0, nf = 0, ne = 0;
+  for (const auto& o : scene.objects) {
+    nv += o.shape.vertices.size();
+    nf += o.shape.faces.size();
+    ne += o.shape.edges.size();
+  }
+  std::cout << scene.source << ": valid: " << scene.objects.size() << " objects (" << scene.light_indices().size()
+            << " lights), " << nv << " vertices, " << ne << " edges, " << nf << " faces\n";
+  const General_position_report rep = general_position_report(scene);
+  for (const auto& d : rep.defects) std::cout << "general position: " << d.kind << ": " << d.description << "\n";
+  for (const auto& s : rep.skipped) std::cout << "general position: " << s << "\n";
+  if (rep.defects.empty() && rep.skipped.empty()) std::cout << "general position: no defect found\n";
+  return 0;
+}
+
+const char* kDemoScene = R"({
+  "comment": "Built-in demo: four triangles, one of them the light (the paper's Figure 4 setting).",
+  "objects": [
+    {"name": "light", "light": true, "vertices": [[-1, -1, 10], [1.5, -0.5, 10.5], [-0.5, 1.5, 10]]},
+    {"name": "A", "vertices": [[-3, -2, 5], [0, -3, 5.5], [-1, 0, 6]]},
+    {"name": "B", "vertices": [[1, 0, 4], [3, -1, 4.5], [2, 2, 5]]},
+    {"name": "C", "vertices": [[-2, 1.5, 3], [0.5, 2.5, 3.5], [-1, 3.5, 4]]}
+  ]
+}
+)";
+
+int cmd_demo(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {{"--out", {1, 1}}});
+  const std::string dir = opt1(a, "--out") ? *opt1(a, "--out") : std::string("demo-output");
+  std::filesystem::create_directories(dir);
+  const std::string scene_path = dir + "/scene.json";
+  write_file_atomically(scene_path, kDemoScene);
+  Scene scene = read_scene(scene_path);
+  View_classifier vc(scene);
+  Raster_options o;
+  o.x0 = -10;
+  o.y0 = -10;
+  o.x1 = 10;
+  o.y1 = 10;
+  o.width = o.height = 400;
+  o.progress = true;
+  Raster r = rasterize(vc, o);
+  const std::string png = dir + "/regions.png";
+  write_png(r, png);
+  std::size_t count[4] = {0, 0, 0, 0};
+  for (Label l : r.labels) ++count[static_cast<int>(l)];
+  std::cout << "penumbra demo: scene " << scene_path << " (" << scene.objects.size() << " objects, light '"
+            << scene.objects[scene.light_indices()[0]].name << "')\n"
+            << "penumbra demo: exact reference image " << png << " (" << o.width << "x" << o.height
+            << ", window [-10,10]^2): umbra " << count[0] << ", penumbra " << count[1] << ", full " << count[2]
+            << " pixels\n";
+  std::istringstream pts("0 0\n-2 -4\n3 2\n8 8\n");
+  std::cout << classify_lines(vc, pts, "demo points");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (cmd == "--version") {
+      std::cout << "penumbra 0.1.0\n";
+      return 0;
+    }
+    if (cmd == "classify") return cmd_classify(argc, argv);
+    if (cmd == "raster") return cmd_raster(argc, argv);
+    if (cmd == "generate") return cmd_generate(argc, argv);
+    if (cmd == "check") return cmd_check(argc, argv);
+    if (cmd == "demo") return cmd_demo(argc, argv);
+    throw Usage_error("unknown command '" + cmd + "'");
+  } catch (const Usage_error& e) {
+    std::cerr << "penumbra: error: " << e.what() << "\n(see 'penumbra --help')\n";
+    return 2;
+  } catch (const Scene_error& e) {
+    std::cerr << "penumbra: error: " << e.what() << "\n";
+    return 2;
+  } catch (const Output_error& e) {
+    std::cerr << "penumbra: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "penumbra: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,363 @@
+#include "penumbra/generate.h"
+
+#include "penumbra/polytope.h"
+
+#include <CGAL/enum.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace penumbra {
+
+namespace {
+
+using i64 = long long;
+using u64 = std::uint64_t;
+
+// ---- deterministic randomness (integer arithmetic only) --------------------------------------
+
+u64 mix64(u64 z) {
+  z += 0x9E3779B97F4A7C15ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+// splitmix64: a tiny, well-mixed 64-bit generator, identical on every platform.
+class Rng {
+ public:
+  explicit Rng(u64 seed) : state_(seed) {}
+  u64 next() {
+    state_ += 0x9E3779B97F4A7C15ULL;
+    u64 z = state_;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  // Uniform in [0, n), n >= 1, by rejection (no modulo bias).
+  u64 below(u64 n) {
+    const u64 threshold = (u64(0) - n) % n;  // 2^64 mod n
+    for (;;) {
+      const u64 x = next();
+      if (x >= threshold) return x % n;
+    }
+  }
+  // Uniform in [lo, hi].
+  i64 between(i64 lo, i64 hi) { return lo + static_cast<i64>(below(static_cast<u64>(hi - lo) + 1)); }
+
+ private:
+  u64 state_;
+};
+
+// floor(sqrt(n)) exactly, n >= 0.
+i64 isqrt(i64 n) {
+  if (n < 2) return n;
+  u64 x = static_cast<u64>(n);
+  u64 r = x;
+  u64 y = (r + 1) / 2;
+  while (y < r) {  // Newton's iteration from above converges to floor(sqrt(x))
+    r = y;
+    y = (r + x / r) / 2;
+  }
+  return static_cast<i64>(r);
+}
+
+i64 floor_div(i64 a, i64 b) {  // b > 0
+  i64 q = a / b;
+  if ((a % b) != 0 && a < 0) --q;
+  return q;
+}
+
+// ---- centres (in thousandths) ------------------------------------------------------------------
+
+constexpr i64 kUnit = 1000;                   // centres are integers / 1000
+constexpr i64 kMinSq = 4100000;               // (4 + 1/10) * 1000^2: reject squared distance <= this
+constexpr i64 kCell = 3000;                   // grid cell > sqrt(kMinSq), so neighbours suffice
+constexpr int kMaxCentreTries = 200000;       // per centre
+constexpr int kMaxPointTries = 100000;        // per point
+
+using Centre = std::array<i64, 3>;
+
+// Centres placed so far, with a uniform grid to test disjointness in O(1) per candidate.
+class Centre_set {
+ public:
+  bool fits(const Centre& c) const {
+    const Centre cell = cell_of(c);
+    for (i64 dx = -1; dx <= 1; ++dx)
+      for (i64 dy = -1; dy <= 1; ++dy)
+        for (i64 dz = -1; dz <= 1; ++dz) {
+          auto it = grid_.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+          if (it == grid_.end()) continue;
+          for (int i : it->second) {
+            const Centre& o = centres_[i];
+            const i64 ex = c[0] - o[0], ey = c[1] - o[1], ez = c[2] - o[2];
+            if (ex * ex + ey * ey + ez * ez <= kMinSq) return false;
+          }
+        }
+    return true;
+  }
+  void add(const Centre& c) {
+    grid_[cell_of(c)].push_back(static_cast<int>(centres_.size()));
+    centres_.push_back(c);
+  }
+  const std::vector<Centre>& centres() const { return centres_; }
+
+ private:
+  static Centre cell_of(const Centre& c) {
+    return {floor_div(c[0], kCell), floor_div(c[1], kCell), floor_div(c[2], kCell)};
+  }
+  std::vector<Centre> centres_;
+  std::map<Centre, std::vector<int>> grid_;
+};
+
+[[noreturn]] void give_up(const Generator_options& opt, std::size_t placed, const std::string& region) {
+  throw std::runtime_error("generate_scene (" + family_name(opt.family) + ", k=" + std::to_string(opt.k) +
+                           ", seed=" + std::to_string(opt.seed) + "): could not place sphere " +
+                           std::to_string(placed) + " disjoint from the others in " + region + " after " +
+                           std::to_string(kMaxCentreTries) + " tries (the region is too crowded)");
+}
+
+// One centre uniform in the box [x0,x1] x [y0,y1] x [z0,z1] (thousandths), optionally restricted
+// to the disk x^2 + y^2 <= disk_r2, disjoint from the placed ones.
+void place(Rng& rng, Centre_set& set, const Generator_options& opt, i64 x0, i64 x1, i64 y0, i64 y1, i64 z0,
+           i64 z1, i64 disk_r2, const std::string& region) {
+  for (int t = 0; t < kMaxCentreTries; ++t) {
+    const Centre c{rng.between(x0, x1), rng.between(y0, y1), rng.between(z0, z1)};
+    if (disk_r2 >= 0 && c[0] * c[0] + c[1] * c[1] > disk_r2) continue;
+    if (!set.fits(c)) continue;
+    set.add(c);
+    return;
+  }
+  give_up(opt, set.centres().size(), region);
+}
+
+// Smallest integer s >= 1 with s^e >= v.
+i64 smallest_root(i64 v, int e) {
+  i64 s = 1;
+  for (;;) {
+    i64 pw = 1;
+    for (int i = 0; i < e; ++i) pw *= s;
+    if (pw >= v) return s;
+    ++s;
+  }
+}
+
+std::vector<Centre> cube_centres(Rng& rng, const Generator_options& opt) {
+  const i64 s = smallest_root(42LL * opt.k, 3) * kUnit;
+  Centre_set set;
+  for (int i = 0; i < opt.k; ++i) place(rng, set, opt, 0, s, 0, s, 0, s, -1, "the cube");
+  return set.centres();
+}
+
+std::vector<Centre> slice_centres(Rng& rng, const Generator_options& opt) {
+  // s^2 >= 3.5 k  <=>  2 s^2 >= 7 k
+  i64 s = 1;
+  while (2 * s * s < 7LL * opt.k) ++s;
+  s *= kUnit;
+  Centre_set set;
+  for (int j = 0; j < 3; ++j) {
+    const int n = opt.k / 3 + (j < opt.k % 3 ? 1 : 0);
+    const i64 z = 3 * kUnit * j;
+    for (int i = 0; i < n; ++i)
+      place(rng, set, opt, 0, s, 0, s, z, z, -1, "slice " + std::to_string(j));
+  }
+  return set.centres();
+}
+
+std::vector<Centre> cone_centres(Rng& rng, const Generator_options& opt) {
+  const i64 n = opt.k - 1;
+  // d0 = max(3, ceil(sqrt(n) / 2)) = max(3, smallest m with 4 m^2 >= n)
+  i64 d0 = 0;
+  while (4 * d0 * d0 < n) ++d0;
+  d0 = std::max<i64>(3, d0);
+  // Shares proportional to (j + 1)^2 = 1, 4, 9 (of 14), largest remainder, ties to lower j.
+  const i64 w[3] = {1, 4, 9};
+  i64 count[3], rem[3], given = 0;
+  for (int j = 0; j < 3; ++j) {
+    count[j] = n * w[j] / 14;
+    rem[j] = n * w[j] % 14;
+    given += count[j];
+  }
+  int order[3] = {0, 1, 2};
+  std::stable_sort(order, order + 3, [&](int a, int b) { return rem[a] > rem[b]; });
+  for (int i = 0; given < n; ++i, ++given) ++count[order[i]];
+  Centre_set set;
+  for (int j = 0; j < 3; ++j) {
+    const i64 r = d0 * (j + 1) * kUnit;  // depth = disk radius (half-angle 45 degrees)
+    for (i64 i = 0; i < count[j]; ++i)
+      place(rng, set, opt, -r, r, -r, r, -r, -r, r * r, "cone slice " + std::to_string(j));
+  }
+  const Centre apex{0, 0, 0};
+  if (!set.fits(apex)) give_up(opt, set.centres().size(), "the cone apex");
+  set.add(apex);
+  return set.centres();
+}
+
+// ---- points on the unit sphere -----------------------------------------------------------------
+
+constexpr i64 kDir = 1024;  // integer directions in the shell kDir/2 <= |v| <= kDir
+
+// A rational point exactly on the unit sphere, as (x, y, z) / d in lowest common terms.
+using Unit_point = std::array<i64, 4>;
+
+Unit_point random_unit_point(Rng& rng) {
+  for (;;) {
+    const i64 a = rng.between(-kDir, kDir), b = rng.between(-kDir, kDir), c = rng.between(-kDir, kDir);
+    const i64 nn = a * a + b * b + c * c;
+    if (nn > kDir * kDir || 4 * nn < kDir * kDir) continue;
+    const i64 n = isqrt(nn);
+    // Stereographic parameters s = a / m, t = b / m, projecting from the pole opposite to the
+    // direction: m = n + |c| >= n > 0, so no division by zero.
+    const i64 m = n + (c >= 0 ? c : -c);
+    const i64 ab = a * a + b * b;
+    const i64 d = ab + m * m;
+    const i64 zs = c >= 0 ? m * m - ab : ab - m * m;
+    Unit_point u{2 * a * m, 2 * b * m, zs, d};
+    i64 g = std::gcd(std::gcd(u[0], u[1]), std::gcd(u[2], u[3]));
+    if (g < 0) g = -g;
+    for (i64& x : u) x /= g;
+    return u;
+  }
+}
+
+Rational ratio(i64 num, i64 den) { return Rational(static_cast<long long>(num)) / Rational(static_cast<long long>(den)); }
+
+std::vector<Point_3> sphere_points(Rng& rng, const Generator_options& opt, const Centre& centre, int index) {
+  const Rational cx = ratio(centre[0], kUnit), cy = ratio(centre[1], kUnit), cz = ratio(centre[2], kUnit);
+  std::set<Unit_point> seen;
+  std::vector<Point_3> pts;
+  auto fail = [&]() {
+    throw std::runtime_error("generate_scene: could not draw " + std::to_string(opt.p) +
+                             " distinct points in general position on sphere S" + std::to_string(index) +
+                             " after " + std::to_string(kMaxPointTries) + " tries for one point");
+  };
+  while (static_cast<int>(pts.size()) < opt.p) {
+    const bool last = static_cast<int>(pts.size()) == opt.p - 1;
+    int t = 0;
+    for (;; ++t) {
+      if (t >= kMaxPointTries) fail();
+      const Unit_point u = random_unit_point(rng);
+      if (seen.count(u)) continue;  // duplicate point on this sphere
+      const Point_3 q(cx + ratio(u[0], u[3]), cy + ratio(u[1], u[3]), cz + ratio(u[2], u[3]));
+      if (last) {
+        // Keep the object solid: the p points must not all lie in one plane (the first three
+        // distinct points of a sphere are never collinear).
+        bool coplanar = true;
+        for (std::size_t i = 3; i < pts.size() && coplanar; ++i)
+          coplanar = CGAL::orientation(pts[0], pts[1], pts[2], pts[i]) == CGAL::COPLANAR;
+        if (coplanar && CGAL::orientation(pts[0], pts[1], pts[2], q) == CGAL::COPLANAR) continue;
+      }
+      seen.insert(u);
+      pts.push_back(q);
+      break;
+    }
+  }
+  return pts;
+}
+
+void check_options(const Generator_options& opt) {
+  const std::string fam = family_name(opt.family);
+  if (opt.k < 1)
+    throw std::invalid_argument("generate_scene: k must be at least 1 (the number of spheres), got " +
+                                std::to_string(opt.k));
+  if (opt.family == Scene_family::cone && opt.k < 2)
+    throw std::invalid_argument("generate_scene: the cone family needs k >= 2 (an apex light and at least one "
+                                "sphere below it), got k=" + std::to_string(opt.k));
+  if (opt.k > 1000000)
+    throw std::invalid_argument("generate_scene: k must be at most 1000000, got " + std::to_string(opt.k));
+  if (opt.p < 4)
+    throw std::invalid_argument("generate_scene: p must be at least 4 (points per sphere, for a solid hull), got " +
+                                std::to_string(opt.p));
+  if (opt.p > 1000000)
+    throw std::invalid_argument("generate_scene: p must be at most 1000000, got " + std::to_string(opt.p));
+  if (opt.lights < 1 || opt.lights > opt.k)
+    throw std::invalid_argument("generate_scene: lights must be between 1 and k=" + std::to_string(opt.k) +
+                                ", got " + std::to_string(opt.lights));
+}
+
+}  // namespace
+
+Scene_family parse_family(const std::string& name) {
+  if (name == "cube") return Scene_family::cube;
+  if (name == "slices") return Scene_family::slices;
+  if (name == "cone") return Scene_family::cone;
+  throw std::invalid_argument("unknown scene family '" + name + "' (expected one of: cube, slices, cone)");
+}
+
+std::string family_name(Scene_family family) {
+  switch (family) {
+    case Scene_family::cube: return "cube";
+    case Scene_family::slices: return "slices";
+    case Scene_family::cone: return "cone";
+  }
+  throw std::invalid_argument("family_name: invalid Scene_family value");
+}
+
+Generated_scene generate_scene_with_centres(const Generator_options& opt) {
+  check_options(opt);
+  const u64 fam = static_cast<u64>(opt.family) + 1;
+  u64 state = mix64(opt.seed);
+  state = mix64(state ^ (fam * 0xD1B54A32D192ED03ULL));
+  state = mix64(state ^ ((static_cast<u64>(static_cast<std::uint32_t>(opt.k)) << 32) |
+                         static_cast<std::uint32_t>(opt.p)));
+  Rng rng(state);
+
+  std::vector<Centre> centres;
+  switch (opt.family) {
+    case Scene_family::cube: centres = cube_centres(rng, opt); break;
+    case Scene_family::slices: centres = slice_centres(rng, opt); break;
+    case Scene_family::cone: centres = cone_centres(rng, opt); break;
+  }
+  // Translate so that the lowest centre has z = 2 (every sphere's lowest point at z >= 1).
+  i64 zmin = centres[0][2];
+  for (const Centre& c : centres) zmin = std::min(zmin, c[2]);
+  for (Centre& c : centres) c[2] += 2 * kUnit - zmin;
+
+  // Lights: highest centres, ties to the lower index; the cone's apex (last sphere) always.
+  const int k = opt.k;
+  std::vector<bool> light(k, false);
+  std::vector<int> order;
+  int remaining = opt.lights;
+  if (opt.family == Scene_family::cone) {
+    light[k - 1] = true;
+    --remaining;
+    for (int i = 0; i < k - 1; ++i) order.push_back(i);
+  } else {
+    for (int i = 0; i < k; ++i) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return centres[a][2] > centres[b][2]; });
+  for (int i = 0; i < remaining; ++i) light[order[i]] = true;
+
+  Generated_scene out;
+  Scene& scene = out.scene;
+  scene.source = "generated: " + family_name(opt.family) + " k=" + std::to_string(opt.k) +
+                 " p=" + std::to_string(opt.p) + " seed=" + std::to_string(opt.seed) +
+                 (opt.lights != 1 ? " lights=" + std::to_string(opt.lights) : std::string());
+  scene.objects.reserve(k);
+  out.centres.reserve(k);
+  for (int i = 0; i < k; ++i) {
+    Scene_object o;
+    o.name = "S" + std::to_string(i);
+    o.light = light[i];
+    o.origin = "generated";
+    o.shape = make_polytope(sphere_points(rng, opt, centres[i], i));
+    scene.objects.push_back(std::move(o));
+    out.centres.emplace_back(ratio(centres[i][0], kUnit), ratio(centres[i][1], kUnit),
+                             ratio(centres[i][2], kUnit));
+  }
+  validate_scene(scene);
+  return out;
+}
+
+Scene generate_scene(const Generator_options& opt) { return generate_scene_with_centres(opt).scene; }
+
+}  // namespace penumbra

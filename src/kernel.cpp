@@ -1,0 +1,109 @@
+#include "penumbra/kernel.h"
+
+#include <cctype>
+#include <stdexcept>
+
+namespace penumbra {
+
+namespace {
+bool all_digits(const std::string& s, std::size_t b, std::size_t e) {
+  if (b >= e) return false;
+  for (std::size_t i = b; i < e; ++i)
+    if (!std::isdigit(static_cast<unsigned char>(s[i]))) return false;
+  return true;
+}
+
+[[noreturn]] void bad(const std::string& text) {
+  throw std::invalid_argument("'" + text + "' is not an exact number (expected an integer, a decimal such as 0.25 or 1e-3, or a fraction such as 1/3)");
+}
+
+CGAL::Gmpz parse_integer(const std::string& s, std::size_t b, std::size_t e, const std::string& text) {
+  bool neg = false;
+  if (b < e && (s[b] == '-' || s[b] == '+')) { neg = s[b] == '-'; ++b; }
+  if (!all_digits(s, b, e)) bad(text);
+  CGAL::Gmpz z(s.substr(b, e - b).c_str(), 10);
+  return neg ? -z : z;
+}
+}  // namespace
+
+Rational parse_rational(const std::string& text) {
+  std::string s = text;
+  // Trim spaces.
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  s = s.substr(b, e - b);
+  if (s.empty()) bad(text);
+  const std::size_t slash = s.find('/');
+  if (slash != std::string::npos) {
+    CGAL::Gmpz n = parse_integer(s, 0, slash, text);
+    std::size_t db = slash + 1;
+    if (db < s.size() && s[db] == '+') ++db;
+    if (!all_digits(s, db, s.size())) bad(text);
+    CGAL::Gmpz d(s.substr(db).c_str(), 10);
+    if (d == 0) throw std::invalid_argument("'" + text + "' has a zero denominator");
+    return Rational(n, d);
+  }
+  // Decimal: [sign] digits [. digits] [e|E [sign] digits]
+  std::size_t i = 0;
+  bool neg = false;
+  if (s[i] == '-' || s[i] == '+') { neg = s[i] == '-'; ++i; }
+  std::string mant;
+  std::size_t int_begin = i;
+  while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) mant += s[i++];
+  bool had_int = i > int_begin;
+  long frac_digits = 0;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    std::size_t fb = i;
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) mant += s[i++];
+    frac_digits = static_cast<long>(i - fb);
+    if (!had_int && frac_digits == 0) bad(text);
+  } else if (!had_int) {
+    bad(text);
+  }
+  long exp10 = 0;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    std::size_t eb = i;
+    if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+    if (!all_digits(s, i, s.size())) bad(text);
+    if (s.size() - i > 6) throw std::invalid_argument("'" + text + "' has an exponent too large to handle");
+    exp10 = std::stol(s.substr(eb));
+    i = s.size();
+  }
+  if (i != s.size()) bad(text);
+  CGAL::Gmpz m(mant.c_str(), 10);
+  if (neg) m = -m;
+  long shift = exp10 - frac_digits;
+  CGAL::Gmpz p10;
+  mpz_ui_pow_ui(p10.mpz(), 10, static_cast<unsigned long>(shift < 0 ? -shift : shift));
+  if (shift >= 0) return Rational(m * p10);
+  return Rational(m, p10);
+}
+
+namespace {
+std::string mpz_text(const mpz_t z) {
+  char* c = mpz_get_str(nullptr, 10, z);
+  std::string out(c);
+  void (*freefunc)(void*, size_t);
+  mp_get_memory_functions(nullptr, nullptr, &freefunc);
+  freefunc(c, out.size() + 1);
+  return out;
+}
+}  // namespace
+
+std::string to_string(const Rational& r) {
+  const mpq_srcptr q = r.mpq();
+  std::string n = mpz_text(mpq_numref(q));
+  if (mpz_cmp_ui(mpq_denref(q), 1) == 0) return n;
+  return n + "/" + mpz_text(mpq_denref(q));
+}
+
+double to_double(const Rational& r) { return CGAL::to_double(r); }
+
+Interval to_interval(const Rational& r) { return Interval(CGAL::to_interval(r)); }
+
+int sign_of(const Rational& r) { return static_cast<int>(CGAL::sign(r)); }
+
+}  // namespace penumbra

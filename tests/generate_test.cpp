@@ -1,0 +1,432 @@
+// Tests of the random scene families (penumbra/generate.h): exactness of the sphere points,
+// disjointness, the layouts of the three families, the choice of lights, determinism and
+// option checking.
+#include "penumbra/generate.h"
+
+#include "penumbra/io.h"
+#include "penumbra/separation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace penumbra {
+namespace {
+
+// Output of generate_scene_with_centres(cube, k=2, p=4, seed=1): both centres, then the sorted
+// vertices of S0.
+const char* const GOLDEN_TINY =
+    "c 111/50 527/200 2\n"
+    "c 1501/1000 2269/1000 5787/1000\n"
+    "v 215708627/126467850 934344739/505871400 4202869/2529357\n"
+    "v 139857663/68869150 858278041/275476600 1575348/1377383\n"
+    "v 214322721/82150550 812412797/328602200 1796133/1643011\n"
+    "v 300139631/107326050 1311710167/429304200 5796923/2146521\n";
+
+Generator_options options(Scene_family f, int k, int p, std::uint64_t seed, int lights = 1) {
+  Generator_options o;
+  o.family = f;
+  o.k = k;
+  o.p = p;
+  o.seed = seed;
+  o.lights = lights;
+  return o;
+}
+
+std::string describe(const Generator_options& o) {
+  return family_name(o.family) + " k=" + std::to_string(o.k) + " p=" + std::to_string(o.p) +
+         " seed=" + std::to_string(o.seed) + " lights=" + std::to_string(o.lights);
+}
+
+std::vector<std::tuple<Rational, Rational, Rational>> sorted_vertices(const Polytope& P) {
+  std::vector<std::tuple<Rational, Rational, Rational>> v;
+  for (const Point_3& q : P.vertices) v.emplace_back(q.x(), q.y(), q.z());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// The Polytope invariants of polytope.h, after the generator's canonical renumbering.
+void check_structure(const Polytope& P, const std::string& name) {
+  for (const Face& f : P.faces) {
+    ASSERT_GE(f.vertices.size(), 3u) << name;
+    for (int v : f.vertices) EXPECT_EQ(f.plane.oriented_side(P.vertices[v]), CGAL::ON_ORIENTED_BOUNDARY) << name;
+    for (const Point_3& q : P.vertices) EXPECT_NE(f.plane.oriented_side(q), CGAL::ON_POSITIVE_SIDE) << name;
+  }
+  auto has_step = [&](int face, int a, int b) {
+    const std::vector<int>& c = P.faces[face].vertices;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c[i] == a && c[(i + 1) % c.size()] == b) return true;
+    return false;
+  };
+  for (const Edge& e : P.edges) {
+    ASSERT_TRUE(e.v0 >= 0 && e.v1 >= 0 && e.v0 != e.v1 && e.face_left >= 0 && e.face_right >= 0) << name;
+    EXPECT_TRUE(has_step(e.face_left, e.v0, e.v1)) << name;
+    EXPECT_TRUE(has_step(e.face_right, e.v1, e.v0)) << name;
+  }
+}
+
+bool is_thousandths(const Rational& r) {
+  const Rational s = r * 1000;
+  return s.denominator() == 1;
+}
+
+// Checks every invariant common to the three families; returns the generated scene.
+Generated_scene check_common(const Generator_options& opt) {
+  SCOPED_TRACE(describe(opt));
+  const Generated_scene g = generate_scene_with_centres(opt);
+  const Scene& s = g.scene;
+  EXPECT_EQ(static_cast<int>(s.objects.size()), opt.k);
+  EXPECT_EQ(static_cast<int>(g.centres.size()), opt.k);
+  EXPECT_NO_THROW(validate_scene(s));
+  // Default receiving plane z = 0.
+  EXPECT_EQ(s.plane.origin, Point_3(0, 0, 0));
+  EXPECT_EQ(s.plane.u, Vector_3(1, 0, 0));
+  EXPECT_EQ(s.plane.v, Vector_3(0, 1, 0));
+  EXPECT_EQ(s.source.rfind("generated: " + family_name(opt.family) + " k=" + std::to_string(opt.k) +
+                               " p=" + std::to_string(opt.p) + " seed=" + std::to_string(opt.seed),
+                           0),
+            0u)
+      << s.source;
+
+  Rational zmin = g.centres.empty() ? Rational(0) : g.centres[0].z();
+  for (int i = 0; i < static_cast<int>(s.objects.size()); ++i) {
+    const Scene_object& o = s.objects[i];
+    const Point_3& c = g.centres[i];
+    EXPECT_EQ(o.name, "S" + std::to_string(i));
+    EXPECT_EQ(o.origin, "generated");
+    EXPECT_TRUE(is_thousandths(c.x()) && is_thousandths(c.y()) && is_thousandths(c.z())) << o.name;
+    if (c.z() < zmin) zmin = c.z();
+    // p points on a sphere are in convex position: all p are hull vertices; the hull is solid.
+    EXPECT_FALSE(o.shape.flat) << o.name;
+    EXPECT_EQ(static_cast<int>(o.shape.vertices.size()), opt.p) << o.name;
+    EXPECT_EQ(o.shape.points_not_extreme, 0) << o.name;
+    std::set<std::tuple<Rational, Rational, Rational>> distinct;
+    for (const Point_3& v : o.shape.vertices) {
+      const Vector_3 d = v - c;
+      EXPECT_EQ(d.squared_length(), Rational(1)) << o.name << " vertex not exactly on its unit sphere";
+      EXPECT_GT(v.z(), Rational(0)) << o.name;
+      EXPECT_GE(v.z(), Rational(1)) << o.name;  // lowest sphere point is at z >= 1
+      distinct.emplace(v.x(), v.y(), v.z());
+    }
+    EXPECT_EQ(static_cast<int>(distinct.size()), opt.p) << o.name << " has repeated vertices";
+    check_structure(o.shape, o.name);
+    // Euler: a simplicial-or-merged convex polytope has V - E + F = 2.
+    EXPECT_EQ(static_cast<int>(o.shape.vertices.size()) - static_cast<int>(o.shape.edges.size()) +
+                  static_cast<int>(o.shape.faces.size()),
+              2)
+        << o.name;
+  }
+  EXPECT_EQ(zmin, Rational(2)) << "the lowest centre must be at z = 2";
+
+  // Pairwise: centres strictly more than sqrt(4.1) apart, and the hulls exactly separable.
+  for (int i = 0; i < opt.k; ++i)
+    for (int j = i + 1; j < opt.k; ++j) {
+      EXPECT_GT((g.centres[i] - g.centres[j]).squared_length(), Rational(41, 10)) << i << " " << j;
+      const Separation sep = separate(s.objects[i].shape, s.objects[j].shape);
+      EXPECT_TRUE(sep.disjoint) << "S" << i << " and S" << j << " are not disjoint";
+      if (!sep.disjoint) continue;
+      for (const Point_3& v : s.objects[i].shape.vertices)
+        EXPECT_EQ(sep.plane.oriented_side(v), CGAL::ON_NEGATIVE_SIDE);
+      for (const Point_3& v : s.objects[j].shape.vertices)
+        EXPECT_EQ(sep.plane.oriented_side(v), CGAL::ON_POSITIVE_SIDE);
+    }
+
+  EXPECT_EQ(static_cast<int>(s.light_indices().size()), opt.lights);
+  return g;
+}
+
+// Lights of cube / slices: the highest centres, ties to the lower index.
+void check_highest_lights(const Generated_scene& g, int lights) {
+  std::vector<int> order(g.centres.size());
+  for (int i = 0; i < static_cast<int>(order.size()); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return g.centres[a].z() > g.centres[b].z(); });
+  std::set<int> expected(order.begin(), order.begin() + lights);
+  const std::vector<int> got = g.scene.light_indices();
+  EXPECT_EQ(std::set<int>(got.begin(), got.end()), expected);
+  for (int l : got)
+    for (int i = 0; i < static_cast<int>(g.centres.size()); ++i)
+      if (!g.scene.objects[i].light) {
+        EXPECT_GE(g.centres[l].z(), g.centres[i].z()) << "light S" << l;
+      }
+}
+
+int smallest_root(int v, int e) {
+  int s = 1;
+  for (;;) {
+    long long pw = 1;
+    for (int i = 0; i < e; ++i) pw *= s;
+    if (pw >= v) return s;
+    ++s;
+  }
+}
+
+TEST(GenerateTest, CubeSideMatchesTheDocumentedSizes) {
+  EXPECT_EQ(smallest_root(42 * 10, 3), 8);
+  EXPECT_EQ(smallest_root(42 * 30, 3), 11);
+  EXPECT_EQ(smallest_root(42 * 50, 3), 13);
+}
+
+TEST(GenerateTest, CubeFamily) {
+  const std::vector<std::tuple<int, int, std::uint64_t, int>> cases = {
+      {1, 4, 1, 1}, {2, 5, 3, 2}, {10, 16, 1, 1}, {10, 8, 7, 3}, {30, 12, 2, 1}, {50, 6, 5, 4}};
+  for (const auto& [k, p, seed, lights] : cases) {
+    const Generator_options opt = options(Scene_family::cube, k, p, seed, lights);
+    SCOPED_TRACE(describe(opt));
+    const Generated_scene g = check_common(opt);
+    check_highest_lights(g, lights);
+    // Centres in a cube of side s = smallest integer with s^3 >= 42 k.
+    const Rational side = smallest_root(42 * k, 3);
+    Rational zmax = g.centres[0].z();
+    for (const Point_3& c : g.centres) {
+      EXPECT_GE(c.x(), Rational(0));
+      EXPECT_LE(c.x(), side);
+      EXPECT_GE(c.y(), Rational(0));
+      EXPECT_LE(c.y(), side);
+      zmax = std::max(zmax, c.z());
+    }
+    EXPECT_LE(zmax - 2, side);
+  }
+}
+
+TEST(GenerateTest, SlicesFamily) {
+  const std::vector<std::tuple<int, int, std::uint64_t, int>> cases = {
+      {1, 4, 1, 1}, {2, 6, 9, 1}, {10, 16, 1, 1}, {11, 8, 4, 2}, {30, 10, 2, 1}, {50, 6, 3, 5}};
+  for (const auto& [k, p, seed, lights] : cases) {
+    const Generator_options opt = options(Scene_family::slices, k, p, seed, lights);
+    SCOPED_TRACE(describe(opt));
+    const Generated_scene g = check_common(opt);
+    check_highest_lights(g, lights);
+    int side = 1;
+    while (2 * side * side < 7 * k) ++side;  // s^2 >= 3.5 k
+    std::map<Rational, int> per_height;
+    for (const Point_3& c : g.centres) {
+      ++per_height[c.z()];
+      EXPECT_GE(c.x(), Rational(0));
+      EXPECT_LE(c.x(), Rational(side));
+      EXPECT_GE(c.y(), Rational(0));
+      EXPECT_LE(c.y(), Rational(side));
+    }
+    // Slices at z = 2, 5, 8 with k/3 spheres each, the remainder to the lowest slices.
+    for (int j = 0; j < 3; ++j) {
+      const int n = k / 3 + (j < k % 3 ? 1 : 0);
+      const Rational z = 2 + 3 * j;
+      EXPECT_EQ(per_height.count(z) ? per_height[z] : 0, n) << "slice " << j;
+    }
+    EXPECT_LE(per_height.size(), 3u);
+    // Generation order: slice by slice from the bottom.
+    for (int i = 1; i < k; ++i) EXPECT_LE(g.centres[i - 1].z(), g.centres[i].z());
+  }
+}
+
+TEST(GenerateTest, ConeFamily) {
+  const std::vector<std::tuple<int, int, std::uint64_t, int>> cases = {
+      {2, 4, 1, 1}, {3, 5, 2, 2}, {10, 16, 1, 1}, {15, 8, 6, 1}, {30, 10, 2, 3}, {50, 6, 3, 1}, {101, 4, 1, 1}};
+  for (const auto& [k, p, seed, lights] : cases) {
+    const Generator_options opt = options(Scene_family::cone, k, p, seed, lights);
+    SCOPED_TRACE(describe(opt));
+    const Generated_scene g = check_common(opt);
+    const Point_3& apex = g.centres[k - 1];
+    EXPECT_TRUE(g.scene.objects[k - 1].light) << "the apex sphere is the light";
+    // d0 = max(3, ceil(sqrt(k - 1) / 2)).
+    int d0 = 0;
+    while (4 * d0 * d0 < k - 1) ++d0;
+    d0 = std::max(3, d0);
+    EXPECT_EQ(apex.z(), Rational(2 + 3 * d0));
+    int count[3] = {0, 0, 0};
+    for (int i = 0; i < k - 1; ++i) {
+      const Point_3& c = g.centres[i];
+      EXPECT_GT(apex.z(), c.z()) << "the apex is the highest centre";
+      const Rational depth = apex.z() - c.z();
+      bool on_slice = false;
+      for (int j = 0; j < 3; ++j)
+        if (depth == Rational(d0 * (j + 1))) {
+          ++count[j];
+          on_slice = true;
+        }
+      EXPECT_TRUE(on_slice) << "S" << i << " depth " << to_string(depth);
+      // Inside the 45-degree cone: horizontal distance to the axis <= depth.
+      const Rational dx = c.x() - apex.x(), dy = c.y() - apex.y();
+      EXPECT_LE(dx * dx + dy * dy, depth * depth) << "S" << i;
+    }
+    // Shares proportional to 1 : 4 : 9 (largest remainder): within one of the exact share.
+    for (int j = 0; j < 3; ++j) {
+      const Rational share = Rational((k - 1) * (j + 1) * (j + 1), 14);
+      EXPECT_LT(share - count[j], Rational(1)) << "slice " << j;
+      EXPECT_LT(count[j] - share, Rational(1)) << "slice " << j;
+    }
+    EXPECT_EQ(count[0] + count[1] + count[2], k - 1);
+    // Further lights: the highest other spheres (ties to the lower index).
+    std::vector<int> others;
+    for (int i = 0; i < k - 1; ++i) others.push_back(i);
+    std::stable_sort(others.begin(), others.end(),
+                     [&](int a, int b) { return g.centres[a].z() > g.centres[b].z(); });
+    std::set<int> expected(others.begin(), others.begin() + (lights - 1));
+    expected.insert(k - 1);
+    const std::vector<int> got = g.scene.light_indices();
+    EXPECT_EQ(std::set<int>(got.begin(), got.end()), expected);
+  }
+}
+
+TEST(GenerateTest, DeterministicAndSeedDependent) {
+  for (Scene_family f : {Scene_family::cube, Scene_family::slices, Scene_family::cone}) {
+    const Generator_options a = options(f, 8, 10, 42);
+    SCOPED_TRACE(describe(a));
+    const std::string j1 = scene_to_json(generate_scene(a));
+    const std::string j2 = scene_to_json(generate_scene(a));
+    EXPECT_EQ(j1, j2);
+    EXPECT_EQ(generate_scene(a).source, generate_scene(a).source);
+    // The whole combinatorial structure is canonical too, not only the JSON.
+    const Scene s1 = generate_scene(a), s2 = generate_scene(a);
+    for (std::size_t i = 0; i < s1.objects.size(); ++i) {
+      const Polytope &P = s1.objects[i].shape, &Q = s2.objects[i].shape;
+      EXPECT_EQ(P.vertices, Q.vertices);
+      ASSERT_EQ(P.faces.size(), Q.faces.size());
+      for (std::size_t f = 0; f < P.faces.size(); ++f) {
+        EXPECT_EQ(P.faces[f].vertices, Q.faces[f].vertices);
+        EXPECT_EQ(P.faces[f].plane, Q.faces[f].plane);
+      }
+      ASSERT_EQ(P.edges.size(), Q.edges.size());
+      for (std::size_t e = 0; e < P.edges.size(); ++e) {
+        EXPECT_EQ(std::make_tuple(P.edges[e].v0, P.edges[e].v1, P.edges[e].face_left, P.edges[e].face_right),
+                  std::make_tuple(Q.edges[e].v0, Q.edges[e].v1, Q.edges[e].face_left, Q.edges[e].face_right));
+      }
+    }
+    Generator_options b = a;
+    b.seed = 43;
+    EXPECT_NE(j1, scene_to_json(generate_scene(b)));
+    Generator_options c = a;
+    c.p = 11;
+    EXPECT_NE(j1, scene_to_json(generate_scene(c)));
+  }
+  // Different families with the same numbers differ too.
+  EXPECT_NE(scene_to_json(generate_scene(options(Scene_family::cube, 6, 6, 1))),
+            scene_to_json(generate_scene(options(Scene_family::slices, 6, 6, 1))));
+}
+
+// Pins the output of a tiny scene, so that a change of the generator (or of its arithmetic on
+// another platform) is noticed: the first centre and the sorted vertex set of cube k=1 p=4.
+TEST(GenerateTest, GoldenTinyScene) {
+  const Generated_scene g = generate_scene_with_centres(options(Scene_family::cube, 2, 4, 1));
+  std::string text;
+  for (const Point_3& c : g.centres)
+    text += "c " + to_string(c.x()) + " " + to_string(c.y()) + " " + to_string(c.z()) + "\n";
+  for (const auto& [x, y, z] : sorted_vertices(g.scene.objects[0].shape))
+    text += "v " + to_string(x) + " " + to_string(y) + " " + to_string(z) + "\n";
+  // Recompute twice in this process: identical.
+  const Generated_scene h = generate_scene_with_centres(options(Scene_family::cube, 2, 4, 1));
+  std::string text2;
+  for (const Point_3& c : h.centres)
+    text2 += "c " + to_string(c.x()) + " " + to_string(c.y()) + " " + to_string(c.z()) + "\n";
+  for (const auto& [x, y, z] : sorted_vertices(h.scene.objects[0].shape))
+    text2 += "v " + to_string(x) + " " + to_string(y) + " " + to_string(z) + "\n";
+  EXPECT_EQ(text, text2);
+  EXPECT_EQ(text, GOLDEN_TINY) << text;
+}
+
+TEST(GenerateTest, JsonRoundTripKeepsVerticesExactly) {
+  for (Scene_family f : {Scene_family::cube, Scene_family::slices, Scene_family::cone}) {
+    const Scene s = generate_scene(options(f, 5, 7, 3, 2));
+    SCOPED_TRACE(family_name(f));
+    const std::string json = scene_to_json(s);
+    const Scene r = parse_scene(json, "x");
+    ASSERT_EQ(r.objects.size(), s.objects.size());
+    EXPECT_TRUE(r.warnings.empty());
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      EXPECT_EQ(r.objects[i].name, s.objects[i].name);
+      EXPECT_EQ(r.objects[i].light, s.objects[i].light);
+      EXPECT_EQ(sorted_vertices(r.objects[i].shape), sorted_vertices(s.objects[i].shape)) << s.objects[i].name;
+    }
+    // And writing the parsed scene again gives the same vertex sets (the text may list a hull's
+    // vertices in another order only if make_polytope reorders them; it does not here).
+    const Scene r2 = parse_scene(scene_to_json(r), "y");
+    for (std::size_t i = 0; i < s.objects.size(); ++i)
+      EXPECT_EQ(sorted_vertices(r2.objects[i].shape), sorted_vertices(s.objects[i].shape));
+  }
+}
+
+TEST(GenerateTest, DirectionsAreNearlyUniform) {
+  // One sphere with many points: the vertex centroid is near the centre and each half-space
+  // through the centre holds about half of the points.
+  const int p = 400;
+  const Generated_scene g = generate_scene_with_centres(options(Scene_family::cube, 1, p, 11));
+  const Point_3& c = g.centres[0];
+  double sum[3] = {0, 0, 0};
+  int positive[3] = {0, 0, 0};
+  for (const Point_3& v : g.scene.objects[0].shape.vertices) {
+    const Vector_3 d = v - c;
+    for (int i = 0; i < 3; ++i) {
+      sum[i] += to_double(d[i]);
+      if (d[i] > 0) ++positive[i];
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(sum[i] / p), 0.12) << "axis " << i;  // sd of the mean is about 0.029
+    EXPECT_GT(positive[i], p * 4 / 10) << "axis " << i;
+    EXPECT_LT(positive[i], p * 6 / 10) << "axis " << i;
+  }
+}
+
+TEST(GenerateTest, LargeSceneIsFast) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Generated_scene g = generate_scene_with_centres(options(Scene_family::cube, 50, 128, 1));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(g.scene.objects.size(), 50u);
+  for (const Scene_object& o : g.scene.objects) EXPECT_EQ(o.shape.vertices.size(), 128u);
+  EXPECT_LT(secs, 30.0);  // hulls and validation included; generous for slow machines
+  std::cout << "[          ] cube k=50 p=128 (with hulls and validation): " << secs << " s\n";
+}
+
+TEST(GenerateTest, BadOptionsThrow) {
+  EXPECT_THROW(generate_scene(options(Scene_family::cube, 10, 3, 1)), std::invalid_argument);
+  EXPECT_THROW(generate_scene(options(Scene_family::cube, 0, 8, 1)), std::invalid_argument);
+  EXPECT_THROW(generate_scene(options(Scene_family::slices, -1, 8, 1)), std::invalid_argument);
+  EXPECT_THROW(generate_scene(options(Scene_family::cone, 1, 8, 1)), std::invalid_argument);
+  EXPECT_THROW(generate_scene(options(Scene_family::cube, 5, 8, 1, 0)), std::invalid_argument);
+  EXPECT_THROW(generate_scene(options(Scene_family::cube, 5, 8, 1, 6)), std::invalid_argument);
+  EXPECT_THROW(generate_scene(options(Scene_family::cone, 5, 8, 1, 6)), std::invalid_argument);
+  EXPECT_NO_THROW(generate_scene(options(Scene_family::cube, 5, 4, 1, 5)));
+  try {
+    generate_scene(options(Scene_family::cube, 10, 2, 1));
+    FAIL() << "p = 2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("p must be at least 4"), std::string::npos) << e.what();
+  }
+  try {
+    generate_scene(options(Scene_family::cone, 1, 8, 1));
+    FAIL() << "cone k = 1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("k >= 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GenerateTest, FamilyNames) {
+  EXPECT_EQ(parse_family("cube"), Scene_family::cube);
+  EXPECT_EQ(parse_family("slices"), Scene_family::slices);
+  EXPECT_EQ(parse_family("cone"), Scene_family::cone);
+  for (Scene_family f : {Scene_family::cube, Scene_family::slices, Scene_family::cone})
+    EXPECT_EQ(parse_family(family_name(f)), f);
+  for (const std::string bad : {"", "Cube", "slice", "sphere", "cone "}) {
+    try {
+      parse_family(bad);
+      FAIL() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("cube"), std::string::npos) << m;
+      EXPECT_NE(m.find("slices"), std::string::npos) << m;
+      EXPECT_NE(m.find("cone"), std::string::npos) << m;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace penumbra

@@ -1,0 +1,156 @@
+// Reading scene files: exact numbers, meshes, warnings, and every validation error with a message
+// that names the file, the line and the object.
+#include "penumbra/io.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace penumbra;
+using penumbra::testing::data;
+
+namespace {
+// The message of the Scene_error thrown by reading tests/data/invalid/NAME.
+std::string error_of(const std::string& name) {
+  try {
+    read_scene(data("invalid/" + name));
+  } catch (const Scene_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void expect_all(const std::string& msg, std::initializer_list<const char*> parts) {
+  for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "missing '" << p << "' in: " << msg;
+}
+}  // namespace
+
+TEST(SceneIo, ReadsExactDecimalsAndFractions) {
+  const Scene s = parse_scene(R"({"objects": [
+    {"name": "L", "light": true, "vertices": [[0.1, 0, 10], [1, "1/3", 10], [0, 1, "10.5"]]}]})",
+                              "exact.json");
+  ASSERT_EQ(s.objects.size(), 1u);
+  bool found_tenth = false, found_third = false;
+  for (const Point_3& p : s.objects[0].shape.vertices) {
+    if (p.x() == Rational(1, 10)) found_tenth = true;
+    if (p.y() == Rational(1, 3)) found_third = true;
+  }
+  EXPECT_TRUE(found_tenth);
+  EXPECT_TRUE(found_third);
+  EXPECT_TRUE(s.objects[0].shape.flat == false || s.objects[0].shape.vertices.size() == 3);
+}
+
+TEST(SceneIo, ReadsAMeshExactly) {
+  const Scene s = read_scene(data("mesh_scene.json"));
+  const int m = s.find("meshbox");
+  ASSERT_GE(m, 0);
+  EXPECT_EQ(s.objects[m].shape.vertices.size(), 8u);
+  bool top = false;
+  for (const Point_3& p : s.objects[m].shape.vertices)
+    if (p.z() == Rational(41, 10)) top = true;
+  EXPECT_TRUE(top) << "4.1 in the OFF file must be read as 41/10 exactly";
+}
+
+TEST(SceneIo, WarnsOnceForPointsNotInConvexPosition) {
+  const Scene s = read_scene(data("boxes.json"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  expect_all(s.warnings[0], {"boxes.json:", "'box'", "not in convex position"});
+  EXPECT_EQ(s.objects[s.find("box")].shape.vertices.size(), 8u);
+}
+
+TEST(SceneIo, GeneralPlaneMapsToCanonicalFrame) {
+  const Scene a = read_scene(data("single_occluder.json"));
+  const Scene b = read_scene(data("tilted_plane.json"));
+  for (const char* name : {"L", "O"}) {
+    std::set<std::tuple<Rational, Rational, Rational>> va, vb;
+    for (const Point_3& p : a.objects[a.find(name)].shape.vertices) va.emplace(p.x(), p.y(), p.z());
+    for (const Point_3& p : b.objects[b.find(name)].shape.vertices) vb.emplace(p.x(), p.y(), p.z());
+    EXPECT_EQ(va, vb) << name;
+  }
+}
+
+TEST(SceneIo, RoundTripThroughJsonIsExact) {
+  const Scene a = read_scene(data("tilted_plane.json"));
+  const Scene b = parse_scene(scene_to_json(a), "roundtrip.json");
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(a.objects[i].name, b.objects[i].name);
+    EXPECT_EQ(a.objects[i].light, b.objects[i].light);
+    EXPECT_EQ(a.objects[i].shape.vertices, b.objects[i].shape.vertices);
+  }
+}
+
+// Each invalid file: the message names the file, the line, the object and the problem.
+TEST(SceneIo, MalformedJson) { expect_all(error_of("malformed.json"), {"malformed.json", "malformed JSON", "line 5"}); }
+TEST(SceneIo, MissingObjects) { expect_all(error_of("missing_objects.json"), {"missing_objects.json:1:", "missing \"objects\""}); }
+TEST(SceneIo, MissingVertices) {
+  expect_all(error_of("missing_vertices.json"), {"missing_vertices.json:5:", "object 'O'", "missing \"vertices\""});
+}
+TEST(SceneIo, NonNumericCoordinate) {
+  expect_all(error_of("non_numeric.json"), {"non_numeric.json:5:", "object 'O' vertex 1", "'abc' is not an exact number"});
+}
+TEST(SceneIo, NonFiniteCoordinate) {
+  expect_all(error_of("non_finite.json"), {"non_finite.json:5:", "object 'O' vertex 1", "'inf'"});
+}
+TEST(SceneIo, BooleanCoordinate) {
+  expect_all(error_of("boolean_coordinate.json"), {"boolean_coordinate.json:5:", "object 'O'", "expected a number"});
+}
+TEST(SceneIo, CollinearPoints) {
+  expect_all(error_of("collinear.json"), {"collinear.json:5:", "object 'O'", "collinear"});
+}
+TEST(SceneIo, TooFewPoints) { expect_all(error_of("too_few.json"), {"too_few.json:5:", "object 'O'", "3 non-collinear"}); }
+TEST(SceneIo, TouchingObjects) {
+  expect_all(error_of("touching.json"), {"touching.json:5: object 'O'", "touching.json:6: object 'P'", "intersect or touch"});
+}
+TEST(SceneIo, IntersectingObjects) {
+  expect_all(error_of("intersecting.json"), {"object 'O'", "object 'P'", "intersect or touch"});
+}
+TEST(SceneIo, CrossingThePlane) {
+  expect_all(error_of("crossing_plane.json"), {"crossing_plane.json:5: object 'O'", "crosses the receiving plane"});
+}
+TEST(SceneIo, TouchingThePlane) {
+  expect_all(error_of("touching_plane.json"), {"touching_plane.json:5: object 'O'", "touches or crosses", "1 on it"});
+}
+TEST(SceneIo, WrongSide) { expect_all(error_of("wrong_side.json"), {"wrong_side.json:5: object 'O'", "wrong side"}); }
+TEST(SceneIo, NoLight) { expect_all(error_of("no_light.json"), {"no_light.json", "no light"}); }
+TEST(SceneIo, UnknownKey) {
+  expect_all(error_of("unknown_key.json"), {"unknown_key.json:5:", "object 'O'", "unknown key \"vertexes\""});
+}
+TEST(SceneIo, DuplicateName) {
+  expect_all(error_of("duplicate_name.json"), {"duplicate_name.json:5: object 'L'", "already used", "duplicate_name.json:4"});
+}
+TEST(SceneIo, MissingMesh) {
+  expect_all(error_of("missing_mesh.json"), {"missing_mesh.json:5:", "object 'O'", "no-such-file.off", "does not exist"});
+}
+TEST(SceneIo, BadPoint) { expect_all(error_of("bad_point.json"), {"bad_point.json:5:", "object 'O' vertex 1", "3 numbers"}); }
+TEST(SceneIo, ParallelAxes) { expect_all(error_of("parallel_axes.json"), {"parallel_axes.json:3:", "parallel"}); }
+TEST(SceneIo, MissingFile) {
+  try {
+    read_scene("/nonexistent/scene.json");
+    FAIL();
+  } catch (const Scene_error& e) {
+    expect_all(e.what(), {"/nonexistent/scene.json", "cannot open"});
+  }
+}
+TEST(SceneIo, DuplicateKey) {
+  try {
+    parse_scene("{\"objects\": [],\n \"objects\": []}", "dup.json");
+    FAIL();
+  } catch (const Scene_error& e) {
+    expect_all(e.what(), {"dup.json", "duplicate key \"objects\"", "2"});
+  }
+}
+
+TEST(SceneIo, WriteAtomicallyLeavesNoPartialFile) {
+  const std::string dir = penumbra::testing::temp_dir();
+  write_file_atomically(dir + "/a.txt", "hello");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/a.txt"));
+  EXPECT_THROW(write_file_atomically(dir + "/missing-dir/b.txt", "x"), Output_error);
+  std::size_t n = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir)) {
+    (void)e;
+    ++n;
+  }
+  EXPECT_EQ(n, 1u);  // no temporary left behind
+}

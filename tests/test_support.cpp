@@ -1,0 +1,139 @@
+#include "test_support.h"
+
+#include "penumbra/io.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace penumbra::testing {
+
+std::string data(const std::string& name) { return std::string(PENUMBRA_TEST_DATA) + "/" + name; }
+
+Scene load(const std::string& name) { return read_scene(data(name)); }
+
+namespace {
+
+// Closed convex object as linear inequalities n.x + d <= 0.
+std::vector<std::pair<Vector_3, Rational>> inequalities(const Polytope& P) {
+  std::vector<std::pair<Vector_3, Rational>> h;
+  for (const Face& f : P.faces) h.push_back({f.plane.orthogonal_vector(), f.plane.d()});
+  if (P.flat) {
+    // Side walls: through each side, containing the normal, interior inside.
+    const Vector_3 n = P.faces[0].plane.orthogonal_vector();
+    const auto& cyc = P.faces[0].vertices;
+    for (std::size_t i = 0; i < cyc.size(); ++i) {
+      const Point_3& a = P.vertices[cyc[i]];
+      const Point_3& b = P.vertices[cyc[(i + 1) % cyc.size()]];
+      Vector_3 w = CGAL::cross_product(b - a, n);  // outward for a counter-clockwise ring
+      h.push_back({w, -(w * (a - CGAL::ORIGIN))});
+    }
+  }
+  return h;
+}
+
+// Whether the segment [q, l) (without its endpoint l on the light) meets the closed object.
+bool segment_hits(const Point_3& q, const Point_3& l, const std::vector<std::pair<Vector_3, Rational>>& h) {
+  // Points q + t (l - q): intersect the t-ranges of all inequalities f0 + t (f1 - f0) <= 0.
+  Rational lo = 0;
+  bool has_hi = false;
+  Rational hi;
+  for (const auto& [n, d] : h) {
+    const Rational f0 = n * (q - CGAL::ORIGIN) + d;
+    const Rational slope = n * (l - CGAL::ORIGIN) + d - f0;
+    if (slope == 0) {
+      if (f0 > 0) return false;
+      continue;
+    }
+    const Rational t = -f0 / slope;
+    if (slope > 0) {
+      if (!has_hi || t < hi) hi = t;
+      has_hi = true;
+    } else if (t > lo) {
+      lo = t;
+    }
+  }
+  if (has_hi && hi < 1) return lo <= hi;
+  return lo < 1;
+}
+
+}  // namespace
+
+Brute_result brute_force(const Scene& scene, int light, const Rational& x, const Rational& y, int samples,
+                         std::mt19937& rng) {
+  const Point_3 q(x, y, 0);
+  const Polytope& L = scene.objects[light].shape;
+  std::vector<std::vector<std::pair<Vector_3, Rational>>> others;
+  for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o)
+    if (o != light) others.push_back(inequalities(scene.objects[o].shape));
+  // Faces of L that face q (for a flat light: its polygon).
+  std::vector<const Face*> faces;
+  for (const Face& f : L.faces)
+    if (L.flat ? &f == &L.faces[0] : f.plane.oriented_side(q) == CGAL::ON_POSITIVE_SIDE) faces.push_back(&f);
+  Brute_result r;
+  if (faces.empty()) return r;
+  std::uniform_int_distribution<int> w(0, 8);
+  for (int s = 0; s < samples; ++s) {
+    const Face& f = *faces[s % faces.size()];
+    // A random convex combination of the face's vertices (sometimes a vertex or an edge point).
+    std::vector<int> wt(f.vertices.size());
+    int sum = 0;
+    for (auto& v : wt) sum += (v = w(rng));
+    if (s < static_cast<int>(f.vertices.size()) * static_cast<int>(faces.size())) {
+      std::fill(wt.begin(), wt.end(), 0);
+      wt[(s / faces.size()) % wt.size()] = 1;
+      sum = 1;
+    }
+    if (sum == 0) { wt[0] = 1; sum = 1; }
+    Rational px = 0, py = 0, pz = 0;
+    for (std::size_t i = 0; i < wt.size(); ++i) {
+      const Point_3& v = L.vertices[f.vertices[i]];
+      px += wt[i] * v.x();
+      py += wt[i] * v.y();
+      pz += wt[i] * v.z();
+    }
+    const Point_3 l(px / sum, py / sum, pz / sum);
+    bool hit = false;
+    for (const auto& h : others)
+      if (segment_hits(q, l, h)) { hit = true; break; }
+    ++r.samples;
+    if (hit) ++r.blocked;
+  }
+  return r;
+}
+
+bool consistent(Label l, const Brute_result& b) {
+  if (b.blocked > 0 && l == Label::full) return false;
+  if (b.blocked < b.samples && l == Label::umbra) return false;
+  return true;
+}
+
+Run run_cli(const std::string& args, const std::string& stdin_text) {
+  const std::string dir = temp_dir();
+  const std::string in = dir + "/stdin", out = dir + "/stdout", err = dir + "/stderr";
+  { std::ofstream(in) << stdin_text; }
+  const std::string cmd = std::string(PENUMBRA_BINARY) + " " + args + " <" + in + " >" + out + " 2>" + err;
+  const int st = std::system(cmd.c_str());
+  Run r;
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string temp_dir() {
+  char tmpl[] = "/tmp/penumbra-test-XXXXXX";
+  const char* d = mkdtemp(tmpl);
+  if (!d) throw std::runtime_error("mkdtemp failed");
+  return d;
+}
+
+}  // namespace penumbra::testing

@@ -1,0 +1,38 @@
+// Test helpers: test data paths, an independent brute-force visibility oracle, running the CLI.
+#pragma once
+
+#include "penumbra/kernel.h"
+#include "penumbra/scene.h"
+#include "penumbra/view.h"
+
+#include <random>
+#include <string>
+#include <vector>
+
+namespace penumbra::testing {
+
+std::string data(const std::string& name);  // path of tests/data/NAME
+Scene load(const std::string& name);        // read_scene(data(name))
+
+// Brute force, independent of View_classifier: many exact points l of the light's faces that
+// face q, and for each an exact segment/polytope test of [q, l) against every other object.
+struct Brute_result {
+  int samples = 0;
+  int blocked = 0;  // segments meeting another object (closed sets)
+};
+Brute_result brute_force(const Scene& scene, int light_object, const Rational& x, const Rational& y, int samples,
+                         std::mt19937& rng);
+
+// Whether a label is consistent with a brute-force result (a blocked sample rules out full,
+// a free sample rules out umbra).
+bool consistent(Label l, const Brute_result& b);
+
+// Runs the penumbra binary with arguments; returns the exit status and captures output.
+struct Run {
+  int status = -1;
+  std::string out, err;
+};
+Run run_cli(const std::string& args, const std::string& stdin_text = "");
+
+std::string temp_dir();  // a fresh directory under /tmp
+}  // namespace penumbra::testing
