@@ -27,7 +27,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
-	./$(BUILD)/bench/classify_bench --k 30 --p 32 --points 1000000 --threads 2
+	bash bench/classify_sweep.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   int threads = 2;
   std::string family = "cube";
   bool header = true;
+  std::string commit = PENUMBRA_GIT_COMMIT;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -64,9 +65,10 @@ int main(int argc, char** argv) {
     else if (a == "--points") points = std::stol(next());
     else if (a == "--threads") threads = std::stoi(next());
     else if (a == "--no-header") header = false;
+    else if (a == "--commit") commit = next();
     else {
       std::cerr << "usage: classify_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] "
-                   "[--threads T] [--no-header]\n";
+                   "[--threads T] [--no-header] [--commit ID]\n";
       return 2;
     }
   }
@@ -122,7 +124,7 @@ int main(int argc, char** argv) {
 #else
               "debug",
 #endif
-              PENUMBRA_GIT_COMMIT, family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), points, threads,
+              commit.c_str(), family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), points, threads,
               t_generate, t_precompute, t_classify, 1e6 * t_classify * threads / static_cast<double>(points),
               counts[0].load(), counts[1].load(), counts[2].load(), counts[3].load());
   return 0;

@@ -200,6 +200,17 @@ bool covered(const std::vector<P2<NT>>& P, const std::vector<std::vector<P2<NT>>
     }
     if (inside) return true;
   }
+  // A vertex of P strictly outside every Q has a neighbourhood in P outside the union.
+  for (const auto& p : P) {
+    bool outside_all = true;
+    for (const auto& Q : Qs) {
+      bool strictly_out = false;
+      for (auto [i, j] : sides(Q))
+        if (sgn(orient(Q[i], Q[j], p)) < 0) { strictly_out = true; break; }
+      if (!strictly_out) { outside_all = false; break; }
+    }
+    if (outside_all) return false;
+  }
   std::vector<std::vector<P2<NT>>> pieces{P}, next;
   for (const auto& Q : Qs) {
     next.clear();
@@ -276,7 +287,7 @@ void try_plane(const Impl& impl, int light, int occ, int vobj, int vi, int eobj,
   const Point_3& v = V.vertices[vi];
   const Point_3& e0 = E.vertices[e0i];
   const Point_3& e1 = E.vertices[e1i];
-  if (CGAL::collinear(v, e0, e1)) return;
+  // (Collinear v, e0, e1 give a null normal: every side is 0 below and the plane is skipped.)
   const auto* iv = &impl.ivert[vobj][vi];
   const auto* ie0 = &impl.ivert[eobj][e0i];
   const auto* ie1 = &impl.ivert[eobj][e1i];

@@ -154,3 +154,14 @@ TEST(SceneIo, WriteAtomicallyLeavesNoPartialFile) {
   }
   EXPECT_EQ(n, 1u);  // no temporary left behind
 }
+
+TEST(SceneIo, ReadsObjExactlyAndPlyThroughCgal) {
+  const Scene s = read_scene(data("mesh_formats.json"));
+  const auto& obj = s.objects[s.find("tetra-obj")].shape.vertices;
+  const auto& ply = s.objects[s.find("tetra-ply")].shape.vertices;
+  ASSERT_EQ(obj.size(), 4u);
+  ASSERT_EQ(ply.size(), 4u);
+  EXPECT_NE(std::find(obj.begin(), obj.end(), Point_3(Rational(1, 10), 0, 4)), obj.end());
+  EXPECT_NE(std::find(obj.begin(), obj.end(), Point_3(0, 1, Rational(43, 10))), obj.end());
+  EXPECT_NE(std::find(ply.begin(), ply.end(), Point_3(Rational(17, 4), Rational(1, 2), 6)), ply.end());
+}

@@ -147,3 +147,42 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ViewBrute,
                          ::testing::Values("single_occluder.json", "joint_umbra.json", "triangle_light.json",
                                            "light_behind_light.json", "high_occluder.json", "four_triangles.json",
                                            "boxes.json", "mesh_scene.json"));
+
+// The classifier against brute force on random scenes of the three families, one and two lights.
+#include "penumbra/generate.h"
+
+TEST(ViewBruteGenerated, AllFamiliesOneAndTwoLights) {
+  std::mt19937 rng(777);
+  int conclusive = 0, checked = 0;
+  for (const char* fam : {"cube", "slices", "cone"})
+    for (int lights = 1; lights <= 2; ++lights)
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        Generator_options g;
+        g.family = parse_family(fam);
+        g.k = 5;
+        g.p = 7;
+        g.seed = seed;
+        g.lights = lights;
+        const Generated_scene gs = generate_scene_with_centres(g);
+        const View_classifier vc(gs.scene);
+        // Points in the square spanned by the centres, widened (where the shadows are).
+        std::uniform_int_distribution<int> coord(-12000, 12000);
+        for (int k = 0; k < 40; ++k) {
+          const Rational x(2 * coord(rng) + 1, 1000), y(2 * coord(rng) + 1, 1000);
+          const Classification c = vc.classify(x, y);
+          for (std::size_t li = 0; li < vc.lights().size(); ++li) {
+            const auto b = brute_force(gs.scene, vc.lights()[li], x, y, 30, rng);
+            ++checked;
+            ASSERT_TRUE(consistent(c.per_light[li], b))
+                << fam << " seed " << seed << " lights " << lights << " at (" << x << ", " << y
+                << "): " << label_name(c.per_light[li]) << " but " << b.blocked << "/" << b.samples << " blocked";
+            if (b.blocked > 0 && b.blocked < b.samples) {
+              ++conclusive;
+              EXPECT_EQ(c.per_light[li], Label::penumbra);
+            }
+          }
+        }
+      }
+  EXPECT_GT(conclusive, 50) << "of " << checked;
+  std::cout << conclusive << " conclusive brute-force checks of " << checked << "\n";
+}

@@ -253,9 +253,9 @@ const char* kDemoScene = R"({
   "comment": "Built-in demo: four triangles, one of them the light (the paper's Figure 4 setting).",
   "objects": [
     {"name": "light", "light": true, "vertices": [[-1, -1, 10], [1.5, -0.5, 10.5], [-0.5, 1.5, 10]]},
-    {"name": "A", "vertices": [[-3, -2, 5], [0, -3, 5.5], [-1, 0, 6]]},
-    {"name": "B", "vertices": [[1, 0, 4], [3, -1, 4.5], [2, 2, 5]]},
-    {"name": "C", "vertices": [[-2, 1.5, 3], [0.5, 2.5, 3.5], [-1, 3.5, 4]]}
+    {"name": "A", "vertices": [[-2.5, -1.5, 5.2], [0.5, -2, 5.5], [-0.5, 0.6, 6]]},
+    {"name": "B", "vertices": [[0.2, -0.7, 4], [2.6, -0.9, 4.5], [1.2, 2.0, 4.9]]},
+    {"name": "C", "vertices": [[-1.9, 0.7, 3], [0.7, 1.3, 3.5], [-0.8, 2.7, 4]]}
   ]
 }
 )";
@@ -269,10 +269,10 @@ int cmd_demo(int argc, char** argv) {
   Scene scene = read_scene(scene_path);
   View_classifier vc(scene);
   Raster_options o;
-  o.x0 = -10;
-  o.y0 = -10;
-  o.x1 = 10;
-  o.y1 = 10;
+  o.x0 = -8;
+  o.y0 = -8;
+  o.x1 = 8;
+  o.y1 = 8;
   o.width = o.height = 400;
   o.progress = true;
   Raster r = rasterize(vc, o);
@@ -283,8 +283,8 @@ int cmd_demo(int argc, char** argv) {
   std::cout << "penumbra demo: scene " << scene_path << " (" << scene.objects.size() << " objects, light '"
             << scene.objects[scene.light_indices()[0]].name << "')\n"
             << "penumbra demo: exact reference image " << png << " (" << o.width << "x" << o.height
-            << ", window [-10,10]^2): umbra " << count[0] << ", penumbra " << count[1] << ", full " << count[2]
-            << " pixels\n";
+            << ", window [-8,8]^2): umbra " << count[0] << ", penumbra " << count[1] << ", full " << count[2]
+            << " pixels, " << count[3] << " exactly on the penumbra/full boundary\n";
   std::istringstream pts("0 0\n-2 -4\n3 2\n8 8\n");
   std::cout << classify_lines(vc, pts, "demo points");
   return 0;
