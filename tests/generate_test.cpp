@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -313,8 +312,10 @@ TEST(GenerateTest, DeterministicAndSeedDependent) {
             scene_to_json(generate_scene(options(Scene_family::slices, 6, 6, 1))));
 }
 
-// Pins the output of a tiny scene, so that a change of the generator (or of its arithmetic on
-// another platform) is noticed: the first centre and the sorted vertex set of cube k=1 p=4.
+// "Same seed, same file, on every machine" can only be checked against a value pinned on one
+// machine: the centres and the first object's sorted vertices of cube k=2 p=4 seed=1, recorded
+// once. Independently of the pin, the invariants of these values (on the unit sphere, thousandths
+// grid) are checked by the family tests above.
 TEST(GenerateTest, GoldenTinyScene) {
   const Generated_scene g = generate_scene_with_centres(options(Scene_family::cube, 2, 4, 1));
   std::string text;
@@ -376,14 +377,11 @@ TEST(GenerateTest, DirectionsAreNearlyUniform) {
   }
 }
 
-TEST(GenerateTest, LargeSceneIsFast) {
-  const auto t0 = std::chrono::steady_clock::now();
+TEST(GenerateTest, LargeScene) {
+  // The largest scene of the paper's experiments; timings live in bench/, not here.
   const Generated_scene g = generate_scene_with_centres(options(Scene_family::cube, 50, 128, 1));
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(g.scene.objects.size(), 50u);
   for (const Scene_object& o : g.scene.objects) EXPECT_EQ(o.shape.vertices.size(), 128u);
-  EXPECT_LT(secs, 30.0);  // hulls and validation included; generous for slow machines
-  std::cout << "[          ] cube k=50 p=128 (with hulls and validation): " << secs << " s\n";
 }
 
 TEST(GenerateTest, BadOptionsThrow) {
