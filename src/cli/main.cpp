@@ -3,8 +3,10 @@
 #include "penumbra/io.h"
 #include "penumbra/raster.h"
 #include "penumbra/scene.h"
+#include "penumbra/skeleton.h"
 #include "penumbra/view.h"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,6 +32,8 @@ usage:
       random scene of the paper's experiments
   penumbra check SCENE
       validate a scene and report what breaks general position
+  penumbra skeleton SCENE [--brute-force]
+      the topological visibility skeleton: node and arc counts by kind, degeneracies
   penumbra demo [--out DIR]
       run on the built-in scene (four triangles, one of them the light)
 
@@ -249,6 +253,22 @@ int cmd_check(int argc, char** argv) {
   return 0;
 }
 
+int cmd_skeleton(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}});
+  if (a.positional.size() != 1) throw Usage_error("skeleton needs one SCENE");
+  Scene scene = read_scene(a.positional[0]);
+  print_warnings(scene);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Skeleton sk = brute_force_skeleton(scene);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Skeleton_stats st = sk.stats();
+  std::cout << "nodes: " << sk.nodes.size() << " (vv " << st.vv << ", vee " << st.vee << ", eeee " << st.eeee << ")\n"
+            << "arcs: " << sk.arcs.size() << " (ev " << st.ev << ", eee " << st.eee << ")\n"
+            << "time: " << secs << " s (brute force)\n";
+  for (const auto& d : sk.degeneracies) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
+  return 0;
+}
+
 const char* kDemoScene = R"({
   "comment": "Built-in demo: four triangles, one of them the light (the paper's Figure 4 setting).",
   "objects": [
@@ -312,6 +332,7 @@ int main(int argc, char** argv) {
     if (cmd == "generate") return cmd_generate(argc, argv);
     if (cmd == "check") return cmd_check(argc, argv);
     if (cmd == "demo") return cmd_demo(argc, argv);
+    if (cmd == "skeleton") return cmd_skeleton(argc, argv);
     throw Usage_error("unknown command '" + cmd + "'");
   } catch (const Usage_error& e) {
     std::cerr << "penumbra: error: " << e.what() << "\n(see 'penumbra --help')\n";

@@ -1,0 +1,81 @@
+// penumbra/skeleton.h -- the topological visibility skeleton of a scene (nodes, arcs, adjacency).
+//
+// Concept (method.md section 4; docs/skeleton.md says exactly what is counted): features come from
+// distinct objects, lines are tangent to their objects, and the contacts of a node or an arc lie on
+// one maximal free segment (the closed segment spanning the contacts meets no object except at
+// the contacts).
+//   nodes  vv   a line through two vertices;
+//          vee  through a vertex and two edges;
+//          eeee through four edges (two lines at most per quadruple: root 0 and 1);
+//   arcs   ev   lines through a vertex v and a point of an edge e, plane(v, e) supporting both
+//               objects (limiting bitangents);
+//          eee  lines tangent to three objects along edges (tritangents). Where the tangency on
+//               one object passes from an edge to the next edge of the same face (the line then
+//               lies in that face's plane), nothing changes topologically: the arc goes on and
+//               records the chain of edges. Those joints are not nodes.
+// Exact: vv and vee lines are rational; eeee lines have coordinates in Q(sqrt(disc)); every
+// tangency, range and freeness decision is an exact sign. Each arc carries a rational sample
+// line strictly inside it.
+#pragma once
+
+#include "penumbra/germs.h"
+#include "penumbra/kernel.h"
+#include "penumbra/scene.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+enum class Node_kind { vv, vee, eeee };
+enum class Arc_kind { ev, eee };
+
+const char* node_kind_name(Node_kind k);  // "vv", "vee", "eeee"
+const char* arc_kind_name(Arc_kind k);    // "ev", "eee"
+
+struct Skeleton_node {
+  Node_kind kind = Node_kind::vv;
+  std::vector<Feature> features;  // sorted (Feature::operator<); one per object
+  int root = 0;                   // eeee: 0 or 1, the smaller or larger parameter on the first edge
+  // vv and vee: the exact rational supporting line; eeee: point + t * direction with coordinates
+  // a + b sqrt(disc), given as two rational parts each.
+  Oriented_line line;
+  Rational disc = 0;                                   // eeee only
+  std::array<Rational, 3> point_a, point_b, dir_a, dir_b;  // eeee only
+  std::array<double, 3> approx_point{}, approx_direction{};  // for drawing
+  std::vector<Feature> order;  // the contacts in order along `direction`
+};
+
+struct Skeleton_arc {
+  Arc_kind kind = Arc_kind::ev;
+  // ev: {vertex feature, edge feature}; eee: the three edges at the sample line, sorted.
+  std::vector<Feature> features;
+  // eee: for each of the three objects (in the order of `features`), the chain of its edges along
+  // the arc, from end 0 to end 1 (one edge when the arc has no joint).
+  std::vector<std::vector<int>> chains;
+  std::array<int, 2> ends{{-1, -1}};  // node indices (-1: a closed arc without nodes)
+  Oriented_line sample;               // a rational line strictly inside the arc
+  std::vector<Feature> sample_order;  // contacts of the sample line in order along its direction
+};
+
+struct Skeleton_stats {
+  std::size_t vv = 0, vee = 0, eeee = 0, ev = 0, eee = 0;
+};
+
+struct Skeleton {
+  std::vector<Skeleton_node> nodes;
+  std::vector<Skeleton_arc> arcs;
+  std::vector<Degeneracy> degeneracies;  // configurations the algorithm cannot handle, by name
+  Skeleton_stats stats() const;
+};
+
+// Reference algorithm: every feature tuple, exact. For tiny scenes only (test oracle).
+Skeleton brute_force_skeleton(const Scene& scene);
+
+// Canonical text of a node / arc (kind and features), equal for equal combinatorial objects:
+// used to compare skeletons computed in different ways, independently of order.
+std::string node_descriptor(const Scene& scene, const Skeleton_node& n);
+std::string arc_descriptor(const Scene& scene, const Skeleton& s, const Skeleton_arc& a);
+
+}  // namespace penumbra

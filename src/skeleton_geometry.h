@@ -1,0 +1,168 @@
+// skeleton_geometry.h (private) -- exact geometry of lines and convex objects shared by the
+// skeleton algorithms: tangency, freeness, transversals. Generic in the number type FT
+// (Rational, or Root = a + b sqrt(D) for eeee lines).
+#pragma once
+
+#include "penumbra/kernel.h"
+#include "penumbra/scene.h"
+
+#include <CGAL/Sqrt_extension.h>
+
+#include <array>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace penumbra::detail {
+
+using Root = CGAL::Sqrt_extension<Rational, Rational, CGAL::Tag_true, CGAL::Tag_true>;
+
+template <class FT>
+using V3 = std::array<FT, 3>;
+
+template <class FT>
+V3<FT> sub(const V3<FT>& a, const V3<FT>& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+template <class FT>
+V3<FT> add(const V3<FT>& a, const V3<FT>& b) {
+  return {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+}
+template <class FT, class S>
+V3<FT> scale(const V3<FT>& a, const S& s) {
+  return {a[0] * s, a[1] * s, a[2] * s};
+}
+template <class FT>
+V3<FT> cross(const V3<FT>& a, const V3<FT>& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+template <class FT, class GT>
+FT dot(const V3<FT>& a, const V3<GT>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+template <class FT>
+FT det3(const V3<FT>& a, const V3<FT>& b, const V3<FT>& c) {
+  return dot(a, cross(b, c));
+}
+template <class FT>
+bool is_zero(const V3<FT>& a) {
+  return CGAL::is_zero(a[0]) && CGAL::is_zero(a[1]) && CGAL::is_zero(a[2]);
+}
+template <class FT>
+int sgn(const FT& x) {
+  return static_cast<int>(CGAL::sign(x));
+}
+
+inline V3<Rational> v3(const Point_3& p) { return {p.x(), p.y(), p.z()}; }
+inline V3<Rational> v3(const Vector_3& p) { return {p.x(), p.y(), p.z()}; }
+template <class FT>
+V3<FT> lift(const V3<Rational>& a) {
+  return {FT(a[0]), FT(a[1]), FT(a[2])};
+}
+
+// The closed object as inequalities n.x + c <= 0, and incidences, for every scene object.
+struct Object_geometry {
+  std::vector<std::pair<V3<Rational>, Rational>> halfspaces;
+  std::vector<V3<Rational>> face_normals;
+  std::vector<std::vector<int>> vertex_faces;
+  std::vector<V3<Rational>> vertices;
+  std::vector<std::pair<V3<Rational>, V3<Rational>>> edges;  // (origin, direction)
+};
+
+std::vector<Object_geometry> object_geometry(const Scene& scene);
+
+// Tangency of a line with direction d through an interior point of edge `e` of object `o`:
+// -1 tangent (the two face normals have strictly opposite signs along d), 0 degenerate (the line
+// lies in a face plane), +1 the line crosses the object there.
+template <class FT>
+int edge_tangency(const Scene& scene, const std::vector<Object_geometry>& g, int o, int e, const V3<FT>& d) {
+  const Edge& E = scene.objects[o].shape.edges[e];
+  const int a = sgn(dot(d, g[o].face_normals[E.face_left]));
+  const int b = sgn(dot(d, g[o].face_normals[E.face_right]));
+  return a * b;
+}
+
+// Tangency of a line with direction d through vertex v of object o: -1 tangent, 0 degenerate
+// (the line lies in a face plane), +1 the line enters the object's interior.
+template <class FT>
+int vertex_tangency(const std::vector<Object_geometry>& g, int o, int v, const V3<FT>& d) {
+  bool pos = false, neg = false, zero = false;
+  for (int f : g[o].vertex_faces[v]) {
+    const int s = sgn(dot(d, g[o].face_normals[f]));
+    if (s > 0) pos = true;
+    else if (s < 0) neg = true;
+    else zero = true;
+  }
+  if (zero) return 0;
+  return pos && neg ? -1 : 1;
+}
+
+// Whether the closed segment [a, b] meets closed object o.
+template <class FT>
+bool segment_meets(const std::vector<Object_geometry>& g, int o, const V3<FT>& a, const V3<FT>& b) {
+  // t in [0, 1] with f0 + t (f1 - f0) <= 0 for every inequality.
+  bool has_lo = false, has_hi = false;
+  FT lo(0), hi(1);
+  has_lo = has_hi = true;
+  for (const auto& [n, c] : g[o].halfspaces) {
+    const FT f0 = dot(a, n) + c;
+    const FT f1 = dot(b, n) + c;
+    const FT slope = f1 - f0;
+    const int s = sgn(slope);
+    if (s == 0) {
+      if (sgn(f0) > 0) return false;
+      continue;
+    }
+    const FT t = -f0 / slope;
+    if (s > 0) {
+      if (t < hi) hi = t;
+    } else {
+      if (t > lo) lo = t;
+    }
+    if (has_lo && has_hi && hi < lo) return false;
+  }
+  return !(hi < lo);
+}
+
+// A contact of a candidate line: the object, the feature, and the contact point.
+template <class FT>
+struct Contact_point {
+  int object;
+  bool vertex;
+  int index;
+  V3<FT> p;
+};
+
+// Whether the contacts lie on one free segment: the closed segment spanning them meets no other
+// object. The contacts' own objects are tangent to the line, so they meet it only at the contact.
+template <class FT>
+bool contacts_free(const std::vector<Object_geometry>& g, const std::vector<Contact_point<FT>>& c, const V3<FT>& d,
+                   std::vector<int>* order = nullptr) {
+  // Sort the contacts along d.
+  std::vector<FT> lam;
+  for (const auto& x : c) lam.push_back(dot(sub(x.p, c[0].p), d));
+  std::vector<int> idx(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) idx[i] = static_cast<int>(i);
+  std::sort(idx.begin(), idx.end(), [&](int i, int j) { return lam[i] < lam[j]; });
+  if (order) *order = idx;
+  const V3<FT>& a = c[idx.front()].p;
+  const V3<FT>& b = c[idx.back()].p;
+  for (int o = 0; o < static_cast<int>(g.size()); ++o) {
+    bool mine = false;
+    for (const auto& x : c) mine = mine || x.object == o;
+    if (mine) continue;
+    if (segment_meets(g, o, a, b)) return false;
+  }
+  return true;
+}
+
+// Parameter s of the point where the line p + l d meets the line a + s u (they must meet).
+template <class FT>
+std::optional<FT> meet_parameter(const V3<FT>& p, const V3<FT>& d, const V3<FT>& a, const V3<FT>& u) {
+  const V3<FT> ud = cross(u, d);
+  const FT den = dot(ud, ud);
+  if (CGAL::is_zero(den)) return std::nullopt;
+  return dot(cross(sub(p, a), d), ud) / den;
+}
+
+}  // namespace penumbra::detail
