@@ -2,7 +2,12 @@
 
 #include "skeleton_geometry.h"
 
+#include <CGAL/FPU.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -64,6 +69,10 @@ std::vector<Object_geometry> object_geometry(const Scene& scene) {
       }
     }
     for (const Edge& e : P.edges) g.edges.push_back({g.vertices[e.v0], sub(g.vertices[e.v1], g.vertices[e.v0])});
+    auto iv = [](const V3<Rational>& a) { return V3<Interval>{to_interval(a[0]), to_interval(a[1]), to_interval(a[2])}; };
+    for (const auto& v : g.vertices) g.ivertices.push_back(iv(v));
+    for (const auto& e : g.edges) g.iedges.push_back({iv(e.first), iv(e.second)});
+    for (const auto& n : g.face_normals) g.inormals.push_back(iv(n));
   }
   return out;
 }
@@ -132,6 +141,102 @@ struct Builder {
     }
   }
 
+  // ---- interval filters: false only when the candidate certainly fails ----------------------
+  using I3 = V3<Interval>;
+  // Whether a line through p with direction d can meet the edge segment (a, u).
+  static bool imeet_maybe(const I3& p, const I3& d, const I3& a, const I3& u) {
+    const auto s = detail::meet_parameter(p, d, a, u);
+    if (!s) return true;
+    return !(*s < Interval(0) || *s > Interval(1));
+  }
+
+  bool vee_maybe(int A, int v, int B, int e1, int C, int e2) {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const I3& pv = g[A].ivertices[v];
+      const auto& [a1, u1] = g[B].iedges[e1];
+      const auto& [a2, u2] = g[C].iedges[e2];
+      const I3 d = detail::cross(detail::cross(u1, detail::sub(a1, pv)), detail::cross(u2, detail::sub(a2, pv)));
+      if (!imeet_maybe(pv, d, a1, u1) || !imeet_maybe(pv, d, a2, u2)) return false;
+      // Tangency at the edges: (N1.d)(N2.d) > 0 certainly means the line crosses.
+      const Edge& E1 = scene.objects[B].shape.edges[e1];
+      const Edge& E2 = scene.objects[C].shape.edges[e2];
+      if (detail::dot(d, g[B].inormals[E1.face_left]) * detail::dot(d, g[B].inormals[E1.face_right]) > Interval(0)) return false;
+      if (detail::dot(d, g[C].inormals[E2.face_left]) * detail::dot(d, g[C].inormals[E2.face_right]) > Interval(0)) return false;
+      return true;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
+  // Whether some t in [0, 1] can give both Moebius contacts in [0, 1] (by subdivision), and, with
+  // a quadratic q, whether q can vanish there too.
+  static bool moebius_maybe(const Interval n[2], const Interval d[2], const Interval& T) {
+    const Interval den = d[0] + d[1] * T;
+    if (den.inf() <= 0 && den.sup() >= 0) return true;
+    const Interval f = (n[0] + n[1] * T) / den;
+    return !(f.sup() < 0 || f.inf() > 1);
+  }
+
+  bool family_maybe(const I3 a[3], const I3 u[3], const Interval* quad /* 3 coefficients or null */) {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      auto lin = [&](const I3& uu, const I3& ax, const I3& w, Interval c[2]) {
+        c[0] = detail::det3(uu, detail::sub(ax, a[0]), w);
+        c[1] = -detail::det3(uu, u[0], w);
+      };
+      Interval rn[2], rd[2], sn[2], sd[2];
+      lin(u[1], a[1], detail::sub(a[1], a[2]), rn);
+      lin(u[1], a[1], u[2], rd);
+      lin(u[2], a[2], detail::sub(a[2], a[1]), sn);
+      lin(u[2], a[2], u[1], sd);
+      const int parts = 8;
+      for (int i = 0; i < parts; ++i) {
+        const Interval T(static_cast<double>(i) / parts, static_cast<double>(i + 1) / parts);
+        if (!moebius_maybe(sn, sd, T) || !moebius_maybe(rn, rd, T)) continue;
+        if (quad) {
+          const Interval q = (quad[0] * T + quad[1]) * T + quad[2];
+          if (q.inf() > 0 || q.sup() < 0) continue;
+        }
+        return true;
+      }
+      return false;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
+  bool triple_maybe(int A, int e1, int B, int e2, int C, int e3) {
+    const I3 a[3] = {g[A].iedges[e1].first, g[B].iedges[e2].first, g[C].iedges[e3].first};
+    const I3 u[3] = {g[A].iedges[e1].second, g[B].iedges[e2].second, g[C].iedges[e3].second};
+    return family_maybe(a, u, nullptr);
+  }
+
+  // Whether four edges can have a common transversal meeting them within [0, 1] on the first.
+  bool quadruple_maybe(const std::array<std::pair<int, int>, 4>& E) {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      I3 a[4], u[4];
+      for (int i = 0; i < 4; ++i) {
+        a[i] = g[E[i].first].iedges[E[i].second].first;
+        u[i] = g[E[i].first].iedges[E[i].second].second;
+      }
+      auto lin = [&](const I3& uu, const I3& ax, const I3& w) {
+        return std::make_pair(detail::det3(uu, detail::sub(ax, a[0]), w), -detail::det3(uu, u[0], w));
+      };
+      const auto num = lin(u[1], a[1], detail::sub(a[1], a[3]));
+      const auto den = lin(u[1], a[1], u[3]);
+      const auto f = lin(u[2], a[2], detail::sub(a[3], a[2]));
+      const auto h = lin(u[2], a[2], u[3]);
+      const Interval q[3] = {f.second * den.second + num.second * h.second,
+                             f.first * den.second + f.second * den.first + num.first * h.second + num.second * h.first,
+                             f.first * den.first + num.first * h.first};
+      return family_maybe(a, u, q);
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
   // ---- vv ----------------------------------------------------------------------------------
   void vv_nodes() {
     const int k = static_cast<int>(scene.objects.size());
@@ -168,7 +273,8 @@ struct Builder {
           for (int C = B + 1; C < k; ++C) {
             if (C == A) continue;
             for (int e1 = 0; e1 < static_cast<int>(g[B].edges.size()); ++e1)
-              for (int e2 = 0; e2 < static_cast<int>(g[C].edges.size()); ++e2) vee_candidate(A, v, B, e1, C, e2);
+              for (int e2 = 0; e2 < static_cast<int>(g[C].edges.size()); ++e2)
+                if (vee_maybe(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
           }
         }
   }
@@ -227,10 +333,19 @@ struct Builder {
         if (edges[j].object == edges[i].object) continue;
         for (int k = j + 1; k < n; ++k) {
           if (edges[k].object == edges[i].object || edges[k].object == edges[j].object) continue;
+          // Lines through four edges are transversals of the first three: skip the quadruples
+          // whose first three edges have no transversal meeting all three segments.
+          if (!triple_maybe(edges[i].object, edges[i].edge, edges[j].object, edges[j].edge, edges[k].object,
+                            edges[k].edge) ||
+              !triple_admissible(make_family(edges[i].object, edges[i].edge, edges[j].object, edges[j].edge,
+                                             edges[k].object, edges[k].edge)))
+            continue;
           for (int l = k + 1; l < n; ++l) {
             const int ol = edges[l].object;
             if (ol == edges[i].object || ol == edges[j].object || ol == edges[k].object) continue;
-            eeee_candidate({edges[i], edges[j], edges[k], edges[l]});
+            if (quadruple_maybe({{{edges[i].object, edges[i].edge}, {edges[j].object, edges[j].edge},
+                                  {edges[k].object, edges[k].edge}, {edges[l].object, edges[l].edge}}}))
+              eeee_candidate({edges[i], edges[j], edges[k], edges[l]});
           }
         }
       }
@@ -325,7 +440,29 @@ struct Builder {
         degenerate("eeee-in-face-plane", fs, "a free line through four edges lies in a face plane");
         return;
       }
+    record_eeee_params(fs, E, c);
     add_node(Node_kind::eeee, fs, c, order, P, d, root);
+  }
+
+  std::vector<std::pair<std::vector<Feature>, std::vector<Root>>> pending_params;
+  template <class FT>
+  void record_eeee_params(const std::vector<Feature>& fs, const std::array<Edge_ref, 4>& E, const std::vector<Contact_point<FT>>& c) {
+    // Contact parameter on each edge, in the order of the sorted features.
+    std::vector<Feature> sorted = fs;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<Root> params(4);
+    for (int i = 0; i < 4; ++i) {
+      const V3<Rational>& a = g[E[i].object].edges[E[i].edge].first;
+      const V3<Rational>& u = g[E[i].object].edges[E[i].edge].second;
+      // c[i].p = a + s u: read s from the largest coordinate of u.
+      int k = 0;
+      for (int j = 1; j < 3; ++j)
+        if (CGAL::abs(u[j]) > CGAL::abs(u[k])) k = j;
+      const FT s = (c[i].p[k] - FT(a[k])) / FT(u[k]);
+      const int slot = static_cast<int>(std::find(sorted.begin(), sorted.end(), Feature{E[i].object, false, E[i].edge}) - sorted.begin());
+      params[slot] = Root(s);
+    }
+    eeee_params[static_cast<int>(out.nodes.size())] = params;
   }
 
   // ---- node lookup -------------------------------------------------------------------------
@@ -449,6 +586,484 @@ struct Builder {
     }
     if (open_start >= 0) close_arc(cuts.size() - 1);
   }
+
+  // ---- eee arcs ----------------------------------------------------------------------------
+  // The family of transversals of three edge lines, parametrised by t on the first: the line
+  // through P(t) = a1 + t u1 and its contacts a2 + s(t) u2, a3 + r(t) u3, with s and r Moebius.
+  struct Family {
+    int obj[3], edge[3];
+    V3<Rational> a[3], u[3];
+    // s(t) = (sn0 + sn1 t) / (sd0 + sd1 t), r(t) likewise
+    Rational sn0, sn1, sd0, sd1, rn0, rn1, rd0, rd1;
+  };
+
+  static Rational mob(const Rational& n0, const Rational& n1, const Rational& d0, const Rational& d1, const Rational& t) {
+    return (n0 + n1 * t) / (d0 + d1 * t);
+  }
+
+  Family make_family(int A, int e1, int B, int e2, int C, int e3) {
+    Family F;
+    F.obj[0] = A; F.obj[1] = B; F.obj[2] = C;
+    F.edge[0] = e1; F.edge[1] = e2; F.edge[2] = e3;
+    for (int i = 0; i < 3; ++i) {
+      F.a[i] = g[F.obj[i]].edges[F.edge[i]].first;
+      F.u[i] = g[F.obj[i]].edges[F.edge[i]].second;
+    }
+    const V3<Rational>& a1 = F.a[0];
+    const V3<Rational>& u1 = F.u[0];
+    // det[u, a_x - P(t), w] = det[u, a_x - a1, w] - t det[u, u1, w]
+    auto lin = [&](const V3<Rational>& u, const V3<Rational>& ax, const V3<Rational>& w, Rational& c0, Rational& c1) {
+      c0 = detail::det3(u, detail::sub(ax, a1), w);
+      c1 = -detail::det3(u, u1, w);
+    };
+    // r: contact on line 3 in the plane through P and line 2.
+    lin(F.u[1], F.a[1], detail::sub(F.a[1], F.a[2]), F.rn0, F.rn1);
+    lin(F.u[1], F.a[1], F.u[2], F.rd0, F.rd1);
+    // s: contact on line 2 in the plane through P and line 3.
+    lin(F.u[2], F.a[2], detail::sub(F.a[2], F.a[1]), F.sn0, F.sn1);
+    lin(F.u[2], F.a[2], F.u[1], F.sd0, F.sd1);
+    return F;
+  }
+
+  // The line of the family at t (rational), or nothing at a pole.
+  bool family_line(const Family& F, const Rational& t, V3<Rational>& P, V3<Rational>& d, Rational& s, Rational& r) {
+    const Rational sd = F.sd0 + F.sd1 * t, rd = F.rd0 + F.rd1 * t;
+    if (sd == 0 || rd == 0) return false;
+    s = (F.sn0 + F.sn1 * t) / sd;
+    r = (F.rn0 + F.rn1 * t) / rd;
+    P = detail::add(F.a[0], detail::scale(F.u[0], t));
+    d = detail::sub(detail::add(F.a[2], detail::scale(F.u[2], r)), P);
+    return !detail::is_zero(d);
+  }
+
+  bool family_valid(const Family& F, const Rational& t, V3<Rational>* P_out = nullptr, V3<Rational>* d_out = nullptr,
+                    std::vector<int>* order = nullptr) {
+    if (t <= 0 || t >= 1) return false;
+    V3<Rational> P, d;
+    Rational s, r;
+    if (!family_line(F, t, P, d, s, r)) return false;
+    if (s <= 0 || s >= 1 || r <= 0 || r >= 1) return false;
+    for (int i = 0; i < 3; ++i)
+      if (detail::edge_tangency(scene, g, F.obj[i], F.edge[i], d) >= 0) return false;
+    const std::vector<Contact_point<Rational>> c{{F.obj[0], false, F.edge[0], P},
+                                                 {F.obj[1], false, F.edge[1], detail::add(F.a[1], detail::scale(F.u[1], s))},
+                                                 {F.obj[2], false, F.edge[2], detail::add(F.a[2], detail::scale(F.u[2], r))}};
+    if (!detail::contacts_free(g, c, d, order)) return false;
+    if (P_out) *P_out = P;
+    if (d_out) *d_out = d;
+    return true;
+  }
+
+  // Rational critical parameters of the Moebius contacts: where s or r is 0, 1 or infinite.
+  void moebius_cuts(const Rational& n0, const Rational& n1, const Rational& d0, const Rational& d1,
+                    std::vector<Rational>& cuts) {
+    if (n1 != 0) cuts.push_back(-n0 / n1);                         // value 0
+    if (n1 - d1 != 0) cuts.push_back((d0 - n0) / (n1 - d1));       // value 1
+    if (d1 != 0) cuts.push_back(-d0 / d1);                         // pole
+  }
+
+  enum class Cut_kind { end_vertex, pole, joint, meet };
+  struct Cut {
+    Root t;
+    Cut_kind kind;
+    int which = -1;      // end_vertex: edge slot 0..2 and vertex (0: v0, 1: v1) in `vertex`; joint: slot
+    int vertex = -1;
+    int face = -1;       // joint: face index of the slot's object
+    Feature other;       // meet: the edge met
+    int root = 0;        // meet: the root index as a node
+  };
+
+  static Root to_root(const Rational& x) { return Root(x); }
+
+  // Rational strictly between lo < hi.
+  static Rational between(const Root& lo, const Root& hi) {
+    const auto il = lo.to_interval(), ih = hi.to_interval();
+    Rational L = Rational(il.first) - 1, U = Rational(ih.second) + 1;
+    if (il.second < ih.first) {
+      const Rational m = (Rational(il.second) + Rational(ih.first)) / 2;
+      if (lo < Root(m) && Root(m) < hi) return m;
+    }
+    // Bisection with exact comparisons.
+    for (int it = 0; it < 4000; ++it) {
+      const Rational m = (L + U) / 2;
+      const Root rm(m);
+      if (!(lo < rm)) L = m;
+      else if (!(rm < hi)) U = m;
+      else return m;
+    }
+    throw std::logic_error("between: no rational found");
+  }
+
+  struct Piece {
+    Family F;
+    Rational sample_t;
+    std::array<int, 2> node{{-1, -1}};        // end nodes
+    std::array<std::string, 2> joint;         // or joint keys
+    std::vector<int> order;                   // contact order at the sample
+  };
+  std::vector<Piece> pieces;
+
+  std::string joint_key(const Family& F, int slot, int face, int other_edge) {
+    std::vector<std::string> parts;
+    const int X = F.obj[slot];
+    const int e = F.edge[slot];
+    std::string key = "joint " + scene.objects[X].name + ".f" + std::to_string(face) + ":" +
+                      std::to_string(std::min(e, other_edge)) + "," + std::to_string(std::max(e, other_edge));
+    for (int i = 0; i < 3; ++i)
+      if (i != slot) parts.push_back(feature_text(scene, {F.obj[i], false, F.edge[i]}));
+    std::sort(parts.begin(), parts.end());
+    return key + " " + parts[0] + " " + parts[1];
+  }
+
+  // The family's line at an irrational parameter (in Q(sqrt D)).
+  bool family_line_root(const Family& F, const Root& t, V3<Root>& P, V3<Root>& d) {
+    const Root rd = Root(F.rd0) + Root(F.rd1) * t;
+    if (CGAL::is_zero(rd)) return false;
+    const Root r = (Root(F.rn0) + Root(F.rn1) * t) / rd;
+    P = detail::add(detail::lift<Root>(F.a[0]), detail::scale(detail::lift<Root>(F.u[0]), t));
+    d = detail::sub(detail::add(detail::lift<Root>(F.a[2]), detail::scale(detail::lift<Root>(F.u[2]), r)), P);
+    return !detail::is_zero(d);
+  }
+
+  // Whether some line of the family meets the three edge segments (closed): a cheap exact test.
+  bool triple_admissible(const Family& F) {
+    std::vector<Rational> rc{Rational(0), Rational(1)};
+    moebius_cuts(F.sn0, F.sn1, F.sd0, F.sd1, rc);
+    moebius_cuts(F.rn0, F.rn1, F.rd0, F.rd1, rc);
+    std::sort(rc.begin(), rc.end());
+    rc.erase(std::unique(rc.begin(), rc.end()), rc.end());
+    for (std::size_t i = 0; i < rc.size(); ++i) {
+      if (rc[i] < 0 || rc[i] > 1) continue;
+      // The cut itself and the middle of the next interval.
+      std::vector<Rational> probes{rc[i]};
+      if (i + 1 < rc.size() && rc[i + 1] <= 1) probes.push_back((rc[i] + rc[i + 1]) / 2);
+      for (const Rational& m : probes) {
+        V3<Rational> P, d;
+        Rational s, r;
+        if (family_line(F, m, P, d, s, r) && s >= 0 && s <= 1 && r >= 0 && r <= 1) return true;
+      }
+    }
+    return false;
+  }
+
+  void eee_triple(int A, int e1, int B, int e2, int C, int e3) {
+    // 1. Quick admissibility tests (all contacts inside their edges somewhere).
+    if (!triple_maybe(A, e1, B, e2, C, e3)) return;
+    const Family F = make_family(A, e1, B, e2, C, e3);
+    if (!triple_admissible(F)) return;
+    const std::vector<Feature> fs{{A, false, e1}, {B, false, e2}, {C, false, e3}};
+    // 2. All cuts in [0, 1].
+    std::vector<Cut> cuts;
+    auto add_rational = [&](const Rational& t, Cut c) {
+      if (t < 0 || t > 1) return;
+      c.t = to_root(t);
+      cuts.push_back(c);
+    };
+    {
+      Cut c;
+      c.kind = Cut_kind::end_vertex;
+      c.which = 0;
+      c.vertex = 0;
+      add_rational(Rational(0), c);
+      c.vertex = 1;
+      add_rational(Rational(1), c);
+      // s = 0, 1 and r = 0, 1: the contact reaches the edge's end vertex.
+      const Rational* mobs[2][4] = {{&F.sn0, &F.sn1, &F.sd0, &F.sd1}, {&F.rn0, &F.rn1, &F.rd0, &F.rd1}};
+      for (int slot = 1; slot <= 2; ++slot) {
+        const Rational &n0 = *mobs[slot - 1][0], &n1 = *mobs[slot - 1][1], &d0 = *mobs[slot - 1][2], &d1 = *mobs[slot - 1][3];
+        c.which = slot;
+        if (n1 != 0) {
+          c.vertex = 0;
+          add_rational(-n0 / n1, c);
+        }
+        if (n1 - d1 != 0) {
+          c.vertex = 1;
+          add_rational((d0 - n0) / (n1 - d1), c);
+        }
+        if (d1 != 0) {
+          Cut p;
+          p.kind = Cut_kind::pole;
+          add_rational(-d0 / d1, p);
+        }
+      }
+    }
+    // Tangency zeros: N . D~(t) = 0, D~(t) = rd(t) (a3 - P(t)) + rn(t) u3, quadratic in t.
+    {
+      // D~(t) = K0 + K1 t + K2 t^2
+      const V3<Rational> w = detail::sub(F.a[2], F.a[0]);
+      V3<Rational> K0, K1, K2;
+      for (int i = 0; i < 3; ++i) {
+        K0[i] = F.rd0 * w[i] + F.rn0 * F.u[2][i];
+        K1[i] = F.rd1 * w[i] - F.rd0 * F.u[0][i] + F.rn1 * F.u[2][i];
+        K2[i] = -F.rd1 * F.u[0][i];
+      }
+      for (int slot = 0; slot < 3; ++slot) {
+        const Edge& E = scene.objects[F.obj[slot]].shape.edges[F.edge[slot]];
+        for (int face : {E.face_left, E.face_right}) {
+          const V3<Rational>& N = g[F.obj[slot]].face_normals[face];
+          const Rational qa = detail::dot(K2, N), qb = detail::dot(K1, N), qc = detail::dot(K0, N);
+          Cut c;
+          c.kind = Cut_kind::joint;
+          c.which = slot;
+          c.face = face;
+          add_quadratic_roots(qa, qb, qc, c, cuts, fs);
+        }
+      }
+    }
+    // Meets with every other edge: q(t) = 0 as for eeee nodes.
+    for (int X = 0; X < static_cast<int>(scene.objects.size()); ++X) {
+      if (X == A || X == B || X == C) continue;
+      for (int ex = 0; ex < static_cast<int>(g[X].edges.size()); ++ex)
+        if (quadruple_maybe({{{A, e1}, {B, e2}, {C, e3}, {X, ex}}})) meet_cuts(F, X, ex, cuts, fs);
+    }
+    std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.t < b.t; });
+    // 3. Walk the intervals between distinct cuts.
+    std::vector<std::vector<Cut>> groups;  // cuts at the same parameter
+    for (const Cut& c : cuts) {
+      if (!groups.empty() && groups.back()[0].t == c.t) groups.back().push_back(c);
+      else groups.push_back({c});
+    }
+    int open = -1;  // index of the group where the current piece starts
+    Piece cur;
+    auto end_of = [&](int gi, int side) {
+      // Classify what bounds a piece at group gi.
+      const auto& grp = groups[gi];
+      std::vector<const Cut*> real;
+      for (const Cut& c : grp)
+        if (c.kind != Cut_kind::pole) real.push_back(&c);
+      if (real.size() != 1) {
+        degenerate("eee-simultaneous-events", fs, "several events at one line of a tritangent family");
+        return;
+      }
+      const Cut& c = *real[0];
+      if (c.kind == Cut_kind::end_vertex) {
+        const Edge& E = scene.objects[F.obj[c.which]].shape.edges[F.edge[c.which]];
+        std::vector<Feature> nf{{F.obj[c.which], true, c.vertex == 0 ? E.v0 : E.v1}};
+        for (int i = 0; i < 3; ++i)
+          if (i != c.which) nf.push_back({F.obj[i], false, F.edge[i]});
+        cur.node[side] = find_node(Node_kind::vee, nf);
+        if (cur.node[side] < 0) degenerate("eee-arc-without-end-node", fs, "an eee arc ends at a vertex where no vee node was found");
+      } else if (c.kind == Cut_kind::meet) {
+        cur.node[side] = find_eeee(F, c);
+        if (cur.node[side] < 0) degenerate("eee-arc-without-end-node", fs, "an eee arc ends at a fourth edge where no eeee node was found");
+      } else {
+        const int other = joint_other_edge(F, c);
+        if (other < 0) {
+          degenerate("eee-joint-through-vertex", fs, "a tritangent line in a face plane leaves the face through a vertex");
+          return;
+        }
+        cur.joint[side] = joint_key(F, c.which, c.face, other);
+      }
+    };
+    for (int gi = 0; gi + 1 < static_cast<int>(groups.size()); ++gi) {
+      const Rational t = between(groups[gi][0].t, groups[gi + 1][0].t);
+      std::vector<int> order;
+      const bool valid = family_valid(F, t, nullptr, nullptr, &order);
+      if (valid) {
+        if (open >= 0) {
+          // A cut between two valid intervals: a node splits the family, anything else is spurious.
+          int node = -1;
+          for (const Cut& c : groups[gi])
+            if (c.kind == Cut_kind::meet) node = std::max(node, find_eeee(F, c));
+          if (node >= 0) {
+            cur.node[1] = node;
+            pieces.push_back(cur);
+            open = -1;
+          }
+        }
+        if (open < 0) {
+          open = gi;
+          cur = Piece();
+          cur.F = F;
+          cur.sample_t = t;
+          cur.order = order;
+          end_of(gi, 0);
+        }
+      } else if (open >= 0) {
+        end_of(gi, 1);
+        pieces.push_back(cur);
+        open = -1;
+      }
+    }
+    if (open >= 0) {
+      end_of(static_cast<int>(groups.size()) - 1, 1);
+      pieces.push_back(cur);
+    }
+  }
+
+  void add_quadratic_roots(const Rational& qa, const Rational& qb, const Rational& qc, const Cut& proto,
+                           std::vector<Cut>& cuts, const std::vector<Feature>& fs) {
+    auto push = [&](const Root& t, int root) {
+      if (t < Root(0) || Root(1) < t) return;
+      Cut c = proto;
+      c.t = t;
+      c.root = root;
+      cuts.push_back(c);
+    };
+    if (qa == 0) {
+      if (qb == 0) {
+        if (qc == 0 && proto.kind == Cut_kind::joint)
+          degenerate("eee-family-in-face-plane", fs, "a whole tritangent family lies in a face plane");
+        return;
+      }
+      push(Root(-qc / qb), 0);
+      return;
+    }
+    const Rational disc = qb * qb - 4 * qa * qc;
+    if (disc < 0) return;
+    const Rational a0 = -qb / (2 * qa), a1 = CGAL::abs(1 / (2 * qa));
+    if (disc == 0) {
+      push(Root(a0), 0);
+      return;
+    }
+    push(Root(a0, -a1, disc), 0);
+    push(Root(a0, a1, disc), 1);
+  }
+
+  void meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs) {
+    const auto& [ad, ud] = g[X].edges[ex];
+    const V3<Rational>& aa = F.a[0];
+    const V3<Rational>& ua = F.u[0];
+    auto lin = [&](const V3<Rational>& u, const V3<Rational>& ax, const V3<Rational>& w) {
+      return std::make_pair(detail::det3(u, detail::sub(ax, aa), w), -detail::det3(u, ua, w));
+    };
+    const auto num = lin(F.u[1], F.a[1], detail::sub(F.a[1], ad));
+    const auto den = lin(F.u[1], F.a[1], ud);
+    const auto f = lin(F.u[2], F.a[2], detail::sub(ad, F.a[2]));
+    const auto h = lin(F.u[2], F.a[2], ud);
+    const Rational qa = f.second * den.second + num.second * h.second;
+    const Rational qb = f.first * den.second + f.second * den.first + num.first * h.second + num.second * h.first;
+    const Rational qc = f.first * den.first + num.first * h.first;
+    std::vector<Cut> found;
+    Cut proto;
+    proto.kind = Cut_kind::meet;
+    proto.other = {X, false, ex};
+    add_quadratic_roots(qa, qb, qc, proto, found, fs);
+    for (Cut& c : found) {
+      // Keep only meets inside the edge segment: sigma(t) = num(t) / den(t) in [0, 1].
+      const Root dn = Root(den.first) + Root(den.second) * c.t;
+      if (CGAL::is_zero(dn)) continue;
+      const Root sigma = (Root(num.first) + Root(num.second) * c.t) / dn;
+      if (sigma < Root(0) || Root(1) < sigma) continue;
+      c.root = -1;  // resolved against the node set on demand
+      cuts.push_back(c);
+    }
+  }
+
+  // The eeee node at a meet cut, if it exists: same four edges, same line (same parameter on the
+  // fourth edge).
+  std::map<int, std::vector<Root>> eeee_params;  // node index -> contact parameter per sorted feature
+  int find_eeee(const Family& F, const Cut& c) {
+    std::vector<Feature> fs{{F.obj[0], false, F.edge[0]}, {F.obj[1], false, F.edge[1]}, {F.obj[2], false, F.edge[2]}, c.other};
+    for (int root = 0; root < 2; ++root) {
+      const int n = find_node(Node_kind::eeee, fs, root);
+      if (n < 0) continue;
+      // Compare the contact parameter on the first edge of the family.
+      const auto it = eeee_params.find(n);
+      if (it == eeee_params.end()) continue;
+      std::vector<Feature> sorted = fs;
+      std::sort(sorted.begin(), sorted.end());
+      const Feature first{F.obj[0], false, F.edge[0]};
+      const int slot = static_cast<int>(std::find(sorted.begin(), sorted.end(), first) - sorted.begin());
+      if (it->second[slot] == c.t) return n;
+    }
+    return -1;
+  }
+
+  // The edge of the joint's face, other than the slot's edge, that the family's line crosses.
+  int joint_other_edge(const Family& F, const Cut& c) {
+    V3<Root> P, d;
+    if (!family_line_root(F, c.t, P, d)) return -1;
+    const int X = F.obj[c.which];
+    const Polytope& poly = scene.objects[X].shape;
+    const Face& face = poly.faces[c.face];
+    int found = -1;
+    for (std::size_t i = 0; i < face.vertices.size(); ++i) {
+      const int a = face.vertices[i], b = face.vertices[(i + 1) % face.vertices.size()];
+      int eidx = -1;
+      for (int e = 0; e < static_cast<int>(poly.edges.size()); ++e)
+        if ((poly.edges[e].v0 == a && poly.edges[e].v1 == b) || (poly.edges[e].v0 == b && poly.edges[e].v1 == a)) eidx = e;
+      if (eidx == F.edge[c.which]) continue;
+      const auto s = detail::meet_parameter(P, d, detail::lift<Root>(g[X].edges[eidx].first),
+                                            detail::lift<Root>(g[X].edges[eidx].second));
+      if (!s) continue;
+      if (*s < Root(0) || Root(1) < *s) continue;
+      if (CGAL::is_zero(*s) || *s == Root(1)) return -1;  // through a vertex of the face
+      found = eidx;
+    }
+    return found;
+  }
+
+  void eee_arcs() {
+    const int k = static_cast<int>(scene.objects.size());
+    for (int A = 0; A < k; ++A)
+      for (int B = A + 1; B < k; ++B)
+        for (int C = B + 1; C < k; ++C)
+          for (int e1 = 0; e1 < static_cast<int>(g[A].edges.size()); ++e1)
+            for (int e2 = 0; e2 < static_cast<int>(g[B].edges.size()); ++e2)
+              for (int e3 = 0; e3 < static_cast<int>(g[C].edges.size()); ++e3) eee_triple(A, e1, B, e2, C, e3);
+    chain_pieces();
+  }
+
+  // Link the pieces through their joints into arcs.
+  void chain_pieces() {
+    std::map<std::string, std::vector<std::pair<int, int>>> by_joint;  // key -> (piece, side)
+    for (int i = 0; i < static_cast<int>(pieces.size()); ++i)
+      for (int side = 0; side < 2; ++side)
+        if (!pieces[i].joint[side].empty()) by_joint[pieces[i].joint[side]].push_back({i, side});
+    for (const auto& [key, v] : by_joint)
+      if (v.size() != 2) out.degeneracies.push_back({"eee-joint-unmatched", key + ": a joint of a tritangent family is not matched exactly once"});
+    std::vector<bool> used(pieces.size(), false);
+    auto other_end = [&](int piece, int side) -> std::pair<int, int> {
+      const auto it = by_joint.find(pieces[piece].joint[side]);
+      if (it == by_joint.end() || it->second.size() != 2) return {-1, -1};
+      for (auto [p, s2] : it->second)
+        if (!(p == piece && s2 == side)) return {p, s2};
+      return {-1, -1};
+    };
+    auto build = [&](int start, int start_side) {
+      // Walk from `start`, entering at `start_side`.
+      Skeleton_arc arc;
+      arc.kind = Arc_kind::eee;
+      const Piece& first = pieces[start];
+      std::map<int, std::vector<int>> chain;  // object -> edges in order
+      int p = start, side = start_side;
+      arc.ends[0] = pieces[start].node[start_side];
+      while (true) {
+        used[p] = true;
+        for (int i = 0; i < 3; ++i) {
+          auto& ch = chain[pieces[p].F.obj[i]];
+          if (ch.empty() || ch.back() != pieces[p].F.edge[i]) ch.push_back(pieces[p].F.edge[i]);
+        }
+        const int exit_side = 1 - side;
+        if (pieces[p].node[exit_side] >= 0 || pieces[p].joint[exit_side].empty()) {
+          arc.ends[1] = pieces[p].node[exit_side];
+          break;
+        }
+        auto [q, qs] = other_end(p, exit_side);
+        if (q < 0 || used[q]) {
+          arc.ends[1] = -1;
+          break;
+        }
+        p = q;
+        side = qs;
+      }
+      for (int i = 0; i < 3; ++i) arc.features.push_back({first.F.obj[i], false, first.F.edge[i]});
+      for (int i = 0; i < 3; ++i) arc.chains.push_back(chain[first.F.obj[i]]);
+      V3<Rational> P, d;
+      family_valid(first.F, first.sample_t, &P, &d);
+      arc.sample.point = Point_3(P[0], P[1], P[2]);
+      arc.sample.direction = Vector_3(d[0], d[1], d[2]);
+      for (int i : first.order) arc.sample_order.push_back({first.F.obj[i], false, first.F.edge[i]});
+      out.arcs.push_back(std::move(arc));
+    };
+    // Arcs with a node (or a dead end) on one side first, then closed loops.
+    for (int i = 0; i < static_cast<int>(pieces.size()); ++i)
+      for (int side = 0; side < 2; ++side)
+        if (!used[i] && (pieces[i].joint[side].empty() || other_end(i, side).first < 0)) build(i, side);
+    for (int i = 0; i < static_cast<int>(pieces.size()); ++i)
+      if (!used[i]) build(i, 0);
+  }
 };
 
 }  // namespace
@@ -472,11 +1087,24 @@ std::string arc_descriptor(const Scene& s, const Skeleton& sk, const Skeleton_ar
 
 Skeleton brute_force_skeleton(const Scene& scene) {
   Builder b(scene);
+  auto t0 = std::chrono::steady_clock::now();
+  auto lap = [&](const char* what) {
+    if (!std::getenv("PENUMBRA_SKELETON_TIMES")) return;
+    const auto t1 = std::chrono::steady_clock::now();
+    std::fprintf(stderr, "%s %.3f s\n", what, std::chrono::duration<double>(t1 - t0).count());
+    t0 = t1;
+  };
   b.vv_nodes();
+  lap("vv");
   b.vee_nodes();
+  lap("vee");
   b.eeee_nodes();
+  lap("eeee");
   b.index_nodes();
   b.ev_arcs();
+  lap("ev");
+  b.eee_arcs();
+  lap("eee");
   return std::move(b.out);
 }
 

@@ -67,6 +67,10 @@ struct Object_geometry {
   std::vector<std::vector<int>> vertex_faces;
   std::vector<V3<Rational>> vertices;
   std::vector<std::pair<V3<Rational>, V3<Rational>>> edges;  // (origin, direction)
+  // Interval copies, for filters.
+  std::vector<V3<Interval>> ivertices;
+  std::vector<std::pair<V3<Interval>, V3<Interval>>> iedges;
+  std::vector<V3<Interval>> inormals;
 };
 
 std::vector<Object_geometry> object_geometry(const Scene& scene);

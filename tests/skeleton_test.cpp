@@ -99,3 +99,143 @@ TEST(Skeleton, NodesLieOnTheirFeatures) {
     }
   }
 }
+
+#include "penumbra/generate.h"
+
+namespace {
+
+// Degree of each node by arc kind.
+struct Degrees {
+  std::vector<int> ev, eee;
+};
+Degrees degrees(const Skeleton& sk) {
+  Degrees d{std::vector<int>(sk.nodes.size(), 0), std::vector<int>(sk.nodes.size(), 0)};
+  for (const Skeleton_arc& a : sk.arcs)
+    for (int n : a.ends)
+      if (n >= 0) (a.kind == Arc_kind::ev ? d.ev : d.eee)[n]++;
+  return d;
+}
+
+// Position of the feature's object in the node's contact order.
+int position(const Skeleton_node& n, int object) {
+  for (std::size_t i = 0; i < n.order.size(); ++i)
+    if (n.order[i].object == object) return static_cast<int>(i);
+  return -1;
+}
+
+// Local structure of the skeleton, derived independently of the arc computation:
+//  - vv(a, b): one ev arc per (vertex, incident edge of the other vertex) whose plane supports
+//    both objects;
+//  - vee(v, e1, e2): two eee arcs (the tangency passes from one silhouette edge at v to the
+//    other); per edge e_i whose plane with v supports both objects, the ev family (v, e_i) is
+//    split by the node: two arcs if the third contact lies outside the segment [v, c_i], one if
+//    it lies between them (then the third object blocks one side);
+//  - eeee: per triple, two eee arcs if the dropped contact is extreme along the line, else one.
+void check_local_structure(const Scene& s, const Skeleton& sk, const std::string& what) {
+  const Degrees d = degrees(sk);
+  for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
+    const Skeleton_node& n = sk.nodes[i];
+    const std::string name = what + ": " + node_descriptor(s, n);
+    if (n.kind == Node_kind::vv) {
+      int expect = 0;
+      for (int side = 0; side < 2; ++side) {
+        const Feature& v = n.features[side];
+        const Feature& w = n.features[1 - side];
+        const Polytope& PV = s.objects[v.object].shape;
+        const Polytope& PW = s.objects[w.object].shape;
+        for (const Edge& e : PW.edges) {
+          if (e.v0 != w.index && e.v1 != w.index) continue;
+          if (supports(PV, PV.vertices[v.index], PW.vertices[e.v0], PW.vertices[e.v1]) &&
+              supports(PW, PV.vertices[v.index], PW.vertices[e.v0], PW.vertices[e.v1]))
+            ++expect;
+        }
+      }
+      EXPECT_EQ(d.ev[i], expect) << name;
+      EXPECT_EQ(d.eee[i], 0) << name;
+    } else if (n.kind == Node_kind::vee) {
+      EXPECT_EQ(d.eee[i], 2) << name;
+      std::vector<Feature> edges;
+      Feature v;
+      for (const Feature& f : n.features) (f.is_vertex ? v : (edges.push_back(f), edges.back())) = f;
+      ASSERT_TRUE(v.is_vertex) << name;
+      ASSERT_EQ(edges.size(), 2u) << name;
+      const Polytope& PV = s.objects[v.object].shape;
+      int expect = 0;
+      for (int k = 0; k < 2; ++k) {
+        const Feature& e = edges[k];
+        const Feature& other = edges[1 - k];
+        const Polytope& PE = s.objects[e.object].shape;
+        const Edge& E = PE.edges[e.index];
+        if (!(supports(PV, PV.vertices[v.index], PE.vertices[E.v0], PE.vertices[E.v1]) &&
+              supports(PE, PV.vertices[v.index], PE.vertices[E.v0], PE.vertices[E.v1])))
+          continue;
+        const int pv = position(n, v.object), pe = position(n, e.object), po = position(n, other.object);
+        const bool between = (pv < po && po < pe) || (pe < po && po < pv);
+        expect += between ? 1 : 2;
+      }
+      EXPECT_EQ(d.ev[i], expect) << name;
+    } else {
+      int expect = 0;
+      for (const Feature& f : n.features) {
+        const int p = position(n, f.object);
+        expect += (p == 0 || p == 3) ? 2 : 1;
+      }
+      EXPECT_EQ(d.eee[i], expect) << name;
+      EXPECT_EQ(d.ev[i], 0) << name;
+    }
+  }
+  for (const Skeleton_arc& a : sk.arcs) {
+    EXPECT_GE(a.ends[0], 0) << what << ": " << arc_descriptor(s, sk, a);
+    EXPECT_GE(a.ends[1], 0) << what << ": " << arc_descriptor(s, sk, a);
+  }
+}
+
+}  // namespace
+
+TEST(Skeleton, LocalStructureOnHandMadeScenes) {
+  for (const char* name : {"two_triangles.json", "four_triangles.json"}) {
+    const Scene s = load(name);
+    const Skeleton sk = brute_force_skeleton(s);
+    EXPECT_TRUE(sk.degeneracies.empty()) << name << ": " << sk.degeneracies[0].description;
+    check_local_structure(s, sk, name);
+  }
+}
+
+TEST(Skeleton, LocalStructureOnRandomScenes) {
+  std::size_t nodes = 0, vee = 0, eeee = 0, eee = 0;
+  for (const char* fam : {"cube", "slices", "cone"})
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      Generator_options g;
+      g.family = parse_family(fam);
+      g.k = 4 + static_cast<int>(seed % 2);
+      g.p = 5 + static_cast<int>(seed % 3);
+      g.seed = seed;
+      const Scene s = generate_scene(g);
+      const Skeleton sk = brute_force_skeleton(s);
+      const std::string what = std::string(fam) + " seed " + std::to_string(seed);
+      EXPECT_TRUE(sk.degeneracies.empty()) << what << ": " << sk.degeneracies[0].description;
+      check_local_structure(s, sk, what);
+      const auto st = sk.stats();
+      nodes += sk.nodes.size();
+      vee += st.vee;
+      eeee += st.eeee;
+      eee += st.eee;
+    }
+  {
+    // A scene known to have lines tangent to four objects along edges (found by search).
+    Generator_options g;
+    g.k = 7;
+    g.p = 6;
+    g.seed = 2;
+    const Scene s = generate_scene(g);
+    const Skeleton sk = brute_force_skeleton(s);
+    EXPECT_TRUE(sk.degeneracies.empty());
+    check_local_structure(s, sk, "cube k=7 p=6 seed 2");
+    eeee += sk.stats().eeee;
+    nodes += sk.nodes.size();
+  }
+  EXPECT_GT(vee, 0u);
+  EXPECT_GT(eeee, 0u);
+  EXPECT_GT(eee, 0u);
+  std::cout << nodes << " nodes, " << vee << " vee, " << eeee << " eeee, " << eee << " eee arcs checked\n";
+}

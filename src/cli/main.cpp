@@ -262,8 +262,16 @@ int cmd_skeleton(int argc, char** argv) {
   const Skeleton sk = brute_force_skeleton(scene);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Skeleton_stats st = sk.stats();
+  std::size_t joints = 0, jointed = 0;
+  for (const auto& arc : sk.arcs) {
+    std::size_t j = 0;
+    for (const auto& c : arc.chains) j += c.size() - 1;
+    joints += j;
+    if (j) ++jointed;
+  }
   std::cout << "nodes: " << sk.nodes.size() << " (vv " << st.vv << ", vee " << st.vee << ", eeee " << st.eeee << ")\n"
-            << "arcs: " << sk.arcs.size() << " (ev " << st.ev << ", eee " << st.eee << ")\n"
+            << "arcs: " << sk.arcs.size() << " (ev " << st.ev << ", eee " << st.eee << "; " << jointed
+            << " eee arcs pass " << joints << " edge-to-edge joints within faces)\n"
             << "time: " << secs << " s (brute force)\n";
   for (const auto& d : sk.degeneracies) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
   return 0;

@@ -1,0 +1,243 @@
+// Germs of limiting bitangent (ev) and tritangent (eee) rays; see include/penumbra/germs.h and
+// docs/germs.md (the derivation of the eee sign rule, F1/F2 included).
+//
+// Every decision below is the sign of an exact rational expression in the scene's coordinates and
+// the ray's point and direction. No division is ever needed for a decision except the edge
+// parameter tau of the contact point, which is itself an exact rational.
+#include "penumbra/germs.h"
+
+#include <array>
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace penumbra {
+
+const char* germ_name(Germ g) {
+  switch (g) {
+    case Germ::ev1: return "ev-1";
+    case Germ::ev2: return "ev-2";
+    case Germ::ev3: return "ev-3";
+    case Germ::ev4: return "ev-4";
+    case Germ::eee_V: return "eee-V";
+    case Germ::eee_W: return "eee-W";
+    case Germ::eee_F1: return "eee-F1";
+    case Germ::eee_F2: return "eee-F2";
+  }
+  return "?";
+}
+
+int germ_type(Germ g) {
+  switch (g) {
+    case Germ::ev1: return 4;
+    case Germ::ev2: return 1;
+    case Germ::ev3: return 2;
+    case Germ::ev4: return 2;
+    case Germ::eee_V: return 1;
+    case Germ::eee_W: return 3;
+    case Germ::eee_F1: return 4;
+    case Germ::eee_F2: return 4;
+  }
+  return 0;
+}
+
+namespace {
+
+[[noreturn]] void fail(const char* fn, const std::string& what) {
+  throw std::invalid_argument(std::string(fn) + ": " + what);
+}
+
+int sgn(const Rational& r) { return sign_of(r); }
+
+Rational det3(const Vector_3& a, const Vector_3& b, const Vector_3& c) {
+  return CGAL::cross_product(a, b) * c;
+}
+
+std::string describe(const Scene& scene, const Feature& f) {
+  std::ostringstream s;
+  s << (f.is_vertex ? "vertex " : "edge ") << f.index << " of object ";
+  if (f.object >= 0 && f.object < static_cast<int>(scene.objects.size()))
+    s << "'" << scene.objects[f.object].name << "'";
+  else
+    s << "#" << f.object;
+  return s.str();
+}
+
+// Checks that `f` names an existing vertex (want_vertex) or edge of an existing object.
+const Polytope& shape_of(const char* fn, const Scene& scene, const Feature& f, bool want_vertex) {
+  if (f.object < 0 || f.object >= static_cast<int>(scene.objects.size()))
+    fail(fn, "feature names object #" + std::to_string(f.object) + ", which does not exist");
+  if (f.is_vertex != want_vertex)
+    fail(fn, describe(scene, f) + " was given where " + (want_vertex ? "a vertex" : "an edge") + " is required");
+  const Polytope& P = scene.objects[f.object].shape;
+  const int n = static_cast<int>(want_vertex ? P.vertices.size() : P.edges.size());
+  if (f.index < 0 || f.index >= n) fail(fn, describe(scene, f) + " does not exist");
+  return P;
+}
+
+void check_direction(const char* fn, const Oriented_line& ray) {
+  if (ray.direction == CGAL::NULL_VECTOR) fail(fn, "the ray's direction is the zero vector");
+}
+
+// Position of x along the ray, in units of |d|^2 (only compared, never used as a length).
+Rational position(const Oriented_line& ray, const Point_3& x) { return (x - ray.point) * ray.direction; }
+
+// The contact of the line with an edge that it is tangent to.
+struct Edge_contact {
+  Point_3 point;
+  Rational t;      // position along the ray
+  Vector_3 n;      // normal of the plane through the line and the edge, pointing towards the object
+};
+
+Edge_contact edge_contact(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& f) {
+  const Polytope& P = shape_of(fn, scene, f, false);
+  const Edge& e = P.edges[f.index];
+  const Point_3& e0 = P.vertices[e.v0];
+  const Point_3& e1 = P.vertices[e.v1];
+  const Vector_3 u = e1 - e0;
+  const Vector_3& d = ray.direction;
+  const Vector_3 uxd = CGAL::cross_product(u, d);
+  if (uxd == CGAL::NULL_VECTOR) fail(fn, "the line is parallel to " + describe(scene, f));
+  if (det3(d, u, e0 - ray.point) != 0) fail(fn, "the line does not meet " + describe(scene, f) + " (skew lines)");
+  // p + s d = e0 + tau u  =>  (p - e0) x d = tau (u x d).
+  const Rational tau = (CGAL::cross_product(ray.point - e0, d) * uxd) / uxd.squared_length();
+  if (tau <= 0 || tau >= 1)
+    fail(fn, "the line meets the supporting line of " + describe(scene, f) +
+                 " outside the edge's relative interior (edge parameter " + to_string(tau) + ")");
+  Edge_contact c;
+  c.point = e0 + tau * u;
+  c.t = position(ray, c.point);
+  // Tangency (method.md section 3), strict for genericity.
+  const int s1 = sgn(P.faces[e.face_left].plane.orthogonal_vector() * d);
+  const int s2 = sgn(P.faces[e.face_right].plane.orthogonal_vector() * d);
+  if (s1 == 0 || s2 == 0)
+    fail(fn, "degenerate: the direction is parallel to a face plane at " + describe(scene, f) +
+                 (P.flat ? " (the line lies in the polygon's plane)" : ""));
+  if (s1 == s2) fail(fn, "the line is not tangent to object '" + scene.objects[f.object].name + "' at " +
+                             describe(scene, f) + " (it crosses the interior)");
+  // n: normal of the plane through the line and the edge, oriented towards the object. The object
+  // lies on one closed side of that plane (it supports the object, by tangency and convexity); for
+  // a flat polygon this is the side of the polygon's vertices off the edge. Any vertex strictly off
+  // the plane decides the orientation; all of them are checked.
+  Vector_3 n = uxd;
+  int side = 0;
+  for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
+    const int s = sgn(n * (P.vertices[i] - c.point));
+    if (s == 0) continue;
+    if (side != 0 && s != side)
+      fail(fn, "the plane through the line and " + describe(scene, f) + " does not support its object");
+    side = s;
+  }
+  if (side == 0) fail(fn, "degenerate: object '" + scene.objects[f.object].name + "' lies in the plane through the line and " + describe(scene, f));
+  c.n = side > 0 ? n : -n;
+  return c;
+}
+
+struct Vertex_contact {
+  Point_3 point;
+  Rational t;
+};
+
+Vertex_contact vertex_contact(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& f) {
+  const Polytope& P = shape_of(fn, scene, f, true);
+  const Point_3& v = P.vertices[f.index];
+  const Vector_3& d = ray.direction;
+  if (CGAL::cross_product(v - ray.point, d) != CGAL::NULL_VECTOR)
+    fail(fn, "the line does not pass through " + describe(scene, f));
+  // Tangency: the values N_f . d over the faces at v do not all share one strict sign; none is zero.
+  int pos = 0, neg = 0;
+  for (const Face& face : P.faces) {
+    if (std::find(face.vertices.begin(), face.vertices.end(), f.index) == face.vertices.end()) continue;
+    const int s = sgn(face.plane.orthogonal_vector() * d);
+    if (s == 0)
+      fail(fn, "degenerate: the direction is parallel to a face plane at " + describe(scene, f) +
+                   (P.flat ? " (the line lies in the polygon's plane)" : ""));
+    (s > 0 ? pos : neg) += 1;
+  }
+  if (pos == 0 || neg == 0)
+    fail(fn, "the line is not tangent to object '" + scene.objects[f.object].name + "' at " + describe(scene, f) +
+                 " (it crosses the interior)");
+  return {v, position(ray, v)};
+}
+
+}  // namespace
+
+Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
+  const char* fn = "ev_germ";
+  check_direction(fn, ray);
+  const Polytope& V = shape_of(fn, scene, v, true);
+  const Polytope& E = shape_of(fn, scene, e, false);
+  if (v.object == e.object)
+    fail(fn, describe(scene, v) + " and " + describe(scene, e) + " are on the same object (distinct objects required)");
+  const Vertex_contact cv = vertex_contact(fn, scene, ray, v);
+  const Edge_contact ce = edge_contact(fn, scene, ray, e);
+  if (cv.t == ce.t) fail(fn, "degenerate: the two contacts coincide");
+
+  // plane(v, e): through v and the edge's line; it contains the ray's line.
+  const Edge& edge = E.edges[e.index];
+  const Point_3& e0 = E.vertices[edge.v0];
+  const Vector_3 m = CGAL::cross_product(E.vertices[edge.v1] - e0, cv.point - e0);
+  if (m == CGAL::NULL_VECTOR) fail(fn, "degenerate: " + describe(scene, v) + " lies on the line of " + describe(scene, e));
+
+  // Side of each object; the plane must support both, and (genericity) contain no other vertex of
+  // V than v and no other vertex of E than the edge's endpoints.
+  auto side_of = [&](const Polytope& P, const Feature& f, const char* role, auto on_plane_ok) {
+    int side = 0;
+    for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
+      const int s = sgn(m * (P.vertices[i] - e0));
+      if (s == 0) {
+        if (!on_plane_ok(i))
+          fail(fn, std::string("degenerate: vertex ") + std::to_string(i) + " of the " + role + " object '" +
+                       scene.objects[f.object].name + "' lies in plane(v, e)");
+        continue;
+      }
+      if (side != 0 && s != side)
+        fail(fn, std::string("plane(v, e) through ") + describe(scene, v) + " and " + describe(scene, e) +
+                     " does not support the " + role + " object '" + scene.objects[f.object].name +
+                     "' (it has vertices on both sides)");
+      side = s;
+    }
+    if (side == 0) fail(fn, std::string("degenerate: the ") + role + " object lies in plane(v, e)");
+    return side;
+  };
+  const int sV = side_of(V, v, "vertex", [&](int i) { return i == v.index; });
+  const int sE = side_of(E, e, "edge", [&](int i) { return i == edge.v0 || i == edge.v1; });
+
+  const bool same_side = sV == sE;
+  const bool v_in_front = cv.t < ce.t;
+  if (same_side) return v_in_front ? Germ::ev1 : Germ::ev2;
+  return v_in_front ? Germ::ev3 : Germ::ev4;
+}
+
+Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c) {
+  const char* fn = "eee_germ";
+  check_direction(fn, ray);
+  const std::array<Feature, 3> f = {a, b, c};
+  for (const Feature& x : f) shape_of(fn, scene, x, false);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (f[i].object == f[j].object)
+        fail(fn, describe(scene, f[i]) + " and " + describe(scene, f[j]) +
+                     " are on the same object (three distinct objects required)");
+  std::array<Edge_contact, 3> k = {edge_contact(fn, scene, ray, a), edge_contact(fn, scene, ray, b),
+                                   edge_contact(fn, scene, ray, c)};
+  std::sort(k.begin(), k.end(), [](const Edge_contact& x, const Edge_contact& y) { return x.t < y.t; });
+  if (k[0].t == k[1].t || k[1].t == k[2].t) fail(fn, "degenerate: two contacts coincide");
+  const Vector_3& d = ray.direction;
+  const Vector_3 &nA = k[0].n, &nB = k[1].n, &nC = k[2].n;
+  const int dAB = sgn(det3(d, nA, nB));
+  const int dBC = sgn(det3(d, nB, nC));
+  const int dCA = sgn(det3(d, nC, nA));
+  if (dAB == 0 || dBC == 0 || dCA == 0)
+    fail(fn, "degenerate: two of the planes through the line and the edges coincide (D_XY = 0)");
+  // Coefficients of the linear relation alpha_A n_A + alpha_B n_B + alpha_C n_C = 0 in the plane
+  // orthogonal to d: alpha_A = D_BC, alpha_B = D_CA, alpha_C = D_AB (docs/germs.md). The object
+  // whose coefficient has the odd sign decides the germ.
+  const int alA = dBC, alB = dCA, alC = dAB;
+  if (alA == alB && alB == alC) return Germ::eee_W;
+  if (alA == alB) return Germ::eee_V;   // C odd: sign D_AB = -sign D_BC = -sign D_CA
+  if (alB == alC) return Germ::eee_F1;  // A odd: sign D_BC = -sign D_AB = -sign D_CA
+  return Germ::eee_F2;                  // B odd: sign D_CA = -sign D_AB = -sign D_BC
+}
+
+}  // namespace penumbra
