@@ -5,10 +5,16 @@
 #include <CGAL/FPU.h>
 
 #include <algorithm>
+#include <atomic>
+#include <memory>
+#include <thread>
+#include <tuple>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace penumbra {
@@ -99,12 +105,99 @@ std::array<double, 3> approx(const V3<FT>& a) {
   return {CGAL::to_double(a[0]), CGAL::to_double(a[1]), CGAL::to_double(a[2])};
 }
 
+// Conservative bounding sphere of an object, in intervals (for culling only).
+struct Sphere {
+  V3<Interval> c;
+  Interval r2;  // upper bound of the squared radius
+};
+
+std::vector<Sphere> bounding_spheres(const std::vector<Object_geometry>& g) {
+  CGAL::Protect_FPU_rounding<true> guard;
+  std::vector<Sphere> out;
+  for (const Object_geometry& o : g) {
+    Sphere s;
+    s.c = {Interval(0), Interval(0), Interval(0)};
+    for (const auto& v : o.ivertices) s.c = detail::add(s.c, v);
+    const double n = static_cast<double>(o.ivertices.size());
+    s.c = {s.c[0] / n, s.c[1] / n, s.c[2] / n};
+    double r2 = 0;
+    for (const auto& v : o.ivertices) {
+      const V3<Interval> d = detail::sub(v, s.c);
+      r2 = std::max(r2, detail::dot(d, d).sup());
+    }
+    s.r2 = Interval(r2);
+    out.push_back(s);
+  }
+  return out;
+}
+
+inline V3<Interval> to_iv(const V3<Rational>& a) { return {to_interval(a[0]), to_interval(a[1]), to_interval(a[2])}; }
+inline V3<Interval> to_iv(const V3<Root>& a) {
+  return {Interval(a[0].to_interval()), Interval(a[1].to_interval()), Interval(a[2].to_interval())};
+}
+
 struct Builder {
   const Scene& scene;
-  std::vector<Object_geometry> g;
+  const std::vector<Object_geometry>& g;
+  const std::vector<Sphere>& spheres;
+  bool product = false;  // the product algorithm: culling, and eeee nodes found on demand
   Skeleton out;
 
-  explicit Builder(const Scene& s) : scene(s), g(detail::object_geometry(s)) {}
+  Builder(const Scene& s, const std::vector<Object_geometry>& geo, const std::vector<Sphere>& sph)
+      : scene(s), g(geo), spheres(sph) {}
+
+  // Whether the closed segment [a, b] may meet object o's bounding sphere (false is certain).
+  template <class FT>
+  bool sphere_meets_segment_maybe(int o, const V3<FT>& a, const V3<FT>& b) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const V3<Interval> ia = to_iv(a), ib = to_iv(b);
+      const V3<Interval> u = detail::sub(ib, ia);
+      const V3<Interval> ca = detail::sub(spheres[o].c, ia);
+      const Interval uu = detail::dot(u, u);
+      const V3<Interval> x = detail::cross(ca, u);
+      if (detail::dot(x, x) > spheres[o].r2 * uu) return false;  // the whole line misses
+      const Interval t = detail::dot(ca, u);
+      if (t < Interval(0) && t * t > spheres[o].r2 * uu) return false;  // before a
+      const Interval t2 = detail::dot(detail::sub(spheres[o].c, ib), u);
+      if (t2 > Interval(0) && t2 * t2 > spheres[o].r2 * uu) return false;  // beyond b
+      return true;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
+  // Whether the plane n.(x - p) = 0 may meet object o's bounding sphere.
+  bool sphere_meets_plane_maybe(int o, const V3<Rational>& n, const V3<Rational>& p) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const V3<Interval> in = to_iv(n);
+      const Interval h = detail::dot(in, detail::sub(spheres[o].c, to_iv(p)));
+      return !(h * h > spheres[o].r2 * detail::dot(in, in));
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
+  // The contacts lie on one free segment (detail::contacts_free, with bounding-sphere culling).
+  template <class FT>
+  bool free_span(const std::vector<Contact_point<FT>>& c, const V3<FT>& d, std::vector<int>* order = nullptr) const {
+    std::vector<FT> lam;
+    for (const auto& x : c) lam.push_back(detail::dot(detail::sub(x.p, c[0].p), d));
+    std::vector<int> idx(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) idx[i] = static_cast<int>(i);
+    std::sort(idx.begin(), idx.end(), [&](int i, int j) { return lam[i] < lam[j]; });
+    if (order) *order = idx;
+    const V3<FT>& a = c[idx.front()].p;
+    const V3<FT>& b = c[idx.back()].p;
+    for (int o = 0; o < static_cast<int>(g.size()); ++o) {
+      bool mine = false;
+      for (const auto& x : c) mine = mine || x.object == o;
+      if (mine || !sphere_meets_segment_maybe(o, a, b)) continue;
+      if (detail::segment_meets(g, o, a, b)) return false;
+    }
+    return true;
+  }
 
   void degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what) {
     std::string t;
@@ -243,24 +336,26 @@ struct Builder {
     for (int A = 0; A < k; ++A)
       for (int B = A + 1; B < k; ++B)
         for (int a = 0; a < static_cast<int>(g[A].vertices.size()); ++a)
-          for (int b = 0; b < static_cast<int>(g[B].vertices.size()); ++b) {
-            const V3<Rational>& pa = g[A].vertices[a];
-            const V3<Rational>& pb = g[B].vertices[b];
-            const V3<Rational> d = detail::sub(pb, pa);
-            const int ta = detail::vertex_tangency(g, A, a, d);
-            if (ta > 0) continue;
-            const int tb = detail::vertex_tangency(g, B, b, d);
-            if (tb > 0) continue;
-            std::vector<Contact_point<Rational>> c{{A, true, a, pa}, {B, true, b, pb}};
-            std::vector<int> order;
-            if (!detail::contacts_free(g, c, d, &order)) continue;
-            const std::vector<Feature> fs{{A, true, a}, {B, true, b}};
-            if (ta == 0 || tb == 0) {
-              degenerate("vv-in-face-plane", fs, "a free line through two vertices lies in a face plane");
-              continue;
-            }
-            add_node(Node_kind::vv, fs, c, order, pa, d, 0);
-          }
+          for (int b = 0; b < static_cast<int>(g[B].vertices.size()); ++b) vv_pair(A, a, B, b);
+  }
+
+  void vv_pair(int A, int a, int B, int b) {
+    const V3<Rational>& pa = g[A].vertices[a];
+    const V3<Rational>& pb = g[B].vertices[b];
+    const V3<Rational> d = detail::sub(pb, pa);
+    const int ta = detail::vertex_tangency(g, A, a, d);
+    if (ta > 0) return;
+    const int tb = detail::vertex_tangency(g, B, b, d);
+    if (tb > 0) return;
+    std::vector<Contact_point<Rational>> c{{A, true, a, pa}, {B, true, b, pb}};
+    std::vector<int> order;
+    if (!free_span(c, d, &order)) return;
+    const std::vector<Feature> fs{{A, true, a}, {B, true, b}};
+    if (ta == 0 || tb == 0) {
+      degenerate("vv-in-face-plane", fs, "a free line through two vertices lies in a face plane");
+      return;
+    }
+    add_node(Node_kind::vv, fs, c, order, pa, d, 0);
   }
 
   // ---- vee ---------------------------------------------------------------------------------
@@ -306,7 +401,7 @@ struct Builder {
     if (t1 > 0 || t2 > 0) return;
     std::vector<Contact_point<Rational>> c{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}};
     std::vector<int> order;
-    if (!detail::contacts_free(g, c, d, &order)) return;
+    if (!free_span(c, d, &order)) return;
     if (at_end) {
       degenerate("vee-through-second-vertex", fs, "a free line through a vertex and two edges passes through an edge's endpoint");
       return;
@@ -430,7 +525,7 @@ struct Builder {
       c.push_back({E[i].object, false, E[i].edge, detail::add(a, detail::scale(u, *s))});
     }
     std::vector<int> order;
-    if (!detail::contacts_free(g, c, d, &order)) return;
+    if (!free_span(c, d, &order)) return;
     if (at_end) {
       degenerate("eeee-through-vertex", fs, "a free line through four edges passes through an edge's endpoint");
       return;
@@ -529,7 +624,7 @@ struct Builder {
     };
     std::vector<Event> events;
     for (int C = 0; C < static_cast<int>(scene.objects.size()); ++C) {
-      if (C == A || C == B) continue;
+      if (C == A || C == B || !sphere_meets_plane_maybe(C, n, pv)) continue;
       for (int f = 0; f < static_cast<int>(g[C].edges.size()); ++f) {
         const auto& [aC, uC] = g[C].edges[f];
         const Rational nu = detail::dot(n, uC);
@@ -568,7 +663,7 @@ struct Builder {
       const V3<Rational> q = detail::add(e0, detail::scale(u, tau));
       const V3<Rational> d = detail::sub(q, pv);
       const bool valid = detail::vertex_tangency(g, A, v, d) < 0 && detail::edge_tangency(scene, g, B, e, d) < 0 &&
-                         detail::contacts_free(g, std::vector<Contact_point<Rational>>{{A, true, v, pv}, {B, false, e, q}}, d);
+                         free_span(std::vector<Contact_point<Rational>>{{A, true, v, pv}, {B, false, e, q}}, d);
       if (valid) {
         if (open_start >= 0 && node_at(i) >= 0) close_arc(i);  // a node splits the family
         if (open_start < 0) {
@@ -648,7 +743,7 @@ struct Builder {
     const std::vector<Contact_point<Rational>> c{{F.obj[0], false, F.edge[0], P},
                                                  {F.obj[1], false, F.edge[1], detail::add(F.a[1], detail::scale(F.u[1], s))},
                                                  {F.obj[2], false, F.edge[2], detail::add(F.a[2], detail::scale(F.u[2], r))}};
-    if (!detail::contacts_free(g, c, d, order)) return false;
+    if (!free_span(c, d, order)) return false;
     if (P_out) *P_out = P;
     if (d_out) *d_out = d;
     return true;
@@ -694,7 +789,31 @@ struct Builder {
     throw std::logic_error("between: no rational found");
   }
 
+  // Whether some line of the family (t in [0, 1]) may pass through object X's bounding sphere.
+  bool sphere_meets_family_maybe(int X, const Family& F) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const V3<Interval> a1 = to_iv(F.a[0]), u1 = to_iv(F.u[0]), a3 = to_iv(F.a[2]), u3 = to_iv(F.u[2]);
+      const Interval rn0 = to_interval(F.rn0), rn1 = to_interval(F.rn1), rd0 = to_interval(F.rd0), rd1 = to_interval(F.rd1);
+      const int parts = 8;
+      for (int i = 0; i < parts; ++i) {
+        const Interval T(static_cast<double>(i) / parts, static_cast<double>(i + 1) / parts);
+        const V3<Interval> P = detail::add(a1, detail::scale(u1, T));
+        // D~ = rd(T) (a3 - P) + rn(T) u3
+        const V3<Interval> D = detail::add(detail::scale(detail::sub(a3, P), rd0 + rd1 * T), detail::scale(u3, rn0 + rn1 * T));
+        const V3<Interval> x = detail::cross(detail::sub(spheres[X].c, P), D);
+        const Interval dd = detail::dot(D, D);
+        if (dd.inf() <= 0) return true;
+        if (!(detail::dot(x, x) > spheres[X].r2 * dd)) return true;
+      }
+      return false;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
   struct Piece {
+    std::array<std::array<int, 2>, 2> joint_next{{{{-1, -1}}, {{-1, -1}}}};  // (slot, other edge) per side
     Family F;
     Rational sample_t;
     std::array<int, 2> node{{-1, -1}};        // end nodes
@@ -812,7 +931,7 @@ struct Builder {
     }
     // Meets with every other edge: q(t) = 0 as for eeee nodes.
     for (int X = 0; X < static_cast<int>(scene.objects.size()); ++X) {
-      if (X == A || X == B || X == C) continue;
+      if (X == A || X == B || X == C || !sphere_meets_family_maybe(X, F)) continue;
       for (int ex = 0; ex < static_cast<int>(g[X].edges.size()); ++ex)
         if (quadruple_maybe({{{A, e1}, {B, e2}, {C, e3}, {X, ex}}})) meet_cuts(F, X, ex, cuts, fs);
     }
@@ -853,6 +972,7 @@ struct Builder {
           return;
         }
         cur.joint[side] = joint_key(F, c.which, c.face, other);
+        cur.joint_next[side] = {c.which, other};
       }
     };
     for (int gi = 0; gi + 1 < static_cast<int>(groups.size()); ++gi) {
@@ -953,8 +1073,24 @@ struct Builder {
   // The eeee node at a meet cut, if it exists: same four edges, same line (same parameter on the
   // fourth edge).
   std::map<int, std::vector<Root>> eeee_params;  // node index -> contact parameter per sorted feature
+  std::set<std::vector<Feature>> eeee_done;
+  std::vector<int> new_eeee;  // product: eeee nodes found on demand, to explore from
   int find_eeee(const Family& F, const Cut& c) {
     std::vector<Feature> fs{{F.obj[0], false, F.edge[0]}, {F.obj[1], false, F.edge[1]}, {F.obj[2], false, F.edge[2]}, c.other};
+    if (product) {
+      std::vector<Feature> key = fs;
+      std::sort(key.begin(), key.end());
+      if (eeee_done.insert(key).second) {
+        const std::size_t before = out.nodes.size();
+        std::array<Edge_ref, 4> E;
+        for (int i = 0; i < 4; ++i) E[i] = {key[i].object, key[i].index};
+        eeee_candidate(E);
+        for (std::size_t n = before; n < out.nodes.size(); ++n) {
+          node_index[node_descriptor(scene, out.nodes[n])] = static_cast<int>(n);
+          new_eeee.push_back(static_cast<int>(n));
+        }
+      }
+    }
     for (int root = 0; root < 2; ++root) {
       const int n = find_node(Node_kind::eeee, fs, root);
       if (n < 0) continue;
@@ -992,6 +1128,176 @@ struct Builder {
       found = eidx;
     }
     return found;
+  }
+
+
+  // ---- the product algorithm ---------------------------------------------------------------
+  // Sign of the face planes of object B at point p (interval filter, exact fallback).
+  int face_side(int B, int f, const V3<Rational>& p, const V3<Interval>& ip) const {
+    const auto& [n, c] = g[B].halfspaces[f];
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      return detail::sgn(detail::dot(ip, to_iv(n)) + to_interval(c));
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return detail::sgn(detail::dot(p, n) + c);
+    }
+  }
+
+  // Silhouette edges of object B seen from p: the two faces at the edge see p on opposite sides
+  // (an edge with a face plane through p is kept too: the exact tests decide later).
+  std::vector<int> silhouette(int B, const V3<Rational>& p, const V3<Interval>& ip) const {
+    const Polytope& P = scene.objects[B].shape;
+    std::vector<int> side(P.faces.size());
+    for (int f = 0; f < static_cast<int>(P.faces.size()); ++f) side[f] = face_side(B, f, p, ip);
+    std::vector<int> sil;
+    for (int e = 0; e < static_cast<int>(P.edges.size()); ++e) {
+      const int a = side[P.edges[e].face_left], b = side[P.edges[e].face_right];
+      if (a != b || a == 0) sil.push_back(e);
+    }
+    return sil;
+  }
+
+  // Whether some line through p may meet the bounding spheres of both B and C.
+  bool cones_overlap_maybe(const V3<Interval>& ip, int B, int C) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const V3<Interval> wb = detail::sub(spheres[B].c, ip), wc = detail::sub(spheres[C].c, ip);
+      const Interval lb = detail::dot(wb, wb), lc = detail::dot(wc, wc);
+      const Interval sb2 = spheres[B].r2 / lb, sc2 = spheres[C].r2 / lc;
+      if (sb2.sup() >= 1 || sc2.sup() >= 1) return true;
+      const Interval sb = CGAL::sqrt(sb2), sc = CGAL::sqrt(sc2);
+      const Interval cb = CGAL::sqrt(1 - sb2), cc = CGAL::sqrt(1 - sc2);
+      const Interval cos_sum = cb * cc - sb * sc;  // cos(alpha_B + alpha_C)
+      if (cos_sum.inf() <= 0) return true;
+      const Interval cosang = detail::dot(wb, wc) / CGAL::sqrt(lb * lc);
+      return !(CGAL::abs(cosang) < cos_sum);
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
+  // Whether plane(v, e) may support object A at v: no two neighbours of v certainly on
+  // opposite sides.
+  bool supports_maybe(int A, int v, const V3<Interval>& n) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      bool pos = false, neg = false;
+      const V3<Interval>& pv = g[A].ivertices[v];
+      for (const Edge& e : scene.objects[A].shape.edges) {
+        if (e.v0 != v && e.v1 != v) continue;
+        const int w = e.v0 == v ? e.v1 : e.v0;
+        const Interval h = detail::dot(n, detail::sub(g[A].ivertices[w], pv));
+        if (h.inf() > 0) pos = true;
+        if (h.sup() < 0) neg = true;
+        if (pos && neg) return false;
+      }
+      return true;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
+  // Nodes through vertex v of object A: vv (with objects after A), vee; and the ev families.
+  void vertex_nodes(int A, int v, bool arcs) {
+    const V3<Rational>& pv = g[A].vertices[v];
+    const V3<Interval>& ipv = g[A].ivertices[v];
+    const int k = static_cast<int>(scene.objects.size());
+    std::vector<std::vector<int>> sil(k);
+    for (int B = 0; B < k; ++B)
+      if (B != A) sil[B] = silhouette(B, pv, ipv);
+    if (arcs) {
+      for (int B = 0; B < k; ++B) {
+        if (B == A) continue;
+        for (int e : sil[B]) {
+          const auto& [e0, u] = g[B].iedges[e];
+          V3<Interval> n;
+          {
+            CGAL::Protect_FPU_rounding<true> guard;
+            n = detail::cross(u, detail::sub(e0, ipv));
+          }
+          if (supports_maybe(A, v, n)) ev_family(A, v, B, e);
+        }
+      }
+      return;
+    }
+    for (int B = A + 1; B < k; ++B) {
+      std::set<int> verts;
+      for (int e : sil[B]) {
+        verts.insert(scene.objects[B].shape.edges[e].v0);
+        verts.insert(scene.objects[B].shape.edges[e].v1);
+      }
+      for (int b : verts) vv_pair(A, v, B, b);
+    }
+    for (int B = 0; B < k; ++B) {
+      if (B == A || sil[B].empty()) continue;
+      for (int C = B + 1; C < k; ++C) {
+        if (C == A || sil[C].empty() || !cones_overlap_maybe(ipv, B, C)) continue;
+        for (int e1 : sil[B])
+          for (int e2 : sil[C])
+            if (vee_maybe(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
+      }
+    }
+  }
+
+  // eee families reachable from the vee nodes (and, transitively, from eeee nodes and joints).
+  void eee_walk() {
+    std::set<std::array<int, 6>> done;
+    std::deque<std::array<int, 6>> queue;
+    auto enqueue = [&](std::array<std::pair<int, int>, 3> t) {
+      std::sort(t.begin(), t.end());
+      if (t[0].first == t[1].first || t[1].first == t[2].first) return;
+      const std::array<int, 6> key{t[0].first, t[0].second, t[1].first, t[1].second, t[2].first, t[2].second};
+      if (done.insert(key).second) queue.push_back(key);
+    };
+    auto from_eeee = [&](int n) {
+      const auto& f = out.nodes[n].features;
+      for (int drop = 0; drop < 4; ++drop) {
+        std::array<std::pair<int, int>, 3> t;
+        int j = 0;
+        for (int i = 0; i < 4; ++i)
+          if (i != drop) t[j++] = {f[i].object, f[i].index};
+        enqueue(t);
+      }
+    };
+    for (int n = 0; n < static_cast<int>(out.nodes.size()); ++n) {
+      const Skeleton_node& node = out.nodes[n];
+      if (node.kind == Node_kind::eeee) {
+        from_eeee(n);
+        continue;
+      }
+      if (node.kind != Node_kind::vee) continue;
+      Feature w;
+      std::vector<std::pair<int, int>> es;
+      for (const Feature& f : node.features) {
+        if (f.is_vertex) w = f;
+        else es.push_back({f.object, f.index});
+      }
+      // The silhouette edges at w for the node's direction continue the tangency on w's object.
+      const V3<Rational> d = detail::v3(node.line.direction);
+      const Polytope& P = scene.objects[w.object].shape;
+      for (int e = 0; e < static_cast<int>(P.edges.size()); ++e) {
+        if (P.edges[e].v0 != w.index && P.edges[e].v1 != w.index) continue;
+        if (detail::edge_tangency(scene, g, w.object, e, d) > 0) continue;
+        enqueue({{{w.object, e}, es[0], es[1]}});
+      }
+    }
+    while (!queue.empty()) {
+      const auto t = queue.front();
+      queue.pop_front();
+      const std::size_t before = pieces.size();
+      new_eeee.clear();
+      eee_triple(t[0], t[1], t[2], t[3], t[4], t[5]);
+      for (std::size_t i = before; i < pieces.size(); ++i)
+        for (int side = 0; side < 2; ++side) {
+          const auto [slot, other] = pieces[i].joint_next[side];
+          if (slot < 0) continue;
+          std::array<std::pair<int, int>, 3> next;
+          for (int j = 0; j < 3; ++j) next[j] = {pieces[i].F.obj[j], j == slot ? other : pieces[i].F.edge[j]};
+          enqueue(next);
+        }
+      for (int n : new_eeee) from_eeee(n);
+    }
+    chain_pieces();
   }
 
   void eee_arcs() {
@@ -1077,7 +1383,17 @@ std::string node_descriptor(const Scene& s, const Skeleton_node& n) {
 
 std::string arc_descriptor(const Scene& s, const Skeleton& sk, const Skeleton_arc& a) {
   std::string t = arc_kind_name(a.kind);
-  for (const auto& f : a.features) t += " " + feature_text(s, f);
+  if (a.kind == Arc_kind::ev) {
+    for (const auto& f : a.features) t += " " + feature_text(s, f);
+  } else {
+    // Every edge of each object's chain, sorted: independent of where the arc was sampled.
+    std::vector<Feature> all;
+    for (std::size_t i = 0; i < a.chains.size(); ++i)
+      for (int e : a.chains[i]) all.push_back({a.features[i].object, false, e});
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    for (const auto& f : all) t += " " + feature_text(s, f);
+  }
   std::vector<std::string> ends;
   for (int e : a.ends) ends.push_back(e < 0 ? std::string("-") : node_descriptor(s, sk.nodes[e]));
   std::sort(ends.begin(), ends.end());
@@ -1085,27 +1401,118 @@ std::string arc_descriptor(const Scene& s, const Skeleton& sk, const Skeleton_ar
   return t;
 }
 
+namespace {
+
+void lap(const char* what, std::chrono::steady_clock::time_point& t0) {
+  const auto t1 = std::chrono::steady_clock::now();
+  if (std::getenv("PENUMBRA_SKELETON_TIMES"))
+    std::fprintf(stderr, "skeleton %s: %.3f s\n", what, std::chrono::duration<double>(t1 - t0).count());
+  t0 = t1;
+}
+
+// Sorts nodes and arcs by descriptor (a canonical order, whatever the algorithm and threads).
+Skeleton canonical(const Scene& scene, Skeleton sk) {
+  std::vector<std::pair<std::string, int>> nd;
+  for (int i = 0; i < static_cast<int>(sk.nodes.size()); ++i) nd.push_back({node_descriptor(scene, sk.nodes[i]), i});
+  std::sort(nd.begin(), nd.end());
+  std::vector<int> renum(sk.nodes.size());
+  Skeleton out;
+  for (int i = 0; i < static_cast<int>(nd.size()); ++i) {
+    renum[nd[i].second] = i;
+    out.nodes.push_back(std::move(sk.nodes[nd[i].second]));
+  }
+  for (auto& a : sk.arcs)
+    for (int& e : a.ends)
+      if (e >= 0) e = renum[e];
+  // Arc descriptors name their end nodes: read them through the renumbered nodes.
+  std::vector<std::pair<std::string, int>> ad;
+  out.arcs.reserve(sk.arcs.size());
+  for (int i = 0; i < static_cast<int>(sk.arcs.size()); ++i) ad.push_back({arc_descriptor(scene, out, sk.arcs[i]), i});
+  std::sort(ad.begin(), ad.end());
+  for (auto& [d, i] : ad) out.arcs.push_back(std::move(sk.arcs[i]));
+  out.degeneracies = std::move(sk.degeneracies);
+  std::sort(out.degeneracies.begin(), out.degeneracies.end(),
+            [](const Degeneracy& x, const Degeneracy& y) { return std::tie(x.kind, x.description) < std::tie(y.kind, y.description); });
+  out.degeneracies.erase(std::unique(out.degeneracies.begin(), out.degeneracies.end(),
+                                     [](const Degeneracy& x, const Degeneracy& y) { return x.kind == y.kind && x.description == y.description; }),
+                         out.degeneracies.end());
+  return out;
+}
+
+}  // namespace
+
 Skeleton brute_force_skeleton(const Scene& scene) {
-  Builder b(scene);
+  const auto geo = detail::object_geometry(scene);
+  const auto spheres = bounding_spheres(geo);
+  Builder b(scene, geo, spheres);
   auto t0 = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) {
-    if (!std::getenv("PENUMBRA_SKELETON_TIMES")) return;
-    const auto t1 = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "%s %.3f s\n", what, std::chrono::duration<double>(t1 - t0).count());
-    t0 = t1;
-  };
   b.vv_nodes();
-  lap("vv");
+  lap("vv", t0);
   b.vee_nodes();
-  lap("vee");
+  lap("vee", t0);
   b.eeee_nodes();
-  lap("eeee");
+  lap("eeee", t0);
   b.index_nodes();
   b.ev_arcs();
-  lap("ev");
+  lap("ev", t0);
   b.eee_arcs();
-  lap("eee");
-  return std::move(b.out);
+  lap("eee", t0);
+  return canonical(scene, std::move(b.out));
+}
+
+Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
+  const auto geo = detail::object_geometry(scene);
+  const auto spheres = bounding_spheres(geo);
+  auto t0 = std::chrono::steady_clock::now();
+  // Every vertex of the scene, in a fixed order; threads take them in turn.
+  std::vector<std::pair<int, int>> verts;
+  for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o)
+    for (int v = 0; v < static_cast<int>(geo[o].vertices.size()); ++v) verts.push_back({o, v});
+  int nthreads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
+  nthreads = std::max(1, std::min(nthreads, static_cast<int>(verts.size())));
+  Builder main(scene, geo, spheres);
+  main.product = true;
+  // Phase 1: vv and vee nodes, per vertex.
+  auto per_vertex = [&](bool arcs) {
+    std::vector<std::unique_ptr<Builder>> local;
+    for (int t = 0; t < nthreads; ++t) {
+      local.emplace_back(new Builder(scene, geo, spheres));
+      local.back()->product = true;
+      if (arcs) local.back()->node_index = main.node_index;
+    }
+    std::atomic<std::size_t> next{0};
+    auto work = [&](Builder* b) {
+      for (std::size_t i = next++; i < verts.size(); i = next++) b->vertex_nodes(verts[i].first, verts[i].second, arcs);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nthreads; ++t) pool.emplace_back(work, local[t].get());
+    work(local[0].get());
+    for (auto& th : pool) th.join();
+    for (auto& b : local) {
+      for (auto& n : b->out.nodes) main.out.nodes.push_back(std::move(n));
+      for (auto& a : b->out.arcs) main.out.arcs.push_back(std::move(a));
+      for (auto& d : b->out.degeneracies) main.out.degeneracies.push_back(std::move(d));
+    }
+  };
+  per_vertex(false);
+  // Nodes come from threads in any order: sort them before indexing, so that eeee numbering
+  // below (and everything after) is deterministic.
+  {
+    Skeleton tmp;
+    tmp.nodes = std::move(main.out.nodes);
+    tmp = canonical(scene, std::move(tmp));
+    main.out.nodes = std::move(tmp.nodes);
+    for (auto& d : tmp.degeneracies) main.out.degeneracies.push_back(std::move(d));
+  }
+  lap("vv+vee nodes", t0);
+  main.index_nodes();
+  // Phase 2: ev arcs, per vertex (ends are looked up among the nodes of phase 1).
+  per_vertex(true);
+  lap("ev arcs", t0);
+  // Phase 3: eee arcs and eeee nodes, walking from the vee nodes.
+  main.eee_walk();
+  lap("eee arcs + eeee nodes", t0);
+  return canonical(scene, std::move(main.out));
 }
 
 }  // namespace penumbra

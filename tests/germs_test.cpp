@@ -17,12 +17,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <iostream>
 #include <array>
 #include <map>
 #include <optional>
 #include <queue>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace penumbra;
@@ -32,7 +35,7 @@ namespace {
 Rational R(const char* s) { return parse_rational(s); }
 Point_3 P(const char* x, const char* y, const char* z) { return Point_3(R(x), R(y), R(z)); }
 
-Scene germ_scene(const std::string& file) { return testing::load("germs/" + file); }
+Scene germ_scene(const std::string& file) { return penumbra::testing::load("germs/" + file); }
 
 int object_named(const Scene& s, const std::string& name) {
   const int i = s.find(name);
@@ -57,6 +60,12 @@ Feature edge_between(const Scene& s, const std::string& name, const Point_3& p, 
     if ((a == p && b == q) || (a == q && b == p)) return {o, false, i};
   }
   throw std::runtime_error("no such edge on " + name);
+}
+
+Point_3 centroid_of(const std::vector<Point_3>& pts) {
+  Vector_3 s(0, 0, 0);
+  for (const Point_3& p : pts) s = s + (p - CGAL::ORIGIN);
+  return CGAL::ORIGIN + s / static_cast<int>(pts.size());
 }
 
 // The point where the line meets the segment [p, q] (assumed coplanar, not parallel).
@@ -187,6 +196,8 @@ std::vector<Affine> affine_maps() {
   add({{{"1", "2", "0"}, {"3", "1", "1"}, {"0", "1", "2"}}}, Vector_3(0, 0, 7));         // det -11
   add({{{"1/2", "1/3", "0"}, {"0", "1", "1/5"}, {"1/7", "0", "-1"}}}, Vector_3(R("1/3"), 0, 0));  // det < 0
   add({{{"0", "0", "1"}, {"0", "1", "0"}, {"-1", "0", "0"}}}, Vector_3(0, 0, 0));        // rotation
+  // An exact rotation in general position (product of two Pythagorean rotations), det 1.
+  add({{{"3/5", "-20/65", "48/65"}, {"4/5", "15/65", "-36/65"}, {"0", "12/13", "5/13"}}}, Vector_3(2, -1, 1));
   return maps;
 }
 
@@ -332,18 +343,67 @@ struct Picture {
   }
 };
 
-Picture picture(const std::vector<Halfspaces>& objs, const Point_3& o, const Vector_3& d, const Rational& half, int n) {
+// Rays from a fixed origin o with directions C + a U + b W (C, U, W fixed): per half-space the
+// values at o and along C, U, W are computed once, so that each sample costs two products per
+// half-space. Exact; the same answers as cast().
+struct Caster {
+  struct H {
+    Rational f0, fc, fu, fw;
+  };
+  std::vector<std::vector<H>> objs;
+  Caster(const std::vector<Halfspaces>& hs, const Point_3& o, const Vector_3& C, const Vector_3& U, const Vector_3& W) {
+    for (const Halfspaces& h : hs) {
+      std::vector<H> v;
+      for (const auto& [n, c] : h.h) v.push_back({n * (o - CGAL::ORIGIN) + c, n * C, n * U, n * W});
+      objs.push_back(std::move(v));
+    }
+  }
+  Sample operator()(const Rational& a, const Rational& b) const {
+    Sample s;
+    std::optional<Rational> best;
+    for (int i = 0; i < static_cast<int>(objs.size()); ++i) {
+      Rational lo = 0, hi;
+      bool has_hi = false, miss = false;
+      for (const H& h : objs[i]) {
+        const Rational f1 = h.fc + a * h.fu + b * h.fw;
+        if (f1 == 0) {
+          if (h.f0 > 0) { miss = true; break; }
+          continue;
+        }
+        const Rational t = -h.f0 / f1;
+        if (f1 > 0) {
+          if (!has_hi || t < hi) hi = t;
+          has_hi = true;
+        } else if (t > lo) {
+          lo = t;
+        }
+        if (has_hi && lo > hi) { miss = true; break; }
+      }
+      if (miss) continue;
+      s.mask |= 1u << i;
+      if (!best || lo < *best) {
+        best = lo;
+        s.label = i;
+      }
+    }
+    return s;
+  }
+};
+
+// Directions proportional to centre + h (a U + b W), (U, W) = frame(d), on an n x n grid of
+// (a, b) over about [-half, half]^2 (h = half / (n - 1)).
+Picture picture(const std::vector<Halfspaces>& objs, const Point_3& o, const Vector_3& d, const Vector_3& centre,
+                const Rational& half, int n) {
   const auto [U, W] = frame(d);
+  const Rational h = half / (n - 1);
+  const Caster cast(objs, o, centre / h, U, W);  // direction scaled by 1/h: the same rays
   Picture pic;
   pic.n = n;
   pic.px.resize(n * n);
-  // Sample offsets avoid the symmetric positions (a ray exactly through the line's direction).
+  // Small offsets keep the samples off the symmetric positions (e.g. the line's own direction).
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const Rational a = half * Rational(2 * i - (n - 1), n - 1) + half / 97;
-      const Rational b = half * Rational(2 * j - (n - 1), n - 1) + half / 89;
-      pic.px[i * n + j] = cast(objs, o, d + a * U + b * W);
-    }
+    for (int j = 0; j < n; ++j)
+      pic.px[i * n + j] = cast(Rational(2 * i - (n - 1)) + Rational(1, 5), Rational(2 * j - (n - 1)) + Rational(1, 7));
   std::vector<int> seen(n * n, 0);
   for (int i = 0; i < n * n; ++i) {
     const Sample& s = pic.px[i];
@@ -459,35 +519,64 @@ void check_meaning(const Scene& scene, const Case& c, const Vector_3& d, Germ g)
   }
   EXPECT_TRUE(same_cycle(cyc, want)) << "event picture differs";
 
-  // (b) Across the event surface.
+  // (b) Across the event surface: move the origin by +-delta along the surface's normal m.
+  // ev: the surface is plane(v, e). eee: the surface of the origins of lines meeting the three edge
+  // lines, F(x) = det[n_1(x), n_2(x), n_3(x)] = 0 with n_i(x) = u_i x (e_i - x) the normal of the
+  // plane through x and edge line i (x is on a line meeting lines 1 and 2 in direction
+  // n_1 x n_2, which meets line 3 iff F(x) = 0); m = grad F at o, exactly.
   const Rational delta(1, 1000);
+  auto F = [&](const Point_3& x) {
+    std::vector<Vector_3> n;
+    for (const auto& f : c.features) n.push_back(CGAL::cross_product(f.second[1] - f.second[0], f.second[0] - x));
+    return CGAL::cross_product(n[0], n[1]) * n[2];
+  };
   Vector_3 m;
   if (c.ev) {
     const auto& e = c.features[1].second;
     m = CGAL::cross_product(e[1] - e[0], contact[0] - e[0]);  // normal of plane(v, e)
   } else {
-    m = Vector_3(R("0.2"), 3, 5);
-    m = m + Vector_3(R("0.1"), 0, 0) * (d * Vector_3(1, 0, 0));
-  }
-  Rational mm = 0;
-  for (int i = 0; i < 3; ++i) mm = std::max(mm, CGAL::abs(m[i]));
-  m = m / mm;
-  const Point_3 o1 = o + delta * m, o2 = o - delta * m;
-  if (!c.ev) {
-    // The tritangent surface: F(x) = det of the planes through x and the three edge lines. It
-    // vanishes on the ray's line and must change sign between o1 and o2 (we do cross it).
-    auto F = [&](const Point_3& x) {
-      std::vector<Vector_3> n;
-      for (const auto& f : c.features) n.push_back(CGAL::cross_product(f.second[1] - f.second[0], f.second[0] - x));
-      return CGAL::cross_product(n[0], n[1]) * n[2];
-    };
+    std::vector<Vector_3> n, u;
+    for (const auto& f : c.features) {
+      u.push_back(f.second[1] - f.second[0]);
+      n.push_back(CGAL::cross_product(u.back(), f.second[0] - o));
+    }
+    Rational g[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vector_3 ek(k == 0, k == 1, k == 2);
+      g[k] = 0;
+      for (int i = 0; i < 3; ++i) {
+        std::vector<Vector_3> dn = n;
+        dn[i] = -CGAL::cross_product(u[i], ek);  // derivative of n_i(x) along e_k
+        g[k] += CGAL::cross_product(dn[0], dn[1]) * dn[2];
+      }
+    }
+    m = Vector_3(g[0], g[1], g[2]);
     ASSERT_EQ(F(o), 0);
-    ASSERT_NE(sign_of(F(o1)), sign_of(F(o2))) << "the origin does not cross the eee surface";
+    ASSERT_EQ(m * d, 0) << "the line lies on the surface, so grad F is orthogonal to it";
   }
-  const int N = 40;
+  ASSERT_NE(m, CGAL::NULL_VECTOR);
+  // Make |m| about 1: first to max |coordinate| = 1, then by the largest k/16 with (k/16)^2 <= |m|^2.
+  {
+    Rational mm = 0;
+    for (int i = 0; i < 3; ++i) mm = std::max(mm, CGAL::abs(m[i]));
+    m = m / mm;
+    const Rational m2 = m.squared_length();
+    Rational s(1);
+    while ((s + Rational(1, 16)) * (s + Rational(1, 16)) <= m2) s += Rational(1, 16);
+    m = m / s;
+  }
+  const Point_3 o1 = o + delta * m, o2 = o - delta * m;
+  if (!c.ev) ASSERT_NE(sign_of(F(o1)), sign_of(F(o2))) << "the origin does not cross the eee surface";
+  const int N = 48;
   const Rational half = Rational(3, 2) * delta;
-  const Picture p1 = picture(objs, o1, d, half, N), p2 = picture(objs, o2, d, half, N);
+  // The window is centred on the direction, from the displaced origin, of the vertex (ev) or of
+  // the middle contact (eee): the change happens within about delta of it.
+  const Point_3 focus = c.ev ? contact[0] : contact[std::find(role_obj.begin(), role_obj.end(), order[1].second) -
+                                                   role_obj.begin()];
+  auto centre = [&](const Point_3& from) { return (focus - from) / (((focus - from) * d) / dd); };
+  const Picture p1 = picture(objs, o1, d, centre(o1), half, N), p2 = picture(objs, o2, d, centre(o2), half, N);
   const std::string show = "side +:\n" + ascii(p1, scene) + "side -:\n" + ascii(p2, scene);
+  if (std::getenv("PENUMBRA_GERMS_DUMP")) std::cout << c.file << " " << germ_name(g) << "\n" << show;
   int which = -2;
   const int t = observed_type(p1, p2, &which);
   EXPECT_EQ(t, germ_type(g)) << show;
@@ -636,7 +725,7 @@ TEST(Germs, Preconditions) {
   // Not tangent at the vertex: the line through v and the centroid of V crosses V's interior.
   {
     const auto& vs = ev1.objects[v.object].shape.vertices;
-    const Point_3 g = CGAL::centroid(vs.begin(), vs.end(), CGAL::Dimension_tag<0>());
+    const Point_3 g = centroid_of(vs);
     expect_rejected([&] { ev_germ(ev1, {good.point, g - good.point}, v, e); }, "not tangent");
   }
   // Same object; wrong kinds of features.
@@ -662,7 +751,7 @@ TEST(Germs, Preconditions) {
   ASSERT_EQ(eee_germ(w, good, wa, wb, wc), Germ::eee_W);
   {
     const Polytope& B = w.objects[wb.object].shape;
-    const Point_3 g = CGAL::centroid(B.vertices.begin(), B.vertices.end(), CGAL::Dimension_tag<0>());
+    const Point_3 g = centroid_of(B.vertices);
     const Point_3 k = P("4", "0", "5");
     expect_rejected([&] { eee_germ(w, {k, g - k}, wb, wa, wc); }, "not tangent");
   }
@@ -701,7 +790,8 @@ TEST(Germs, BruteForceMeaning) {
 
 TEST(Germs, BruteForceMeaningAfterAffineMap) {
   // The same meaning checks in a general frame (direction and windows not axis-aligned).
-  const Affine a = affine_maps()[0];
+  // An exact rotation, so that the window of directions (orthogonal to d) is not distorted.
+  const Affine a = affine_maps().back();
   for (const Case& c : cases()) {
     const Scene s = transformed(germ_scene(c.file), a);
     const Case tc = transformed(c, a);

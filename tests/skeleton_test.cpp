@@ -239,3 +239,86 @@ TEST(Skeleton, LocalStructureOnRandomScenes) {
   EXPECT_GT(eee, 0u);
   std::cout << nodes << " nodes, " << vee << " vee, " << eeee << " eeee, " << eee << " eee arcs checked\n";
 }
+
+namespace {
+
+std::multiset<std::string> node_set(const Scene& s, const Skeleton& sk) {
+  std::multiset<std::string> out;
+  for (const auto& n : sk.nodes) out.insert(node_descriptor(s, n));
+  return out;
+}
+std::multiset<std::string> arc_set(const Scene& s, const Skeleton& sk) {
+  std::multiset<std::string> out;
+  for (const auto& a : sk.arcs) out.insert(arc_descriptor(s, sk, a));
+  return out;
+}
+
+// The product algorithm against the reference on `count` random scenes of one family
+// (k <= 5, p <= 8), comparing node and arc sets by their combinatorial descriptors.
+void compare_family(const char* family, int count) {
+  std::mt19937 rng(2024);
+  std::size_t nodes = 0, arcs = 0, eeee = 0, eee = 0;
+  for (int i = 0; i < count; ++i) {
+    Generator_options g;
+    g.family = parse_family(family);
+    g.k = std::uniform_int_distribution<int>(2, 5)(rng);
+    g.p = std::uniform_int_distribution<int>(4, 8)(rng);
+    g.seed = static_cast<std::uint64_t>(i + 1);
+    g.lights = 1;
+    const Scene s = generate_scene(g);
+    const Skeleton ref = brute_force_skeleton(s);
+    const Skeleton prod = compute_skeleton(s);
+    const std::string what = std::string(family) + " k=" + std::to_string(g.k) + " p=" + std::to_string(g.p) +
+                             " seed=" + std::to_string(g.seed);
+    ASSERT_EQ(node_set(s, ref), node_set(s, prod)) << what;
+    ASSERT_EQ(arc_set(s, ref), arc_set(s, prod)) << what;
+    EXPECT_EQ(ref.degeneracies.size(), prod.degeneracies.size()) << what;
+    nodes += ref.nodes.size();
+    arcs += ref.arcs.size();
+    eeee += ref.stats().eeee;
+    eee += ref.stats().eee;
+  }
+  std::cout << family << ": " << count << " scenes, " << nodes << " nodes (" << eeee << " eeee), " << arcs << " arcs ("
+            << eee << " eee) identical\n";
+  EXPECT_GT(eee, 0u);
+}
+
+}  // namespace
+
+TEST(SkeletonProduct, SameAsReferenceOnRandomCubeScenes) { compare_family("cube", 200); }
+TEST(SkeletonProduct, SameAsReferenceOnRandomSlicesScenes) { compare_family("slices", 200); }
+TEST(SkeletonProduct, SameAsReferenceOnRandomConeScenes) { compare_family("cone", 200); }
+
+TEST(SkeletonProduct, SameAsReferenceOnHandMadeScenes) {
+  for (const char* name : {"two_triangles.json", "four_triangles.json", "joint_umbra.json", "boxes.json",
+                           "triangle_light.json", "light_behind_light.json", "high_occluder.json"}) {
+    const Scene s = load(name);
+    const Skeleton ref = brute_force_skeleton(s);
+    const Skeleton prod = compute_skeleton(s);
+    EXPECT_EQ(node_set(s, ref), node_set(s, prod)) << name;
+    EXPECT_EQ(arc_set(s, ref), arc_set(s, prod)) << name;
+  }
+}
+
+TEST(SkeletonProduct, OutputDoesNotDependOnThreads) {
+  Generator_options g;
+  g.k = 7;
+  g.p = 6;
+  g.seed = 2;
+  const Scene s = generate_scene(g);
+  Skeleton_options one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const Skeleton a = compute_skeleton(s, one), b = compute_skeleton(s, two);
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  ASSERT_EQ(a.arcs.size(), b.arcs.size());
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    EXPECT_EQ(node_descriptor(s, a.nodes[i]), node_descriptor(s, b.nodes[i]));
+    EXPECT_EQ(a.nodes[i].approx_point, b.nodes[i].approx_point);
+  }
+  for (std::size_t i = 0; i < a.arcs.size(); ++i) {
+    EXPECT_EQ(arc_descriptor(s, a, a.arcs[i]), arc_descriptor(s, b, b.arcs[i]));
+    EXPECT_EQ(a.arcs[i].sample.point, b.arcs[i].sample.point);
+    EXPECT_EQ(a.arcs[i].sample.direction, b.arcs[i].sample.direction);
+  }
+}

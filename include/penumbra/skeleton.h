@@ -73,6 +73,17 @@ struct Skeleton {
 // Reference algorithm: every feature tuple, exact. For tiny scenes only (test oracle).
 Skeleton brute_force_skeleton(const Scene& scene);
 
+struct Skeleton_options {
+  int threads = 0;  // 0: all hardware threads. The result does not depend on it.
+};
+
+// Product algorithm: vv by enumeration of silhouette vertices, vee from the silhouettes seen from
+// each vertex, ev families per (vertex, silhouette edge) with a supporting plane, eee families and
+// eeee nodes by walking from the vee nodes along the tritangent families (through joints and
+// eeee nodes). Bounding-sphere culling everywhere; exact decisions. Nodes and arcs are sorted
+// by descriptor, so the output is the same for any thread count.
+Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& options = {});
+
 // Canonical text of a node / arc (kind and features), equal for equal combinatorial objects:
 // used to compare skeletons computed in different ways, independently of order.
 std::string node_descriptor(const Scene& scene, const Skeleton_node& n);

@@ -32,7 +32,7 @@ usage:
       random scene of the paper's experiments
   penumbra check SCENE
       validate a scene and report what breaks general position
-  penumbra skeleton SCENE [--brute-force]
+  penumbra skeleton SCENE [--brute-force] [--threads N]
       the topological visibility skeleton: node and arc counts by kind, degeneracies
   penumbra demo [--out DIR]
       run on the built-in scene (four triangles, one of them the light)
@@ -254,12 +254,15 @@ int cmd_check(int argc, char** argv) {
 }
 
 int cmd_skeleton(int argc, char** argv) {
-  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}});
+  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}});
   if (a.positional.size() != 1) throw Usage_error("skeleton needs one SCENE");
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
+  Skeleton_options so;
+  if (const std::string* t = opt1(a, "--threads")) so.threads = to_int(*t, "--threads");
+  const bool brute = a.options.count("--brute-force") > 0;
   const auto t0 = std::chrono::steady_clock::now();
-  const Skeleton sk = brute_force_skeleton(scene);
+  const Skeleton sk = brute ? brute_force_skeleton(scene) : compute_skeleton(scene, so);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Skeleton_stats st = sk.stats();
   std::size_t joints = 0, jointed = 0;
@@ -272,7 +275,7 @@ int cmd_skeleton(int argc, char** argv) {
   std::cout << "nodes: " << sk.nodes.size() << " (vv " << st.vv << ", vee " << st.vee << ", eeee " << st.eeee << ")\n"
             << "arcs: " << sk.arcs.size() << " (ev " << st.ev << ", eee " << st.eee << "; " << jointed
             << " eee arcs pass " << joints << " edge-to-edge joints within faces)\n"
-            << "time: " << secs << " s (brute force)\n";
+            << "time: " << secs << " s (" << (brute ? "brute force" : "product algorithm") << ")\n";
   for (const auto& d : sk.degeneracies) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
   return 0;
 }
