@@ -6,8 +6,8 @@
 // parameter tau of the contact point, which is itself an exact rational.
 #include "penumbra/germs.h"
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <sstream>
 #include <stdexcept>
 

@@ -79,6 +79,7 @@ std::vector<Object_geometry> object_geometry(const Scene& scene) {
     for (const auto& v : g.vertices) g.ivertices.push_back(iv(v));
     for (const auto& e : g.edges) g.iedges.push_back({iv(e.first), iv(e.second)});
     for (const auto& n : g.face_normals) g.inormals.push_back(iv(n));
+    for (const auto& [n, c] : g.halfspaces) g.ihalfspaces.push_back({iv(n), to_interval(c)});
   }
   return out;
 }
@@ -132,6 +133,7 @@ std::vector<Sphere> bounding_spheres(const std::vector<Object_geometry>& g) {
 }
 
 inline V3<Interval> to_iv(const V3<Rational>& a) { return {to_interval(a[0]), to_interval(a[1]), to_interval(a[2])}; }
+inline const V3<Interval>& to_iv(const V3<Interval>& a) { return a; }
 inline V3<Interval> to_iv(const V3<Root>& a) {
   return {Interval(a[0].to_interval()), Interval(a[1].to_interval()), Interval(a[2].to_interval())};
 }
@@ -145,6 +147,33 @@ struct Builder {
 
   Builder(const Scene& s, const std::vector<Object_geometry>& geo, const std::vector<Sphere>& sph)
       : scene(s), g(geo), spheres(sph) {}
+
+  template <class NT>
+  const V3<NT>& vert(int o, int v) const {
+    if constexpr (std::is_same<NT, Interval>::value) return g[o].ivertices[v];
+    else return g[o].vertices[v];
+  }
+  template <class NT>
+  const std::pair<V3<NT>, V3<NT>>& edge_of(int o, int e) const {
+    if constexpr (std::is_same<NT, Interval>::value) return g[o].iedges[e];
+    else return g[o].edges[e];
+  }
+  template <class NT>
+  static NT as(const Rational& x) {
+    if constexpr (std::is_same<NT, Interval>::value) return to_interval(x);
+    else return x;
+  }
+
+  // Runs f(Interval) with rounding towards +infinity; if some comparison was uncertain, f(Rational).
+  template <class F>
+  static auto filtered(F&& f) {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      return f(Interval());
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+    }
+    return f(Rational());
+  }
 
   // Whether the closed segment [a, b] may meet object o's bounding sphere (false is certain).
   template <class FT>
@@ -243,20 +272,22 @@ struct Builder {
     return !(*s < Interval(0) || *s > Interval(1));
   }
 
-  bool vee_maybe(int A, int v, int B, int e1, int C, int e2) {
+  bool vee_maybe(int A, int v, int B, int e1, int C, int e2) const {
     try {
       CGAL::Protect_FPU_rounding<true> guard;
       const I3& pv = g[A].ivertices[v];
       const auto& [a1, u1] = g[B].iedges[e1];
       const auto& [a2, u2] = g[C].iedges[e2];
       const I3 d = detail::cross(detail::cross(u1, detail::sub(a1, pv)), detail::cross(u2, detail::sub(a2, pv)));
-      if (!imeet_maybe(pv, d, a1, u1) || !imeet_maybe(pv, d, a2, u2)) return false;
+      const auto s1 = detail::meet_parameter(pv, d, a1, u1);
+      if (!s1 || *s1 < Interval(0) || *s1 > Interval(1)) return false;
+      const auto s2 = detail::meet_parameter(pv, d, a2, u2);
+      if (!s2 || *s2 < Interval(0) || *s2 > Interval(1)) return false;
       // Tangency at the edges: (N1.d)(N2.d) > 0 certainly means the line crosses.
-      const Edge& E1 = scene.objects[B].shape.edges[e1];
-      const Edge& E2 = scene.objects[C].shape.edges[e2];
-      if (detail::dot(d, g[B].inormals[E1.face_left]) * detail::dot(d, g[B].inormals[E1.face_right]) > Interval(0)) return false;
-      if (detail::dot(d, g[C].inormals[E2.face_left]) * detail::dot(d, g[C].inormals[E2.face_right]) > Interval(0)) return false;
-      return true;
+      if (detail::edge_tangency(scene, g, B, e1, d) > 0 || detail::edge_tangency(scene, g, C, e2, d) > 0) return false;
+      if (detail::vertex_tangency(g, A, v, d) > 0) return false;
+      const I3 c1 = detail::add(a1, detail::scale(u1, *s1)), c2 = detail::add(a2, detail::scale(u2, *s2));
+      return free_span(std::vector<Contact_point<Interval>>{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}}, d);
     } catch (const CGAL::Uncertain_conversion_exception&) {
       return true;
     }
@@ -339,23 +370,33 @@ struct Builder {
           for (int b = 0; b < static_cast<int>(g[B].vertices.size()); ++b) vv_pair(A, a, B, b);
   }
 
-  void vv_pair(int A, int a, int B, int b) {
-    const V3<Rational>& pa = g[A].vertices[a];
-    const V3<Rational>& pb = g[B].vertices[b];
-    const V3<Rational> d = detail::sub(pb, pa);
+  // 0 not a node, 1 a node, 2 degenerate.
+  template <class NT>
+  int vv_status(int A, int a, int B, int b, std::vector<int>& order) const {
+    const V3<NT>& pa = vert<NT>(A, a);
+    const V3<NT>& pb = vert<NT>(B, b);
+    const V3<NT> d = detail::sub(pb, pa);
     const int ta = detail::vertex_tangency(g, A, a, d);
-    if (ta > 0) return;
+    if (ta > 0) return 0;
     const int tb = detail::vertex_tangency(g, B, b, d);
-    if (tb > 0) return;
-    std::vector<Contact_point<Rational>> c{{A, true, a, pa}, {B, true, b, pb}};
+    if (tb > 0) return 0;
+    if (!free_span(std::vector<Contact_point<NT>>{{A, true, a, pa}, {B, true, b, pb}}, d, &order)) return 0;
+    return ta == 0 || tb == 0 ? 2 : 1;
+  }
+
+  void vv_pair(int A, int a, int B, int b) {
     std::vector<int> order;
-    if (!free_span(c, d, &order)) return;
+    const int st = filtered([&](auto nt) { return vv_status<decltype(nt)>(A, a, B, b, order); });
+    if (st == 0) return;
     const std::vector<Feature> fs{{A, true, a}, {B, true, b}};
-    if (ta == 0 || tb == 0) {
+    if (st == 2) {
       degenerate("vv-in-face-plane", fs, "a free line through two vertices lies in a face plane");
       return;
     }
-    add_node(Node_kind::vv, fs, c, order, pa, d, 0);
+    const V3<Rational>& pa = g[A].vertices[a];
+    const V3<Rational>& pb = g[B].vertices[b];
+    add_node(Node_kind::vv, fs, std::vector<Contact_point<Rational>>{{A, true, a, pa}, {B, true, b, pb}}, order, pa,
+             detail::sub(pb, pa), 0);
   }
 
   // ---- vee ---------------------------------------------------------------------------------
@@ -489,9 +530,40 @@ struct Builder {
     eeee_line<Root>(E, fs, hi, 1);
   }
 
+  // Interval version of the checks below, at an enclosure of t: false when the line certainly is
+  // not a node.
+  bool eeee_line_maybe(const std::array<Edge_ref, 4>& E, const Interval& t) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      if (t.sup() < 0 || t.inf() > 1) return false;
+      const auto& [aa, ua] = g[E[0].object].iedges[E[0].edge];
+      const auto& [ab, ub] = g[E[1].object].iedges[E[1].edge];
+      const auto& [ad, ud] = g[E[3].object].iedges[E[3].edge];
+      const V3<Interval> P = detail::add(aa, detail::scale(ua, t));
+      const V3<Interval> nb = detail::cross(ub, detail::sub(ab, P));
+      const Interval dn = detail::dot(nb, ud);
+      if (dn.inf() <= 0 && dn.sup() >= 0) return true;
+      const Interval sigma = detail::dot(nb, detail::sub(P, ad)) / dn;
+      const V3<Interval> d = detail::sub(detail::add(ad, detail::scale(ud, sigma)), P);
+      std::vector<Contact_point<Interval>> c;
+      for (int i = 0; i < 4; ++i) {
+        const auto& [a, u] = g[E[i].object].iedges[E[i].edge];
+        const auto s = detail::meet_parameter(P, d, a, u);
+        if (!s) return true;
+        if (*s < Interval(0) || *s > Interval(1)) return false;
+        if (detail::edge_tangency(scene, g, E[i].object, E[i].edge, d) > 0) return false;
+        c.push_back({E[i].object, false, E[i].edge, detail::add(a, detail::scale(u, *s))});
+      }
+      return free_span(c, d);
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
   template <class FT>
   void eeee_line(const std::array<Edge_ref, 4>& E, const std::vector<Feature>& fs, const FT& t, int root) {
     if (t < 0 || t > 1) return;
+    if (!eeee_line_maybe(E, Interval(CGAL::to_interval(t)))) return;
     const V3<FT> aa = detail::lift<FT>(g[E[0].object].edges[E[0].edge].first);
     const V3<FT> ua = detail::lift<FT>(g[E[0].object].edges[E[0].edge].second);
     const V3<FT> P = detail::add(aa, detail::scale(ua, t));
@@ -580,7 +652,25 @@ struct Builder {
   // Side of every vertex of object o relative to the plane n.(x - p) = 0: +1 / -1 if all on one
   // closed side with some strictly, 0 if some vertex other than those on `allowed` lies on it, 2 if
   // the plane cuts the object.
-  int plane_side(int o, const V3<Rational>& n, const V3<Rational>& p, int on_count_allowed) {
+  int plane_side(int o, const V3<Rational>& n, const V3<Rational>& p, int on_count_allowed, int skip0 = -1,
+                 int skip1 = -1) {
+    // Interval pass, leaving out the vertices known to lie on the plane (skip0, skip1): a certain
+    // cut, or certain signs everywhere else, are decided without rationals.
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const V3<Interval> in = to_iv(n), ip = to_iv(p);
+      bool ipos = false, ineg = false, all_certain = true;
+      for (int w = 0; w < static_cast<int>(g[o].ivertices.size()); ++w) {
+        if (w == skip0 || w == skip1) continue;
+        const Interval h = detail::dot(in, detail::sub(g[o].ivertices[w], ip));
+        if (h.inf() > 0) ipos = true;
+        else if (h.sup() < 0) ineg = true;
+        else all_certain = false;
+        if (ipos && ineg) return 2;
+      }
+      const int known_on = (skip0 >= 0) + (skip1 >= 0);
+      if (all_certain && known_on == on_count_allowed && (ipos || ineg)) return ipos ? 1 : -1;
+    }
     bool pos = false, neg = false;
     int on = 0;
     for (const auto& v : g[o].vertices) {
@@ -604,14 +694,34 @@ struct Builder {
         }
   }
 
+  // Whether the fan line through v and the point where edge (a, u) crosses plane(v, e) may meet
+  // edge (e0, eu) strictly inside (interval filter).
+  static bool event_maybe(const V3<Interval>& n, const V3<Interval>& pv, const std::pair<V3<Interval>, V3<Interval>>& edge,
+                          const V3<Interval>& e0, const V3<Interval>& eu) {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const Interval nu = detail::dot(n, edge.second);
+      if (CGAL::is_zero(nu)) return true;
+      const Interval sC = detail::dot(n, detail::sub(pv, edge.first)) / nu;
+      if (sC < Interval(0) || sC > Interval(1)) return false;
+      const V3<Interval> X = detail::add(edge.first, detail::scale(edge.second, sC));
+      const auto tau = detail::meet_parameter(pv, detail::sub(X, pv), e0, eu);
+      if (!tau) return true;
+      return !(*tau < Interval(0) || *tau > Interval(1));
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
   void ev_family(int A, int v, int B, int e) {
     const V3<Rational>& pv = g[A].vertices[v];
     const auto& [e0, u] = g[B].edges[e];
     const V3<Rational> n = detail::cross(u, detail::sub(e0, pv));
     const std::vector<Feature> fs{{A, true, v}, {B, false, e}};
     if (detail::is_zero(n)) return;  // v on the edge's line: a collinear triple, reported by the scene check
-    const int sa = plane_side(A, n, pv, 1);
-    const int sb = plane_side(B, n, pv, 2);
+    const Edge& EB = scene.objects[B].shape.edges[e];
+    const int sa = plane_side(A, n, pv, 1, v);
+    const int sb = plane_side(B, n, pv, 2, EB.v0, EB.v1);
     if (sa == 2 || sb == 2) return;  // plane(v, e) does not support both
     if (sa == 0 || sb == 0) {
       degenerate("ev-plane-through-vertex", fs, "plane(v, e) contains another vertex of its objects");
@@ -622,10 +732,30 @@ struct Builder {
       Rational tau;
       Feature edge;
     };
+    V3<Interval> in, ip, ie0, iu;
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      in = to_iv(n);
+      ip = g[A].ivertices[v];
+      ie0 = g[B].iedges[e].first;
+      iu = g[B].iedges[e].second;
+    }
     std::vector<Event> events;
     for (int C = 0; C < static_cast<int>(scene.objects.size()); ++C) {
       if (C == A || C == B || !sphere_meets_plane_maybe(C, n, pv)) continue;
+      std::vector<int> side_of(g[C].vertices.size(), 2);  // certain side of each vertex, 2 = unknown
+      {
+        CGAL::Protect_FPU_rounding<true> guard;
+        for (std::size_t w = 0; w < side_of.size(); ++w) {
+          const Interval h = detail::dot(in, detail::sub(g[C].ivertices[w], ip));
+          if (h.inf() > 0) side_of[w] = 1;
+          else if (h.sup() < 0) side_of[w] = -1;
+        }
+      }
       for (int f = 0; f < static_cast<int>(g[C].edges.size()); ++f) {
+        const Edge& EC = scene.objects[C].shape.edges[f];
+        if (side_of[EC.v0] != 2 && side_of[EC.v0] == side_of[EC.v1]) continue;  // does not cross the plane
+        if (!event_maybe(in, ip, g[C].iedges[f], ie0, iu)) continue;
         const auto& [aC, uC] = g[C].edges[f];
         const Rational nu = detail::dot(n, uC);
         if (nu == 0) continue;  // parallel to the plane
@@ -662,8 +792,15 @@ struct Builder {
       const Rational tau = (cuts[i] + cuts[i + 1]) / 2;
       const V3<Rational> q = detail::add(e0, detail::scale(u, tau));
       const V3<Rational> d = detail::sub(q, pv);
-      const bool valid = detail::vertex_tangency(g, A, v, d) < 0 && detail::edge_tangency(scene, g, B, e, d) < 0 &&
-                         free_span(std::vector<Contact_point<Rational>>{{A, true, v, pv}, {B, false, e, q}}, d);
+      const bool valid = filtered([&](auto nt) {
+        using NT = decltype(nt);
+        const V3<NT>& p = vert<NT>(A, v);
+        const auto& [f0, fu] = edge_of<NT>(B, e);
+        const V3<NT> qq = detail::add(f0, detail::scale(fu, as<NT>(tau)));
+        const V3<NT> dd = detail::sub(qq, p);
+        return detail::vertex_tangency(g, A, v, dd) < 0 && detail::edge_tangency(scene, g, B, e, dd) < 0 &&
+               free_span(std::vector<Contact_point<NT>>{{A, true, v, p}, {B, false, e, qq}}, dd);
+      });
       if (valid) {
         if (open_start >= 0 && node_at(i) >= 0) close_arc(i);  // a node splits the family
         if (open_start < 0) {
@@ -731,9 +868,38 @@ struct Builder {
     return !detail::is_zero(d);
   }
 
+  // The same test on intervals (certain answers only; the caller falls back to family_valid).
+  bool family_valid_interval(const Family& F, const Rational& t, std::vector<int>* order) const {
+    const Interval it = to_interval(t);
+    CGAL::Protect_FPU_rounding<true> guard;
+    auto mob = [&](const Rational& n0, const Rational& n1, const Rational& d0, const Rational& d1) {
+      return (to_interval(n0) + to_interval(n1) * it) / (to_interval(d0) + to_interval(d1) * it);
+    };
+    const Interval si = mob(F.sn0, F.sn1, F.sd0, F.sd1), ri = mob(F.rn0, F.rn1, F.rd0, F.rd1);
+    if (si <= Interval(0) || si >= Interval(1) || ri <= Interval(0) || ri >= Interval(1)) return false;
+    const auto& e1 = g[F.obj[0]].iedges[F.edge[0]];
+    const auto& e2 = g[F.obj[1]].iedges[F.edge[1]];
+    const auto& e3 = g[F.obj[2]].iedges[F.edge[2]];
+    const V3<Interval> P = detail::add(e1.first, detail::scale(e1.second, it));
+    const V3<Interval> Q2 = detail::add(e2.first, detail::scale(e2.second, si));
+    const V3<Interval> Q3 = detail::add(e3.first, detail::scale(e3.second, ri));
+    const V3<Interval> d = detail::sub(Q3, P);
+    for (int i = 0; i < 3; ++i)
+      if (detail::edge_tangency(scene, g, F.obj[i], F.edge[i], d) >= 0) return false;
+    return free_span(std::vector<Contact_point<Interval>>{{F.obj[0], false, F.edge[0], P}, {F.obj[1], false, F.edge[1], Q2},
+                                                         {F.obj[2], false, F.edge[2], Q3}},
+                     d, order);
+  }
+
   bool family_valid(const Family& F, const Rational& t, V3<Rational>* P_out = nullptr, V3<Rational>* d_out = nullptr,
                     std::vector<int>* order = nullptr) {
     if (t <= 0 || t >= 1) return false;
+    if (!P_out && !d_out) {
+      try {
+        return family_valid_interval(F, t, order);
+      } catch (const CGAL::Uncertain_conversion_exception&) {
+      }
+    }
     V3<Rational> P, d;
     Rational s, r;
     if (!family_line(F, t, P, d, s, r)) return false;
@@ -935,6 +1101,33 @@ struct Builder {
       for (int ex = 0; ex < static_cast<int>(g[X].edges.size()); ++ex)
         if (quadruple_maybe({{{A, e1}, {B, e2}, {C, e3}, {X, ex}}})) meet_cuts(F, X, ex, cuts, fs);
     }
+    // Irrational cuts certainly outside every admissible stretch of t (where both Moebius contacts
+    // lie in their edges) cannot bound a valid interval: drop them before the exact sort.
+    {
+      std::vector<std::pair<double, double>> adm;
+      std::vector<Rational> rc{Rational(0), Rational(1)};
+      moebius_cuts(F.sn0, F.sn1, F.sd0, F.sd1, rc);
+      moebius_cuts(F.rn0, F.rn1, F.rd0, F.rd1, rc);
+      std::sort(rc.begin(), rc.end());
+      rc.erase(std::unique(rc.begin(), rc.end()), rc.end());
+      for (std::size_t i = 0; i + 1 < rc.size(); ++i) {
+        if (rc[i] < 0 || rc[i + 1] > 1) continue;
+        V3<Rational> P, d;
+        Rational s, r;
+        const Rational m = (rc[i] + rc[i + 1]) / 2;
+        if (family_line(F, m, P, d, s, r) && s >= 0 && s <= 1 && r >= 0 && r <= 1)
+          adm.push_back({to_interval(rc[i]).inf(), to_interval(rc[i + 1]).sup()});
+      }
+      cuts.erase(std::remove_if(cuts.begin(), cuts.end(),
+                                [&](const Cut& c) {
+                                  if (c.kind != Cut_kind::joint && c.kind != Cut_kind::meet) return false;
+                                  const auto iv = c.t.to_interval();
+                                  for (const auto& [lo, hi] : adm)
+                                    if (!(iv.second < lo || iv.first > hi)) return false;
+                                  return true;
+                                }),
+                 cuts.end());
+    }
     std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.t < b.t; });
     // 3. Walk the intervals between distinct cuts.
     std::vector<std::vector<Cut>> groups;  // cuts at the same parameter
@@ -1040,7 +1233,48 @@ struct Builder {
     push(Root(a0, a1, disc), 1);
   }
 
+  // Interval version of meet_cuts' question: can a root t in [0, 1] of q have sigma(t) in [0, 1]?
+  bool meet_maybe(const Family& F, int X, int ex) const {
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const auto& [ad, ud] = g[X].iedges[ex];
+      const V3<Interval>& aa = g[F.obj[0]].iedges[F.edge[0]].first;
+      const V3<Interval>& ua = g[F.obj[0]].iedges[F.edge[0]].second;
+      const V3<Interval>& a1 = g[F.obj[1]].iedges[F.edge[1]].first;
+      const V3<Interval>& u1 = g[F.obj[1]].iedges[F.edge[1]].second;
+      const V3<Interval>& a2 = g[F.obj[2]].iedges[F.edge[2]].first;
+      const V3<Interval>& u2 = g[F.obj[2]].iedges[F.edge[2]].second;
+      auto lin = [&](const V3<Interval>& u, const V3<Interval>& ax, const V3<Interval>& w) {
+        return std::make_pair(detail::det3(u, detail::sub(ax, aa), w), -detail::det3(u, ua, w));
+      };
+      const auto num = lin(u1, a1, detail::sub(a1, ad));
+      const auto den = lin(u1, a1, ud);
+      const auto f = lin(u2, a2, detail::sub(ad, a2));
+      const auto h = lin(u2, a2, ud);
+      const Interval qa = f.second * den.second + num.second * h.second;
+      const Interval qb = f.first * den.second + f.second * den.first + num.first * h.second + num.second * h.first;
+      const Interval qc = f.first * den.first + num.first * h.first;
+      if (qa.inf() <= 0 && qa.sup() >= 0) return true;
+      const Interval disc = qb * qb - 4 * qa * qc;
+      if (disc.sup() < 0) return false;
+      if (disc.inf() < 0) return true;
+      const Interval sq = CGAL::sqrt(disc);
+      for (const Interval& t : {(-qb - sq) / (2 * qa), (-qb + sq) / (2 * qa)}) {
+        if (t.sup() < 0 || t.inf() > 1) continue;
+        const Interval dn = den.first + den.second * t;
+        if (dn.inf() <= 0 && dn.sup() >= 0) return true;
+        const Interval sigma = (num.first + num.second * t) / dn;
+        if (sigma.sup() < 0 || sigma.inf() > 1) continue;
+        return true;
+      }
+      return false;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+      return true;
+    }
+  }
+
   void meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs) {
+    if (!meet_maybe(F, X, ex)) return;
     const auto& [ad, ud] = g[X].edges[ex];
     const V3<Rational>& aa = F.a[0];
     const V3<Rational>& ua = F.u[0];
@@ -1113,6 +1347,7 @@ struct Builder {
     const int X = F.obj[c.which];
     const Polytope& poly = scene.objects[X].shape;
     const Face& face = poly.faces[c.face];
+    const V3<Interval> iP = to_iv(P), id = to_iv(d);
     int found = -1;
     for (std::size_t i = 0; i < face.vertices.size(); ++i) {
       const int a = face.vertices[i], b = face.vertices[(i + 1) % face.vertices.size()];
@@ -1120,6 +1355,12 @@ struct Builder {
       for (int e = 0; e < static_cast<int>(poly.edges.size()); ++e)
         if ((poly.edges[e].v0 == a && poly.edges[e].v1 == b) || (poly.edges[e].v0 == b && poly.edges[e].v1 == a)) eidx = e;
       if (eidx == F.edge[c.which]) continue;
+      try {  // interval filter: an edge certainly missed needs no exact test
+        CGAL::Protect_FPU_rounding<true> guard;
+        const auto si = detail::meet_parameter(iP, id, g[X].iedges[eidx].first, g[X].iedges[eidx].second);
+        if (si && (*si < Interval(0) || *si > Interval(1))) continue;
+      } catch (const CGAL::Uncertain_conversion_exception&) {
+      }
       const auto s = detail::meet_parameter(P, d, detail::lift<Root>(g[X].edges[eidx].first),
                                             detail::lift<Root>(g[X].edges[eidx].second));
       if (!s) continue;
@@ -1357,7 +1598,10 @@ struct Builder {
       for (int i = 0; i < 3; ++i) arc.features.push_back({first.F.obj[i], false, first.F.edge[i]});
       for (int i = 0; i < 3; ++i) arc.chains.push_back(chain[first.F.obj[i]]);
       V3<Rational> P, d;
-      family_valid(first.F, first.sample_t, &P, &d);
+      {
+        Rational ss, rr;  // validity was established when the piece was found
+        family_line(first.F, first.sample_t, P, d, ss, rr);
+      }
       arc.sample.point = Point_3(P[0], P[1], P[2]);
       arc.sample.direction = Vector_3(d[0], d[1], d[2]);
       for (int i : first.order) arc.sample_order.push_back({first.F.obj[i], false, first.F.edge[i]});
@@ -1411,11 +1655,20 @@ void lap(const char* what, std::chrono::steady_clock::time_point& t0) {
 }
 
 // Sorts nodes and arcs by descriptor (a canonical order, whatever the algorithm and threads).
-Skeleton canonical(const Scene& scene, Skeleton sk) {
+// With `drop_isolated`, vv lines that no arc reaches are dropped: with no plane through them
+// supporting both objects, the two apparent contours cross there and nothing changes
+// topologically (docs/skeleton.md).
+Skeleton canonical(const Scene& scene, Skeleton sk, bool drop_isolated = false) {
+  std::vector<int> degree(sk.nodes.size(), 0);
+  for (const auto& a : sk.arcs)
+    for (int e : a.ends)
+      if (e >= 0) ++degree[e];
   std::vector<std::pair<std::string, int>> nd;
-  for (int i = 0; i < static_cast<int>(sk.nodes.size()); ++i) nd.push_back({node_descriptor(scene, sk.nodes[i]), i});
+  for (int i = 0; i < static_cast<int>(sk.nodes.size()); ++i)
+    if (!drop_isolated || degree[i] > 0 || sk.nodes[i].kind != Node_kind::vv)
+      nd.push_back({node_descriptor(scene, sk.nodes[i]), i});
   std::sort(nd.begin(), nd.end());
-  std::vector<int> renum(sk.nodes.size());
+  std::vector<int> renum(sk.nodes.size(), -1);
   Skeleton out;
   for (int i = 0; i < static_cast<int>(nd.size()); ++i) {
     renum[nd[i].second] = i;
@@ -1457,7 +1710,7 @@ Skeleton brute_force_skeleton(const Scene& scene) {
   lap("ev", t0);
   b.eee_arcs();
   lap("eee", t0);
-  return canonical(scene, std::move(b.out));
+  return canonical(scene, std::move(b.out), true);
 }
 
 Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
@@ -1512,7 +1765,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   // Phase 3: eee arcs and eeee nodes, walking from the vee nodes.
   main.eee_walk();
   lap("eee arcs + eeee nodes", t0);
-  return canonical(scene, std::move(main.out));
+  return canonical(scene, std::move(main.out), true);
 }
 
 }  // namespace penumbra

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <optional>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -50,7 +51,8 @@ bool is_zero(const V3<FT>& a) {
 }
 template <class FT>
 int sgn(const FT& x) {
-  return static_cast<int>(CGAL::sign(x));
+  const CGAL::Sign s = CGAL::sign(x);  // an uncertain interval throws here
+  return static_cast<int>(s);
 }
 
 inline V3<Rational> v3(const Point_3& p) { return {p.x(), p.y(), p.z()}; }
@@ -71,7 +73,29 @@ struct Object_geometry {
   std::vector<V3<Interval>> ivertices;
   std::vector<std::pair<V3<Interval>, V3<Interval>>> iedges;
   std::vector<V3<Interval>> inormals;
+  std::vector<std::pair<V3<Interval>, Interval>> ihalfspaces;
 };
+
+// The object's data in the number type NT (Rational: exact; Interval: filter).
+template <class NT>
+struct Access;
+template <>
+struct Access<Rational> {
+  static const V3<Rational>& normal(const Object_geometry& o, int f) { return o.face_normals[f]; }
+  static const std::vector<std::pair<V3<Rational>, Rational>>& halfspaces(const Object_geometry& o) { return o.halfspaces; }
+};
+template <>
+struct Access<Interval> {
+  static const V3<Interval>& normal(const Object_geometry& o, int f) { return o.inormals[f]; }
+  static const std::vector<std::pair<V3<Interval>, Interval>>& halfspaces(const Object_geometry& o) { return o.ihalfspaces; }
+};
+template <class FT>
+struct Access_of {  // Root coordinates meet rational data
+  static const V3<Rational>& normal(const Object_geometry& o, int f) { return o.face_normals[f]; }
+  static const std::vector<std::pair<V3<Rational>, Rational>>& halfspaces(const Object_geometry& o) { return o.halfspaces; }
+};
+template <class FT>
+using Data = typename std::conditional<std::is_same<FT, Interval>::value, Access<Interval>, Access_of<FT>>::type;
 
 std::vector<Object_geometry> object_geometry(const Scene& scene);
 
@@ -81,8 +105,8 @@ std::vector<Object_geometry> object_geometry(const Scene& scene);
 template <class FT>
 int edge_tangency(const Scene& scene, const std::vector<Object_geometry>& g, int o, int e, const V3<FT>& d) {
   const Edge& E = scene.objects[o].shape.edges[e];
-  const int a = sgn(dot(d, g[o].face_normals[E.face_left]));
-  const int b = sgn(dot(d, g[o].face_normals[E.face_right]));
+  const int a = sgn(dot(d, Data<FT>::normal(g[o], E.face_left)));
+  const int b = sgn(dot(d, Data<FT>::normal(g[o], E.face_right)));
   return a * b;
 }
 
@@ -92,7 +116,7 @@ template <class FT>
 int vertex_tangency(const std::vector<Object_geometry>& g, int o, int v, const V3<FT>& d) {
   bool pos = false, neg = false, zero = false;
   for (int f : g[o].vertex_faces[v]) {
-    const int s = sgn(dot(d, g[o].face_normals[f]));
+    const int s = sgn(dot(d, Data<FT>::normal(g[o], f)));
     if (s > 0) pos = true;
     else if (s < 0) neg = true;
     else zero = true;
@@ -108,7 +132,7 @@ bool segment_meets(const std::vector<Object_geometry>& g, int o, const V3<FT>& a
   bool has_lo = false, has_hi = false;
   FT lo(0), hi(1);
   has_lo = has_hi = true;
-  for (const auto& [n, c] : g[o].halfspaces) {
+  for (const auto& [n, c] : Data<FT>::halfspaces(g[o])) {
     const FT f0 = dot(a, n) + c;
     const FT f1 = dot(b, n) + c;
     const FT slope = f1 - f0;

@@ -17,12 +17,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <iostream>
-#include <array>
 #include <map>
 #include <optional>
 #include <queue>
+#include <random>
 #include <set>
 #include <string>
 #include <tuple>
@@ -276,8 +277,7 @@ std::pair<Vector_3, Vector_3> frame(const Vector_3& d) {
   if (CGAL::cross_product(d, k) == CGAL::NULL_VECTOR) k = Vector_3(0, 1, 0);
   Vector_3 U = CGAL::cross_product(d, k);
   Vector_3 W = CGAL::cross_product(d, U);
-  // Scale to the size of d (exactly: by |d|^2 / max|coordinate| is not needed; any scale works,
-  // but comparable sizes keep the window square-ish).
+  // Any scale works; the same largest |coordinate| as d keeps the window roughly square.
   auto maxabs = [](const Vector_3& v) {
     Rational m = 0;
     for (int i = 0; i < 3; ++i) m = std::max(m, CGAL::abs(v[i]));
@@ -332,7 +332,7 @@ struct Picture {
   int n = 0;
   std::vector<Sample> px;
   std::set<int> visible;                    // labels present (-1 = nothing hit)
-  std::map<int, int> components;            // label -> number of 4-connected pieces
+  std::map<int, int> components;            // label -> number of pieces (see kMinPiece)
   std::set<std::pair<int, int>> adjacent;   // unordered label pairs that touch
   std::set<std::pair<int, int>> overlapping;  // object pairs hit by one same ray
   std::set<int> seen_in_overlap(int a, int b) const {
@@ -390,6 +390,8 @@ struct Caster {
   }
 };
 
+constexpr int kMinPiece = 8;
+
 // Directions proportional to centre + h (a U + b W), (U, W) = frame(d), on an n x n grid of
 // (a, b) over about [-half, half]^2 (h = half / (n - 1)).
 Picture picture(const std::vector<Halfspaces>& objs, const Point_3& o, const Vector_3& d, const Vector_3& centre,
@@ -417,11 +419,12 @@ Picture picture(const std::vector<Halfspaces>& objs, const Point_3& o, const Vec
     if (y + 1 < n && pic.px[i + 1].label != s.label)
       pic.adjacent.insert(std::minmax(s.label, pic.px[i + 1].label));
     if (seen[i]) continue;
-    ++pic.components[s.label];
+    int size = 0;
     std::queue<int> q;
     q.push(i);
     seen[i] = 1;
     while (!q.empty()) {
+      ++size;
       const int c = q.front();
       q.pop();
       const int cx = c / n, cy = c % n;
@@ -435,6 +438,11 @@ Picture picture(const std::vector<Halfspaces>& objs, const Point_3& o, const Vec
         }
       }
     }
+    // Pieces: 4-connected components of at least kMinPiece samples. The regions whose pieces are
+    // counted (ev-1, eee-F1/F2) all reach the window's border, so smaller components are only
+    // samples cut off near the sharp tip of a region, not pieces.
+    if (size >= kMinPiece) ++pic.components[s.label];
+    else pic.components.emplace(s.label, 0);
   }
   return pic;
 }
@@ -566,9 +574,14 @@ void check_meaning(const Scene& scene, const Case& c, const Vector_3& d, Germ g)
     m = m / s;
   }
   const Point_3 o1 = o + delta * m, o2 = o - delta * m;
-  if (!c.ev) ASSERT_NE(sign_of(F(o1)), sign_of(F(o2))) << "the origin does not cross the eee surface";
-  const int N = 48;
-  const Rational half = Rational(3, 2) * delta;
+  if (!c.ev) {
+    ASSERT_NE(sign_of(F(o1)), sign_of(F(o2))) << "the origin does not cross the eee surface";
+  }
+  // Window: the change happens within about delta of its centre, but for ev a thin sector between
+  // E's boundary and a side of V's wedge (down to about 26 degrees in the random configurations)
+  // only shows at a few times that distance, hence the larger window.
+  const int N = c.ev ? 64 : 48;
+  const Rational half = (c.ev ? Rational(4) : Rational(3, 2)) * delta;
   // The window is centred on the direction, from the displaced origin, of the vertex (ev) or of
   // the middle contact (eee): the change happens within about delta of it.
   const Point_3 focus = c.ev ? contact[0] : contact[std::find(role_obj.begin(), role_obj.end(), order[1].second) -
@@ -576,7 +589,16 @@ void check_meaning(const Scene& scene, const Case& c, const Vector_3& d, Germ g)
   auto centre = [&](const Point_3& from) { return (focus - from) / (((focus - from) * d) / dd); };
   const Picture p1 = picture(objs, o1, d, centre(o1), half, N), p2 = picture(objs, o2, d, centre(o2), half, N);
   const std::string show = "side +:\n" + ascii(p1, scene) + "side -:\n" + ascii(p2, scene);
+  // PENUMBRA_GERMS_DUMP=1 prints every pair of pictures (for looking at them by hand).
   if (std::getenv("PENUMBRA_GERMS_DUMP")) std::cout << c.file << " " << germ_name(g) << "\n" << show;
+  std::string config;
+  for (const Scene_object& ob : scene.objects) {
+    config += ob.name + ":";
+    for (const Point_3& v : ob.shape.vertices)
+      config += " (" + to_string(v.x()) + "," + to_string(v.y()) + "," + to_string(v.z()) + ")";
+    config += "\n";
+  }
+  SCOPED_TRACE(config);
   int which = -2;
   const int t = observed_type(p1, p2, &which);
   EXPECT_EQ(t, germ_type(g)) << show;
@@ -781,10 +803,143 @@ TEST(Germs, Preconditions) {
 }
 
 TEST(Germs, BruteForceMeaning) {
+  // The germs computed by ev_germ / eee_germ (equal to the expected ones: HandMadeConfigurations)
+  // must mean what the brute force sees.
   for (const Case& c : cases()) {
     const Scene s = germ_scene(c.file);
-    check_meaning(s, c, c.dir, c.expected);
-    check_meaning(s, c, -c.dir, c.reversed);
+    check_meaning(s, c, c.dir, germ_of(s, c, {c.point, c.dir}));
+    check_meaning(s, c, -c.dir, germ_of(s, c, {c.point, -c.dir}));
+  }
+}
+
+namespace {
+
+// Random tangent configurations along the line y = 0, z = 5 (direction +x or -x), for the brute
+// force: the germ is computed by ev_germ / eee_germ and its meaning checked by ray casting.
+// Only mt19937's raw output is used (standardised), so the configurations are the same everywhere.
+struct Random_case {
+  Scene scene;
+  Case c;
+};
+
+Rational pick(std::mt19937& rng, std::initializer_list<const char*> values) {
+  const auto* p = values.begin() + rng() % values.size();
+  return R(*p);
+}
+
+// Normals of the planes through the line and an edge, as (y, z) directions 45 degrees apart.
+const int kDirs[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+
+Scene_object make_object(const std::string& name, const std::vector<Point_3>& pts) {
+  Scene_object o;
+  o.name = name;
+  o.shape = make_polytope(pts);
+  o.origin = "generated";
+  return o;
+}
+
+Random_case random_eee(std::mt19937& rng, int k) {
+  int dir[3];
+  for (;;) {
+    for (int& x : dir) x = rng() % 8;
+    bool ok = true;
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        if (dir[i] == dir[j] || (dir[i] - dir[j] + 8) % 8 == 4) ok = false;  // D_XY = 0
+    if (ok) break;
+  }
+  std::vector<int> t = {2, 4, 6};
+  std::shuffle(t.begin(), t.end(), rng);
+  Random_case r;
+  r.c.file = "random eee #" + std::to_string(k);
+  r.c.ev = false;
+  r.scene.source = r.c.file;
+  const char* names[3] = {"P", "Q", "S"};
+  for (int i = 0; i < 3; ++i) {
+    const Vector_3 n(0, kDirs[dir[i]][0], kDirs[dir[i]][1]);   // object side
+    const Vector_3 w(0, -kDirs[dir[i]][1], kDirs[dir[i]][0]);  // edge direction in the (y, z) plane
+    const Point_3 c(t[i], 0, 5);
+    const Vector_3 u = pick(rng, {"1", "1.25", "1.5", "-1", "-1.25", "-1.5"}) * w +
+                       pick(rng, {"-0.25", "-0.125", "0", "0.125", "0.25"}) * X;
+    std::vector<Point_3> pts = {c - u, c + u};
+    const int extra = rng() % 2 ? 1 : 2;  // a flat triangle or a tetrahedron
+    while (static_cast<int>(pts.size()) < 2 + extra) {
+      const Point_3 q = c + pick(rng, {"0.5", "1", "1.5"}) * n + pick(rng, {"-1", "-0.5", "0", "0.5", "1"}) * w +
+                        pick(rng, {"-0.25", "-0.125", "0.125", "0.25"}) * X;
+      if (pts.size() == 3 && CGAL::orientation(pts[0], pts[1], pts[2], q) == CGAL::COPLANAR) continue;
+      pts.push_back(q);
+    }
+    r.scene.objects.push_back(make_object(names[i], pts));
+    r.c.features.push_back({names[i], {pts[0], pts[1]}});
+  }
+  r.c.point = Point_3(0, 0, 5);
+  r.c.dir = rng() % 2 ? X : -X;
+  return r;
+}
+
+Random_case random_ev(std::mt19937& rng, int k) {
+  const int de = rng() % 8;
+  const Vector_3 n(0, kDirs[de][0], kDirs[de][1]);
+  const Vector_3 w(0, -kDirs[de][1], kDirs[de][0]);
+  const int sV = rng() % 2 ? 1 : -1, sE = rng() % 2 ? 1 : -1;
+  const bool v_first = rng() % 2;
+  const Point_3 v(v_first ? 2 : 4, 0, 5), c(v_first ? 4 : 2, 0, 5);
+  Random_case r;
+  r.c.file = "random ev #" + std::to_string(k);
+  r.c.ev = true;
+  r.scene.source = r.c.file;
+  // V: apex v, generators a n + r a w + x X with a of sign sV and distinct ratios r in
+  // {-2, ..., 2} spanning at least 2 (no face plane at v contains the line's direction; V's wedge
+  // is at least 63 degrees wide and its sides at least 26 degrees from E's boundary, so that the
+  // pictures stay resolvable by the sampling grid).
+  std::vector<Point_3> vp;
+  const int gens = rng() % 2 ? 2 : 3;
+  for (;;) {
+    std::set<int> r;
+    while (static_cast<int>(r.size()) < gens) r.insert(static_cast<int>(rng() % 5) - 2);
+    if (*r.rbegin() - *r.begin() < 2) continue;
+    vp = {v};
+    for (int ratio : r) {
+      const Rational a = pick(rng, {"0.5", "1", "1.5"});
+      vp.push_back(v + (sV * a) * n + (ratio * a) * w + pick(rng, {"-0.25", "-0.125", "0.125", "0.25"}) * X);
+    }
+    break;
+  }
+  // E: edge through c along w (tilted in x), the rest on side sE.
+  const Vector_3 u = pick(rng, {"1", "1.25", "1.5", "-1", "-1.5"}) * w + pick(rng, {"-0.25", "0", "0.25"}) * X;
+  std::vector<Point_3> ep = {c - u, c + u};
+  const int extra = rng() % 2 ? 1 : 2;
+  while (static_cast<int>(ep.size()) < 2 + extra) {
+    const Point_3 q = c + (sE * pick(rng, {"0.5", "1", "1.5"})) * n + pick(rng, {"-1", "0", "1"}) * w +
+                      pick(rng, {"-0.25", "0.125", "0.25"}) * X;
+    if (ep.size() == 3 && CGAL::orientation(ep[0], ep[1], ep[2], q) == CGAL::COPLANAR) continue;
+    ep.push_back(q);
+  }
+  r.scene.objects.push_back(make_object("V", vp));
+  r.scene.objects.push_back(make_object("E", ep));
+  r.c.features = {{"V", {v}}, {"E", {ep[0], ep[1]}}};
+  r.c.point = Point_3(0, 0, 5);
+  r.c.dir = rng() % 2 ? X : -X;
+  return r;
+}
+
+}  // namespace
+
+TEST(Germs, BruteForceMeaningRandomConfigurations) {
+  // PENUMBRA_GERMS_SEED overrides the seed (for exploring more configurations by hand).
+  const char* seed = std::getenv("PENUMBRA_GERMS_SEED");
+  std::mt19937 rng(seed ? static_cast<unsigned>(std::stoul(seed)) : 20240611u);
+  std::map<Germ, int> seen;
+  for (int k = 0; k < 40; ++k) {
+    const Random_case r = k < 24 ? random_eee(rng, k) : random_ev(rng, k);
+    const Germ g = germ_of(r.scene, r.c, {r.c.point, r.c.dir});
+    ++seen[g];
+    EXPECT_EQ(germ_of(r.scene, r.c, {r.c.point, -r.c.dir}), reversed_germ(g)) << r.c.file;
+    check_meaning(r.scene, r.c, r.c.dir, g);
+  }
+  for (Germ g : {Germ::ev1, Germ::ev2, Germ::ev3, Germ::ev4, Germ::eee_V, Germ::eee_W, Germ::eee_F1, Germ::eee_F2}) {
+    EXPECT_GT(seen[g], 0) << germ_name(g) << " never drawn: change the seed";
+    if (std::getenv("PENUMBRA_GERMS_DUMP")) std::cout << germ_name(g) << ": " << seen[g] << "\n";
   }
 }
 
@@ -795,7 +950,8 @@ TEST(Germs, BruteForceMeaningAfterAffineMap) {
   for (const Case& c : cases()) {
     const Scene s = transformed(germ_scene(c.file), a);
     const Case tc = transformed(c, a);
-    ASSERT_EQ(germ_of(s, tc, {tc.point, tc.dir}), c.expected);
-    check_meaning(s, tc, tc.dir, c.expected);
+    const Germ g = germ_of(s, tc, {tc.point, tc.dir});
+    EXPECT_EQ(g, c.expected);
+    check_meaning(s, tc, tc.dir, g);
   }
 }
