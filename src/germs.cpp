@@ -6,6 +6,8 @@
 // parameter tau of the contact point, which is itself an exact rational.
 #include "penumbra/germs.h"
 
+#include <CGAL/FPU.h>
+
 #include <algorithm>
 #include <array>
 #include <sstream>
@@ -48,6 +50,20 @@ namespace {
 }
 
 int sgn(const Rational& r) { return sign_of(r); }
+
+// Sign of n.(x - o), filtered: interval arithmetic first, rationals when the interval is unsure.
+int side_sign(const Vector_3& n, const Point_3& x, const Point_3& o) {
+  const Interval nx = to_interval(n.x()), ny = to_interval(n.y()), nz = to_interval(n.z());
+  const Interval dx = to_interval(x.x()), dy = to_interval(x.y()), dz = to_interval(x.z());
+  const Interval ox = to_interval(o.x()), oy = to_interval(o.y()), oz = to_interval(o.z());
+  {
+    CGAL::Protect_FPU_rounding<true> guard;
+    const Interval v = nx * (dx - ox) + ny * (dy - oy) + nz * (dz - oz);
+    if (v.inf() > 0) return 1;
+    if (v.sup() < 0) return -1;
+  }
+  return sgn(n * (x - o));
+}
 
 Rational det3(const Vector_3& a, const Vector_3& b, const Vector_3& c) {
   return CGAL::cross_product(a, b) * c;
@@ -122,7 +138,7 @@ Edge_contact edge_contact(const char* fn, const Scene& scene, const Oriented_lin
   Vector_3 n = uxd;
   int side = 0;
   for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-    const int s = sgn(n * (P.vertices[i] - c.point));
+    const int s = side_sign(n, P.vertices[i], c.point);
     if (s == 0) continue;
     if (side != 0 && s != side)
       fail(fn, "the plane through the line and " + describe(scene, f) + " does not support its object");
@@ -184,7 +200,7 @@ Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, con
   auto side_of = [&](const Polytope& P, const Feature& f, const char* role, auto on_plane_ok) {
     int side = 0;
     for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-      const int s = sgn(m * (P.vertices[i] - e0));
+      const int s = side_sign(m, P.vertices[i], e0);
       if (s == 0) {
         if (!on_plane_ok(i))
           fail(fn, std::string("degenerate: vertex ") + std::to_string(i) + " of the " + role + " object '" +

@@ -45,6 +45,14 @@ Skeleton_stats Skeleton::stats() const {
   for (const auto& a : arcs) {
     if (a.kind == Arc_kind::ev) ++s.ev;
     else ++s.eee;
+    if (a.up < 0) {
+      ++s.no_trace;
+    } else if (a.germ_known) {
+      ++s.germ[static_cast<int>(a.germ[a.up])];
+      ++s.type[germ_type(a.germ[a.up])];
+    }
+    if (a.relevant_a) ++s.relevant_a;
+    if (a.relevant_b) ++s.relevant_b;
   }
   return s;
 }
@@ -789,7 +797,7 @@ struct Builder {
     };
     for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
       if (cuts[i] == cuts[i + 1]) continue;
-      const Rational tau = (cuts[i] + cuts[i + 1]) / 2;
+      const Rational tau = simple_between(cuts[i], cuts[i + 1]);
       const V3<Rational> q = detail::add(e0, detail::scale(u, tau));
       const V3<Rational> d = detail::sub(q, pv);
       const bool valid = filtered([&](auto nt) {
@@ -937,11 +945,32 @@ struct Builder {
   static Root to_root(const Rational& x) { return Root(x); }
 
   // Rational strictly between lo < hi.
+  // The rational with the smallest denominator in the closed interval [a, b] (a <= b): small
+  // sample lines keep every later exact computation cheap.
+  static Rational simplest_in(const Rational& a, const Rational& b) {
+    if (a <= 0 && b >= 0) return Rational(0);
+    if (b < 0) return -simplest_in(-b, -a);
+    // 0 < a <= b
+    CGAL::Gmpz fl;
+    mpz_fdiv_q(fl.mpz(), a.numerator().mpz(), a.denominator().mpz());
+    if (Rational(fl) == a) return a;
+    const Rational up = Rational(fl) + 1;
+    if (up <= b) return up;
+    // a and b share the integer part fl: recurse on the reciprocals of the fractional parts.
+    return Rational(fl) + 1 / simplest_in(1 / (b - Rational(fl)), 1 / (a - Rational(fl)));
+  }
+
+  static Rational simple_between(const Rational& lo, const Rational& hi) {
+    // A closed sub-interval well inside (lo, hi), then its simplest rational.
+    const Rational w = (hi - lo) / 4;
+    return simplest_in(lo + w, hi - w);
+  }
+
   static Rational between(const Root& lo, const Root& hi) {
     const auto il = lo.to_interval(), ih = hi.to_interval();
     Rational L = Rational(il.first) - 1, U = Rational(ih.second) + 1;
     if (il.second < ih.first) {
-      const Rational m = (Rational(il.second) + Rational(ih.first)) / 2;
+      const Rational m = simple_between(Rational(il.second), Rational(ih.first));
       if (lo < Root(m) && Root(m) < hi) return m;
     }
     // Bisection with exact comparisons.
@@ -1645,6 +1674,140 @@ std::string arc_descriptor(const Scene& s, const Skeleton& sk, const Skeleton_ar
   return t;
 }
 
+
+namespace {
+void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, const Skeleton& sk, Skeleton_arc& a,
+                  std::vector<Degeneracy>& degeneracies);
+}  // namespace
+
+void annotate_arcs(const Scene& scene, Skeleton& sk) {
+  const auto geo = detail::object_geometry(scene);
+  const int nthreads = std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
+  std::vector<std::vector<Degeneracy>> degs(nthreads);
+  std::atomic<std::size_t> next{0};
+  auto work = [&](int t) {
+    for (std::size_t i = next++; i < sk.arcs.size(); i = next++) annotate_arc(scene, geo, sk, sk.arcs[i], degs[t]);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nthreads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (auto& d : degs)
+    for (auto& x : d) sk.degeneracies.push_back(std::move(x));
+  std::sort(sk.degeneracies.begin(), sk.degeneracies.end(),
+            [](const Degeneracy& x, const Degeneracy& y) { return std::tie(x.kind, x.description) < std::tie(y.kind, y.description); });
+}
+
+namespace {
+void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, const Skeleton& sk, Skeleton_arc& a,
+                  std::vector<Degeneracy>& degeneracies) {
+  {
+    const Oriented_line fwd = a.sample;
+    const Oriented_line back{a.sample.point, -a.sample.direction};
+    try {
+      if (a.kind == Arc_kind::ev) {
+        a.germ[0] = ev_germ(scene, fwd, a.features[0], a.features[1]);
+        a.germ[1] = ev_germ(scene, back, a.features[0], a.features[1]);
+      } else {
+        a.germ[0] = eee_germ(scene, fwd, a.features[0], a.features[1], a.features[2]);
+        a.germ[1] = eee_germ(scene, back, a.features[0], a.features[1], a.features[2]);
+      }
+      a.germ_known = true;
+    } catch (const std::invalid_argument& e) {
+      a.germ_known = false;
+      degeneracies.push_back({"arc-germ-degenerate", arc_descriptor(scene, sk, a) + ": " + e.what()});
+    }
+    const int sz = detail::sgn(a.sample.direction.z());
+    a.up = sz > 0 ? 0 : sz < 0 ? 1 : -1;
+    a.tangent_to_light = a.light_last = a.ends_on_light = a.relevant_a = a.relevant_b = false;
+    if (a.up < 0) return;
+    // Contacts in the upward order.
+    std::vector<Feature> order = a.sample_order;
+    if (a.up == 1) std::reverse(order.begin(), order.end());
+    for (const Feature& f : order) a.tangent_to_light = a.tangent_to_light || scene.objects[f.object].light;
+    a.light_last = scene.objects[order.back().object].light;
+    // Past the farthest contact: the first object the ray enters (exact clipping).
+    const V3<Rational> d = detail::v3(a.up == 0 ? a.sample.direction : -a.sample.direction);
+    const V3<Rational> p = detail::v3(a.sample.point);
+    // Position of the farthest contact along d.
+    const auto contact_position = [&](const Feature& f) {
+      const Polytope& P = scene.objects[f.object].shape;
+      if (f.is_vertex) return detail::dot(detail::sub(geo[f.object].vertices[f.index], p), d);
+      const auto& [e0, u] = geo[f.object].edges[f.index];
+      const auto s = detail::meet_parameter(p, d, e0, u);
+      (void)P;
+      return detail::dot(detail::sub(detail::add(e0, detail::scale(u, s ? *s : Rational(0))), p), d);
+    };
+    const Rational last = contact_position(order.back());
+    // Interval pass: objects certainly missed, or certainly entered before the farthest contact,
+    // are out; the others are decided exactly.
+    std::vector<int> maybe;
+    {
+      const Interval il = to_interval(last);
+      CGAL::Protect_FPU_rounding<true> guard;
+      const V3<Interval> ip = to_iv(p), id = to_iv(d);
+      for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o) {
+        bool contact = false;
+        for (const Feature& f : order) contact = contact || f.object == o;
+        if (contact) continue;
+        try {
+          Interval lo(-1e300), hi(1e300);
+          bool has_lo = false, empty = false;
+          for (const auto& [n, c] : geo[o].ihalfspaces) {
+            const Interval f0 = detail::dot(ip, n) + c, sl = detail::dot(id, n);
+            if (sl.inf() <= 0 && sl.sup() >= 0) throw CGAL::Uncertain_conversion_exception("parallel");
+            const Interval t = -f0 / sl;
+            if (sl.inf() > 0) hi = Interval(std::min(hi.inf(), t.inf()), std::min(hi.sup(), t.sup()));
+            else {
+              lo = Interval(std::max(lo.inf(), t.inf()), std::max(lo.sup(), t.sup()));
+              has_lo = true;
+            }
+          }
+          if (hi.sup() < lo.inf()) empty = true;
+          if (empty || !has_lo || lo.sup() < il.inf()) continue;  // certainly missed or entered before
+        } catch (const CGAL::Uncertain_conversion_exception&) {
+        }
+        maybe.push_back(o);
+      }
+    }
+    int first_hit = -1;
+    Rational best;
+    for (int o : maybe) {
+      // lambda with p + lambda d inside: intersect the ranges of n.(p + l d) + c <= 0.
+      bool has_lo = false, empty = false;
+      Rational lo, hi;
+      bool has_hi = false;
+      for (const auto& [n, c] : geo[o].halfspaces) {
+        const Rational f0 = detail::dot(p, n) + c, sl = detail::dot(d, n);
+        if (sl == 0) {
+          if (f0 > 0) empty = true;
+          continue;
+        }
+        const Rational t = -f0 / sl;
+        if (sl > 0) {
+          if (!has_hi || t < hi) hi = t;
+          has_hi = true;
+        } else {
+          if (!has_lo || t > lo) lo = t;
+          has_lo = true;
+        }
+      }
+      if (empty || !has_lo || (has_hi && hi < lo)) continue;  // missed, or not entered from this side
+      if (lo <= last) continue;                               // not past the farthest contact
+      if (first_hit < 0 || lo < best) {
+        first_hit = o;
+        best = lo;
+      }
+    }
+    a.ends_on_light = first_hit >= 0 && scene.objects[first_hit].light;
+    if (!a.germ_known) return;
+    const int type = germ_type(a.germ[a.up]);
+    a.relevant_a = (type == 1 && a.light_last) || (type == 3 && a.ends_on_light);
+    a.relevant_b = type == 2 && a.light_last;  // ev-3 / ev-4 with the light behind
+  }
+}
+}  // namespace
+
 namespace {
 
 void lap(const char* what, std::chrono::steady_clock::time_point& t0) {
@@ -1694,6 +1857,91 @@ Skeleton canonical(const Scene& scene, Skeleton sk, bool drop_isolated = false) 
 
 }  // namespace
 
+namespace {
+std::string q(const Rational& r) { return "\"" + to_string(r) + "\""; }
+std::string qv(const Point_3& p) { return "[" + q(p.x()) + ", " + q(p.y()) + ", " + q(p.z()) + "]"; }
+std::string qv(const Vector_3& p) { return "[" + q(p.x()) + ", " + q(p.y()) + ", " + q(p.z()) + "]"; }
+std::string dv(const std::array<double, 3>& a) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", a[0], a[1], a[2]);
+  return buf;
+}
+std::array<double, 3> dbl(const Point_3& p) { return {to_double(p.x()), to_double(p.y()), to_double(p.z())}; }
+std::array<double, 3> dbl(const Vector_3& p) { return {to_double(p.x()), to_double(p.y()), to_double(p.z())}; }
+std::string json_text(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+std::string features_json(const Scene& s, const std::vector<Feature>& fs) {
+  std::string o = "[";
+  for (std::size_t i = 0; i < fs.size(); ++i) o += (i ? ", " : "") + json_text(feature_text(s, fs[i]));
+  return o + "]";
+}
+}  // namespace
+
+std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
+  std::ostringstream os;
+  const Skeleton_stats st = sk.stats();
+  os << "{\n  \"scene\": " << json_text(scene.source) << ",\n  \"stats\": {\"nodes\": " << sk.nodes.size()
+     << ", \"vv\": " << st.vv << ", \"vee\": " << st.vee << ", \"eeee\": " << st.eeee << ", \"arcs\": " << sk.arcs.size()
+     << ", \"ev\": " << st.ev << ", \"eee\": " << st.eee << ", \"relevant_a\": " << st.relevant_a
+     << ", \"relevant_b\": " << st.relevant_b << ", \"no_trace\": " << st.no_trace << ", \"germs\": {";
+  for (int g = 0; g < 8; ++g) os << (g ? ", " : "") << "\"" << germ_name(static_cast<Germ>(g)) << "\": " << st.germ[g];
+  os << "}, \"types\": {";
+  for (int t = 1; t <= 4; ++t) os << (t > 1 ? ", " : "") << "\"" << t << "\": " << st.type[t];
+  os << "}},\n  \"nodes\": [";
+  for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
+    const Skeleton_node& n = sk.nodes[i];
+    os << (i ? ",\n" : "\n") << "    {\"kind\": \"" << node_kind_name(n.kind) << "\", \"features\": " << features_json(scene, n.features)
+       << ", \"order\": " << features_json(scene, n.order) << ", ";
+    if (n.kind == Node_kind::eeee) {
+      os << "\"root\": " << n.root << ", \"line\": {\"disc\": " << q(n.disc) << ", \"point\": [";
+      for (int k = 0; k < 3; ++k) os << (k ? ", " : "") << "[" << q(n.point_a[k]) << ", " << q(n.point_b[k]) << "]";
+      os << "], \"direction\": [";
+      for (int k = 0; k < 3; ++k) os << (k ? ", " : "") << "[" << q(n.dir_a[k]) << ", " << q(n.dir_b[k]) << "]";
+      os << "]}";
+    } else {
+      os << "\"line\": {\"point\": " << qv(n.line.point) << ", \"direction\": " << qv(n.line.direction) << "}";
+    }
+    os << ", \"approx\": {\"point\": " << dv(n.approx_point) << ", \"direction\": " << dv(n.approx_direction) << "}}";
+  }
+  os << "\n  ],\n  \"arcs\": [";
+  for (std::size_t i = 0; i < sk.arcs.size(); ++i) {
+    const Skeleton_arc& a = sk.arcs[i];
+    os << (i ? ",\n" : "\n") << "    {\"kind\": \"" << arc_kind_name(a.kind) << "\", \"features\": " << features_json(scene, a.features);
+    if (a.kind == Arc_kind::eee) {
+      os << ", \"chains\": [";
+      for (std::size_t c = 0; c < a.chains.size(); ++c) {
+        std::vector<Feature> ch;
+        for (int e : a.chains[c]) ch.push_back({a.features[c].object, false, e});
+        os << (c ? ", " : "") << features_json(scene, ch);
+      }
+      os << "]";
+    }
+    os << ", \"ends\": [" << a.ends[0] << ", " << a.ends[1] << "], \"sample\": {\"point\": " << qv(a.sample.point)
+       << ", \"direction\": " << qv(a.sample.direction) << ", \"order\": " << features_json(scene, a.sample_order)
+       << ", \"approx_point\": " << dv(dbl(a.sample.point)) << ", \"approx_direction\": " << dv(dbl(a.sample.direction)) << "}";
+    if (a.germ_known)
+      os << ", \"germ\": [\"" << germ_name(a.germ[0]) << "\", \"" << germ_name(a.germ[1]) << "\"]";
+    os << ", \"up\": " << a.up;
+    if (a.germ_known && a.up >= 0) os << ", \"type_up\": " << germ_type(a.germ[a.up]);
+    os << ", \"tangent_to_light\": " << (a.tangent_to_light ? "true" : "false") << ", \"light_last\": "
+       << (a.light_last ? "true" : "false") << ", \"ends_on_light\": " << (a.ends_on_light ? "true" : "false")
+       << ", \"relevant_a\": " << (a.relevant_a ? "true" : "false") << ", \"relevant_b\": " << (a.relevant_b ? "true" : "false")
+       << "}";
+  }
+  os << "\n  ],\n  \"degeneracies\": [";
+  for (std::size_t i = 0; i < sk.degeneracies.size(); ++i)
+    os << (i ? ",\n" : "\n") << "    {\"kind\": " << json_text(sk.degeneracies[i].kind)
+       << ", \"description\": " << json_text(sk.degeneracies[i].description) << "}";
+  os << "\n  ]\n}\n";
+  return os.str();
+}
+
 Skeleton brute_force_skeleton(const Scene& scene) {
   const auto geo = detail::object_geometry(scene);
   const auto spheres = bounding_spheres(geo);
@@ -1710,7 +1958,9 @@ Skeleton brute_force_skeleton(const Scene& scene) {
   lap("ev", t0);
   b.eee_arcs();
   lap("eee", t0);
-  return canonical(scene, std::move(b.out), true);
+  Skeleton sk = canonical(scene, std::move(b.out), true);
+  annotate_arcs(scene, sk);
+  return sk;
 }
 
 Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
@@ -1765,7 +2015,10 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   // Phase 3: eee arcs and eeee nodes, walking from the vee nodes.
   main.eee_walk();
   lap("eee arcs + eeee nodes", t0);
-  return canonical(scene, std::move(main.out), true);
+  Skeleton sk = canonical(scene, std::move(main.out), true);
+  annotate_arcs(scene, sk);
+  lap("germs", t0);
+  return sk;
 }
 
 }  // namespace penumbra

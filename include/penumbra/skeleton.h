@@ -57,10 +57,30 @@ struct Skeleton_arc {
   std::array<int, 2> ends{{-1, -1}};  // node indices (-1: a closed arc without nodes)
   Oriented_line sample;               // a rational line strictly inside the arc
   std::vector<Feature> sample_order;  // contacts of the sample line in order along its direction
+
+  // Germ of the sample ray for each orientation: [0] along sample.direction, [1] reversed.
+  // germ_known is false when the sample configuration is degenerate for the germ predicates.
+  bool germ_known = false;
+  Germ germ[2] = {Germ::ev1, Germ::ev1};
+
+  // The orientation leaving the receiving plane (z increasing): 0 or 1 as above, -1 when the
+  // sample line is parallel to the plane (no trace). Relevance for the shadow steps, read on the
+  // sample ray in that orientation:
+  int up = -1;
+  bool tangent_to_light = false;  // some contact is a light
+  bool light_last = false;        // the farthest contact is a light
+  bool ends_on_light = false;     // past the farthest contact the ray first enters a light
+  // Arrangement (a): type 1 with a light last, or type 3 ending on a light. Arrangement (b):
+  // type 2 tangent to a light that is behind the occluder.
+  bool relevant_a = false, relevant_b = false;
 };
 
 struct Skeleton_stats {
   std::size_t vv = 0, vee = 0, eeee = 0, ev = 0, eee = 0;
+  std::size_t germ[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // arcs by germ of the orientation leaving the plane
+  std::size_t type[5] = {0, 0, 0, 0, 0};           // arcs by type (index 1..4) of that orientation
+  std::size_t relevant_a = 0, relevant_b = 0;      // arcs used by arrangement (a) / (b) of step 2
+  std::size_t no_trace = 0;                        // arcs parallel to the plane
 };
 
 struct Skeleton {
@@ -69,6 +89,11 @@ struct Skeleton {
   std::vector<Degeneracy> degeneracies;  // configurations the algorithm cannot handle, by name
   Skeleton_stats stats() const;
 };
+
+// Germs (both orientations) and light relevance of every arc, from its sample line (exact).
+// Both algorithms below call it; configurations the germ predicates reject are recorded as
+// degeneracies.
+void annotate_arcs(const Scene& scene, Skeleton& skeleton);
 
 // Reference algorithm: every feature tuple, exact. For tiny scenes only (test oracle).
 Skeleton brute_force_skeleton(const Scene& scene);
@@ -83,6 +108,9 @@ struct Skeleton_options {
 // eeee nodes). Bounding-sphere culling everywhere; exact decisions. Nodes and arcs are sorted
 // by descriptor, so the output is the same for any thread count.
 Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& options = {});
+
+// The skeleton as JSON (docs/skeleton.md): exact numbers as strings, doubles for drawing.
+std::string skeleton_to_json(const Scene& scene, const Skeleton& skeleton);
 
 // Canonical text of a node / arc (kind and features), equal for equal combinatorial objects:
 // used to compare skeletons computed in different ways, independently of order.

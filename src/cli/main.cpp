@@ -32,7 +32,7 @@ usage:
       random scene of the paper's experiments
   penumbra check SCENE
       validate a scene and report what breaks general position
-  penumbra skeleton SCENE [--brute-force] [--threads N]
+  penumbra skeleton SCENE [--brute-force] [--threads N] [-o skeleton.json]
       the topological visibility skeleton: node and arc counts by kind, degeneracies
   penumbra demo [--out DIR]
       run on the built-in scene (four triangles, one of them the light)
@@ -254,7 +254,7 @@ int cmd_check(int argc, char** argv) {
 }
 
 int cmd_skeleton(int argc, char** argv) {
-  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}});
+  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}, {"-o", {1, 1}}});
   if (a.positional.size() != 1) throw Usage_error("skeleton needs one SCENE");
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
@@ -276,7 +276,22 @@ int cmd_skeleton(int argc, char** argv) {
             << "arcs: " << sk.arcs.size() << " (ev " << st.ev << ", eee " << st.eee << "; " << jointed
             << " eee arcs pass " << joints << " edge-to-edge joints within faces)\n"
             << "time: " << secs << " s (" << (brute ? "brute force" : "product algorithm") << ")\n";
-  for (const auto& d : sk.degeneracies) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
+  std::cout << "germs (orientation leaving the plane):";
+  for (int g = 0; g < 8; ++g) std::cout << " " << germ_name(static_cast<Germ>(g)) << " " << st.germ[g];
+  std::cout << "\ntypes:";
+  for (int t = 1; t <= 4; ++t) std::cout << " " << t << ": " << st.type[t];
+  std::cout << "; parallel to the plane: " << st.no_trace << "\n";
+  const double gain2 = sk.arcs.empty() ? 0.0 : 1.0 - static_cast<double>(st.relevant_a + st.relevant_b) / sk.arcs.size();
+  std::cout << "step 2 uses " << st.relevant_a << " arcs in arrangement (a), " << st.relevant_b
+            << " in (b): gain2 = " << gain2 << "\n";
+  std::size_t shown = 0;
+  for (const auto& d : sk.degeneracies)
+    if (shown++ < 20) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
+  if (sk.degeneracies.size() > 20) std::cout << "degenerate: ... " << sk.degeneracies.size() - 20 << " more\n";
+  if (const std::string* o = opt1(a, "-o")) {
+    write_file_atomically(*o, skeleton_to_json(scene, sk));
+    std::cout << "wrote " << *o << "\n";
+  }
   return 0;
 }
 
