@@ -1,6 +1,7 @@
 #include "penumbra/kernel.h"
 
 #include <cctype>
+#include <cmath>
 #include <stdexcept>
 
 namespace penumbra {
@@ -102,7 +103,13 @@ std::string to_string(const Rational& r) {
 
 double to_double(const Rational& r) { return CGAL::to_double(r); }
 
-Interval to_interval(const Rational& r) { return Interval(CGAL::to_interval(r)); }
+Interval to_interval(const Rational& r) {
+  // mpq_get_d truncates towards zero, so the exact value lies within one ulp of d: the two
+  // neighbours of d enclose it (much cheaper than CGAL's MPFR-based conversion).
+  const double d = mpq_get_d(r.mpq());
+  if (!std::isfinite(d) || std::fabs(d) > 1e300) return Interval(CGAL::to_interval(r));
+  return Interval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL));
+}
 
 int sign_of(const Rational& r) { return static_cast<int>(CGAL::sign(r)); }
 

@@ -1810,8 +1810,9 @@ void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, c
 
 namespace {
 
-void lap(const char* what, std::chrono::steady_clock::time_point& t0) {
+void lap(const char* what, std::chrono::steady_clock::time_point& t0, std::vector<std::pair<std::string, double>>& out) {
   const auto t1 = std::chrono::steady_clock::now();
+  out.push_back({what, std::chrono::duration<double>(t1 - t0).count()});
   if (std::getenv("PENUMBRA_SKELETON_TIMES"))
     std::fprintf(stderr, "skeleton %s: %.3f s\n", what, std::chrono::duration<double>(t1 - t0).count());
   t0 = t1;
@@ -1946,26 +1947,30 @@ Skeleton brute_force_skeleton(const Scene& scene) {
   const auto geo = detail::object_geometry(scene);
   const auto spheres = bounding_spheres(geo);
   Builder b(scene, geo, spheres);
+  std::vector<std::pair<std::string, double>> timings;
   auto t0 = std::chrono::steady_clock::now();
   b.vv_nodes();
-  lap("vv", t0);
+  lap("vv", t0, timings);
   b.vee_nodes();
-  lap("vee", t0);
+  lap("vee", t0, timings);
   b.eeee_nodes();
-  lap("eeee", t0);
+  lap("eeee", t0, timings);
   b.index_nodes();
   b.ev_arcs();
-  lap("ev", t0);
+  lap("ev", t0, timings);
   b.eee_arcs();
-  lap("eee", t0);
+  lap("eee", t0, timings);
   Skeleton sk = canonical(scene, std::move(b.out), true);
   annotate_arcs(scene, sk);
+  lap("germs", t0, timings);
+  sk.timings = std::move(timings);
   return sk;
 }
 
 Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   const auto geo = detail::object_geometry(scene);
   const auto spheres = bounding_spheres(geo);
+  std::vector<std::pair<std::string, double>> timings;
   auto t0 = std::chrono::steady_clock::now();
   // Every vertex of the scene, in a fixed order; threads take them in turn.
   std::vector<std::pair<int, int>> verts;
@@ -2007,17 +2012,18 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
     main.out.nodes = std::move(tmp.nodes);
     for (auto& d : tmp.degeneracies) main.out.degeneracies.push_back(std::move(d));
   }
-  lap("vv+vee nodes", t0);
+  lap("vv+vee nodes", t0, timings);
   main.index_nodes();
   // Phase 2: ev arcs, per vertex (ends are looked up among the nodes of phase 1).
   per_vertex(true);
-  lap("ev arcs", t0);
+  lap("ev arcs", t0, timings);
   // Phase 3: eee arcs and eeee nodes, walking from the vee nodes.
   main.eee_walk();
-  lap("eee arcs + eeee nodes", t0);
+  lap("eee arcs + eeee nodes", t0, timings);
   Skeleton sk = canonical(scene, std::move(main.out), true);
   annotate_arcs(scene, sk);
-  lap("germs", t0);
+  lap("germs", t0, timings);
+  sk.timings = std::move(timings);
   return sk;
 }
 

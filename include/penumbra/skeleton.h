@@ -87,6 +87,7 @@ struct Skeleton {
   std::vector<Skeleton_node> nodes;
   std::vector<Skeleton_arc> arcs;
   std::vector<Degeneracy> degeneracies;  // configurations the algorithm cannot handle, by name
+  std::vector<std::pair<std::string, double>> timings;  // seconds per phase of the computation
   Skeleton_stats stats() const;
 };
 
