@@ -51,6 +51,31 @@ namespace {
 
 int sgn(const Rational& r) { return sign_of(r); }
 
+// Sign of n.(P.vertices[i] - o) for many i, filtered with the polytope's interval vertices.
+struct Side_filter {
+  Interval nx, ny, nz, c;
+  const Vector_3& n;
+  const Point_3& o;
+  Side_filter(const Vector_3& n_, const Point_3& o_) : n(n_), o(o_) {
+    nx = to_interval(n.x());
+    ny = to_interval(n.y());
+    nz = to_interval(n.z());
+    const Interval ox = to_interval(o.x()), oy = to_interval(o.y()), oz = to_interval(o.z());
+    CGAL::Protect_FPU_rounding<true> guard;
+    c = -(nx * ox + ny * oy + nz * oz);
+  }
+  int operator()(const Polytope& P, int i) const {
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const auto& w = P.ivertices[i];
+      const Interval v = nx * w[0] + ny * w[1] + nz * w[2] + c;
+      if (v.inf() > 0) return 1;
+      if (v.sup() < 0) return -1;
+    }
+    return sign_of(n * (P.vertices[i] - o));
+  }
+};
+
 // Sign of n.(x - o), filtered: interval arithmetic first, rationals when the interval is unsure.
 int side_sign(const Vector_3& n, const Point_3& x, const Point_3& o) {
   const Interval nx = to_interval(n.x()), ny = to_interval(n.y()), nz = to_interval(n.z());
@@ -137,8 +162,9 @@ Edge_contact edge_contact(const char* fn, const Scene& scene, const Oriented_lin
   // the plane decides the orientation; all of them are checked.
   Vector_3 n = uxd;
   int side = 0;
+  const Side_filter plane_side(n, c.point);
   for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-    const int s = side_sign(n, P.vertices[i], c.point);
+    const int s = plane_side(P, i);
     if (s == 0) continue;
     if (side != 0 && s != side)
       fail(fn, "the plane through the line and " + describe(scene, f) + " does not support its object");
@@ -197,10 +223,11 @@ Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, con
 
   // Side of each object; the plane must support both, and (genericity) contain no other vertex of
   // V than v and no other vertex of E than the edge's endpoints.
+  const Side_filter plane_vs(m, e0);
   auto side_of = [&](const Polytope& P, const Feature& f, const char* role, auto on_plane_ok) {
     int side = 0;
     for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-      const int s = side_sign(m, P.vertices[i], e0);
+      const int s = plane_vs(P, i);
       if (s == 0) {
         if (!on_plane_ok(i))
           fail(fn, std::string("degenerate: vertex ") + std::to_string(i) + " of the " + role + " object '" +

@@ -17,6 +17,8 @@ namespace penumbra {
 namespace {
 
 void set_box(Polytope& P) {
+  P.ivertices.clear();
+  for (const Point_3& p : P.vertices) P.ivertices.push_back({to_interval(p.x()), to_interval(p.y()), to_interval(p.z())});
   for (int i = 0; i < 3; ++i) {
     P.box_lo[i] = std::numeric_limits<double>::infinity();
     P.box_hi[i] = -std::numeric_limits<double>::infinity();

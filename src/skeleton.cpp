@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <deque>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -641,20 +642,34 @@ struct Builder {
   }
 
   // ---- node lookup -------------------------------------------------------------------------
-  std::map<std::string, int> node_index;
+  std::map<std::string, int> own_index;
+  const std::map<std::string, int>* shared_index = nullptr;  // read-only index of another builder
+  const std::map<std::string, int>& node_index() const { return shared_index ? *shared_index : own_index; }
   void index_nodes() {
-    node_index.clear();
-    for (int i = 0; i < static_cast<int>(out.nodes.size()); ++i) node_index[node_descriptor(scene, out.nodes[i])] = i;
+    own_index.clear();
+    for (int i = 0; i < static_cast<int>(out.nodes.size()); ++i) own_index[node_descriptor(scene, out.nodes[i])] = i;
   }
-  int find_node(Node_kind kind, std::vector<Feature> fs, int root = 0) {
+  int find_node(Node_kind kind, std::vector<Feature> fs, int root = 0) const {
     Skeleton_node n;
     n.kind = kind;
     std::sort(fs.begin(), fs.end());
     n.features = fs;
     n.root = root;
-    auto it = node_index.find(node_descriptor(scene, n));
-    return it == node_index.end() ? -1 : it->second;
+    auto it = node_index().find(node_descriptor(scene, n));
+    return it == node_index().end() ? -1 : it->second;
   }
+
+  // eeee nodes found while walking (product algorithm), shared by the walking threads. Node ids
+  // are base + position; canonical() renumbers everything at the end.
+  struct Eeee_registry {
+    std::mutex m;
+    int base = 0;
+    std::map<std::vector<Feature>, std::vector<int>> by_quadruple;
+    std::vector<Skeleton_node> nodes;
+    std::vector<std::vector<Root>> params;  // contact parameter per sorted feature
+    std::vector<Degeneracy> degeneracies;
+  };
+  Eeee_registry* registry = nullptr;
 
   // ---- ev arcs -----------------------------------------------------------------------------
   // Side of every vertex of object o relative to the plane n.(x - p) = 0: +1 / -1 if all on one
@@ -1336,23 +1351,44 @@ struct Builder {
   // The eeee node at a meet cut, if it exists: same four edges, same line (same parameter on the
   // fourth edge).
   std::map<int, std::vector<Root>> eeee_params;  // node index -> contact parameter per sorted feature
-  std::set<std::vector<Feature>> eeee_done;
   std::vector<int> new_eeee;  // product: eeee nodes found on demand, to explore from
   int find_eeee(const Family& F, const Cut& c) {
     std::vector<Feature> fs{{F.obj[0], false, F.edge[0]}, {F.obj[1], false, F.edge[1]}, {F.obj[2], false, F.edge[2]}, c.other};
-    if (product) {
+    if (registry) {
       std::vector<Feature> key = fs;
       std::sort(key.begin(), key.end());
-      if (eeee_done.insert(key).second) {
-        const std::size_t before = out.nodes.size();
-        std::array<Edge_ref, 4> E;
-        for (int i = 0; i < 4; ++i) E[i] = {key[i].object, key[i].index};
-        eeee_candidate(E);
-        for (std::size_t n = before; n < out.nodes.size(); ++n) {
-          node_index[node_descriptor(scene, out.nodes[n])] = static_cast<int>(n);
-          new_eeee.push_back(static_cast<int>(n));
+      const Feature first{F.obj[0], false, F.edge[0]};
+      const int slot = static_cast<int>(std::find(key.begin(), key.end(), first) - key.begin());
+      std::vector<std::pair<int, Root>> cands;
+      {
+        std::unique_lock<std::mutex> lock(registry->m);
+        auto it = registry->by_quadruple.find(key);
+        if (it == registry->by_quadruple.end()) {
+          lock.unlock();
+          // Compute the lines through these four edges on a private builder, then publish them.
+          Builder local(scene, g, spheres);
+          std::array<Edge_ref, 4> E;
+          for (int i = 0; i < 4; ++i) E[i] = {key[i].object, key[i].index};
+          local.eeee_candidate(E);
+          lock.lock();
+          it = registry->by_quadruple.find(key);
+          if (it == registry->by_quadruple.end()) {
+            std::vector<int> ids;
+            for (std::size_t n = 0; n < local.out.nodes.size(); ++n) {
+              ids.push_back(registry->base + static_cast<int>(registry->nodes.size()));
+              registry->nodes.push_back(local.out.nodes[n]);
+              registry->params.push_back(local.eeee_params.at(static_cast<int>(n)));
+              new_eeee.push_back(ids.back());
+            }
+            for (auto& d : local.out.degeneracies) registry->degeneracies.push_back(d);
+            it = registry->by_quadruple.emplace(key, ids).first;
+          }
         }
+        for (int id : it->second) cands.push_back({id, registry->params[id - registry->base][slot]});
       }
+      for (const auto& [id, param] : cands)
+        if (param == c.t) return id;
+      return -1;
     }
     for (int root = 0; root < 2; ++root) {
       const int n = find_node(Node_kind::eeee, fs, root);
@@ -1510,31 +1546,47 @@ struct Builder {
   }
 
   // eee families reachable from the vee nodes (and, transitively, from eeee nodes and joints).
-  void eee_walk() {
-    std::set<std::array<int, 6>> done;
-    std::deque<std::array<int, 6>> queue;
-    auto enqueue = [&](std::array<std::pair<int, int>, 3> t) {
-      std::sort(t.begin(), t.end());
-      if (t[0].first == t[1].first || t[1].first == t[2].first) return;
-      const std::array<int, 6> key{t[0].first, t[0].second, t[1].first, t[1].second, t[2].first, t[2].second};
-      if (done.insert(key).second) queue.push_back(key);
-    };
-    auto from_eeee = [&](int n) {
-      const auto& f = out.nodes[n].features;
-      for (int drop = 0; drop < 4; ++drop) {
+  // New families to walk after the pieces from `first` on: joint continuations.
+  void continuations(std::size_t first, std::vector<std::array<std::pair<int, int>, 3>>& next) const {
+    for (std::size_t i = first; i < pieces.size(); ++i)
+      for (int side = 0; side < 2; ++side) {
+        const auto [slot, other] = pieces[i].joint_next[side];
+        if (slot < 0) continue;
         std::array<std::pair<int, int>, 3> t;
-        int j = 0;
-        for (int i = 0; i < 4; ++i)
-          if (i != drop) t[j++] = {f[i].object, f[i].index};
-        enqueue(t);
+        for (int j = 0; j < 3; ++j) t[j] = {pieces[i].F.obj[j], j == slot ? other : pieces[i].F.edge[j]};
+        next.push_back(t);
       }
+  }
+
+  static void triples_of_eeee(const Skeleton_node& n, std::vector<std::array<std::pair<int, int>, 3>>& next) {
+    for (int drop = 0; drop < 4; ++drop) {
+      std::array<std::pair<int, int>, 3> t;
+      int j = 0;
+      for (int i = 0; i < 4; ++i)
+        if (i != drop) t[j++] = {n.features[i].object, n.features[i].index};
+      next.push_back(t);
+    }
+  }
+
+  void eee_walk(int nthreads) {
+    Eeee_registry reg;
+    reg.base = static_cast<int>(out.nodes.size());
+    std::set<std::array<int, 6>> done;
+    std::vector<std::array<int, 6>> round;
+    auto enqueue_all = [&](std::vector<std::array<std::pair<int, int>, 3>>& ts) {
+      std::vector<std::array<int, 6>> keys;
+      for (auto t : ts) {
+        std::sort(t.begin(), t.end());
+        if (t[0].first == t[1].first || t[1].first == t[2].first) continue;
+        keys.push_back({t[0].first, t[0].second, t[1].first, t[1].second, t[2].first, t[2].second});
+      }
+      std::sort(keys.begin(), keys.end());
+      for (const auto& k : keys)
+        if (done.insert(k).second) round.push_back(k);
     };
+    std::vector<std::array<std::pair<int, int>, 3>> start;
     for (int n = 0; n < static_cast<int>(out.nodes.size()); ++n) {
       const Skeleton_node& node = out.nodes[n];
-      if (node.kind == Node_kind::eeee) {
-        from_eeee(n);
-        continue;
-      }
       if (node.kind != Node_kind::vee) continue;
       Feature w;
       std::vector<std::pair<int, int>> es;
@@ -1548,25 +1600,57 @@ struct Builder {
       for (int e = 0; e < static_cast<int>(P.edges.size()); ++e) {
         if (P.edges[e].v0 != w.index && P.edges[e].v1 != w.index) continue;
         if (detail::edge_tangency(scene, g, w.object, e, d) > 0) continue;
-        enqueue({{{w.object, e}, es[0], es[1]}});
+        start.push_back({{{w.object, e}, es[0], es[1]}});
       }
     }
-    while (!queue.empty()) {
-      const auto t = queue.front();
-      queue.pop_front();
-      const std::size_t before = pieces.size();
-      new_eeee.clear();
-      eee_triple(t[0], t[1], t[2], t[3], t[4], t[5]);
-      for (std::size_t i = before; i < pieces.size(); ++i)
-        for (int side = 0; side < 2; ++side) {
-          const auto [slot, other] = pieces[i].joint_next[side];
-          if (slot < 0) continue;
-          std::array<std::pair<int, int>, 3> next;
-          for (int j = 0; j < 3; ++j) next[j] = {pieces[i].F.obj[j], j == slot ? other : pieces[i].F.edge[j]};
-          enqueue(next);
-        }
-      for (int n : new_eeee) from_eeee(n);
+    enqueue_all(start);
+    std::vector<std::unique_ptr<Builder>> workers;
+    for (int t = 0; t < nthreads; ++t) {
+      workers.emplace_back(new Builder(scene, g, spheres));
+      workers.back()->product = true;
+      workers.back()->shared_index = &own_index;
+      workers.back()->registry = &reg;
     }
+    while (!round.empty()) {
+      std::vector<std::vector<std::array<std::pair<int, int>, 3>>> next(nthreads);
+      std::atomic<std::size_t> cursor{0};
+      auto work = [&](int t) {
+        Builder& b = *workers[t];
+        for (std::size_t i = cursor++; i < round.size(); i = cursor++) {
+          const auto& k = round[i];
+          const std::size_t before = b.pieces.size();
+          b.new_eeee.clear();
+          b.eee_triple(k[0], k[1], k[2], k[3], k[4], k[5]);
+          b.continuations(before, next[t]);
+          if (!b.new_eeee.empty()) {
+            std::lock_guard<std::mutex> lock(reg.m);
+            for (int id : b.new_eeee) triples_of_eeee(reg.nodes[id - reg.base], next[t]);
+          }
+        }
+      };
+      std::vector<std::thread> pool;
+      for (int t = 1; t < nthreads; ++t) pool.emplace_back(work, t);
+      work(0);
+      for (auto& th : pool) th.join();
+      round.clear();
+      std::vector<std::array<std::pair<int, int>, 3>> all;
+      for (auto& v : next) all.insert(all.end(), v.begin(), v.end());
+      enqueue_all(all);
+    }
+    for (auto& w : workers) {
+      for (auto& p : w->pieces) pieces.push_back(std::move(p));
+      for (auto& d : w->out.degeneracies) out.degeneracies.push_back(std::move(d));
+    }
+    for (auto& n : reg.nodes) out.nodes.push_back(std::move(n));
+    for (auto& d : reg.degeneracies) out.degeneracies.push_back(std::move(d));
+    // Pieces come from threads in any order: sort them so that chaining (which piece gives an
+    // arc its sample) does not depend on the scheduling.
+    std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
+      const auto ka = std::make_tuple(a.F.obj[0], a.F.edge[0], a.F.obj[1], a.F.edge[1], a.F.obj[2], a.F.edge[2]);
+      const auto kb = std::make_tuple(b.F.obj[0], b.F.edge[0], b.F.obj[1], b.F.edge[1], b.F.obj[2], b.F.edge[2]);
+      if (ka != kb) return ka < kb;
+      return a.sample_t < b.sample_t;
+    });
     chain_pieces();
   }
 
@@ -1986,7 +2070,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
     for (int t = 0; t < nthreads; ++t) {
       local.emplace_back(new Builder(scene, geo, spheres));
       local.back()->product = true;
-      if (arcs) local.back()->node_index = main.node_index;
+      if (arcs) local.back()->shared_index = &main.own_index;
     }
     std::atomic<std::size_t> next{0};
     auto work = [&](Builder* b) {
@@ -2018,7 +2102,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   per_vertex(true);
   lap("ev arcs", t0, timings);
   // Phase 3: eee arcs and eeee nodes, walking from the vee nodes.
-  main.eee_walk();
+  main.eee_walk(nthreads);
   lap("eee arcs + eeee nodes", t0, timings);
   Skeleton sk = canonical(scene, std::move(main.out), true);
   annotate_arcs(scene, sk);

@@ -322,3 +322,49 @@ TEST(SkeletonProduct, OutputDoesNotDependOnThreads) {
     EXPECT_EQ(a.arcs[i].sample.direction, b.arcs[i].sample.direction);
   }
 }
+
+// A light and one occluder: an ev arc whose plane has both triangles on one side (a supporting
+// plane) has type 1 or 4, one whose plane separates them has type 2 (method.md section 5);
+// light relevance follows: (a) takes the type-1 arcs with the light last, (b) the type-2 arcs
+// with the light behind.
+TEST(Skeleton, GermTypesOfALightAndOneOccluder) {
+  const Scene s = load("two_triangles.json");
+  const Skeleton sk = compute_skeleton(s);
+  ASSERT_FALSE(sk.arcs.empty());
+  int supporting = 0, separating = 0;
+  for (const Skeleton_arc& a : sk.arcs) {
+    ASSERT_TRUE(a.germ_known);
+    ASSERT_GE(a.up, 0);
+    const Feature& v = a.features[0];
+    const Feature& e = a.features[1];
+    const Polytope& PV = s.objects[v.object].shape;
+    const Polytope& PE = s.objects[e.object].shape;
+    const Edge& E = PE.edges[e.index];
+    // Side of each triangle's other vertices relative to plane(v, e), independently.
+    auto side = [&](const Polytope& P) {
+      int sgn = 0;
+      for (const Point_3& w : P.vertices) {
+        const auto o = CGAL::orientation(PV.vertices[v.index], PE.vertices[E.v0], PE.vertices[E.v1], w);
+        if (o != CGAL::COPLANAR) sgn = o == CGAL::POSITIVE ? 1 : -1;
+      }
+      return sgn;
+    };
+    const int type = germ_type(a.germ[a.up]);
+    if (side(PV) == side(PE)) {
+      ++supporting;
+      EXPECT_TRUE(type == 1 || type == 4) << germ_name(a.germ[a.up]);
+    } else {
+      ++separating;
+      EXPECT_EQ(type, 2) << germ_name(a.germ[a.up]);
+    }
+    // The light is the higher triangle: in the upward orientation it is last.
+    EXPECT_TRUE(a.light_last);
+    EXPECT_EQ(a.relevant_a, type == 1);
+    EXPECT_EQ(a.relevant_b, type == 2);
+    // Reversing the ray swaps ev-1/ev-2 and ev-3/ev-4 (the depth order flips).
+    const int g0 = static_cast<int>(a.germ[0]), g1 = static_cast<int>(a.germ[1]);
+    EXPECT_EQ(g0 ^ 1, g1);
+  }
+  EXPECT_GT(supporting, 0);
+  EXPECT_GT(separating, 0);
+}

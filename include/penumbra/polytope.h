@@ -40,6 +40,8 @@ struct Polytope {
   std::array<double, 3> box_lo{}, box_hi{};
   // Number of input points that were not extreme points of the hull (0 in convex position).
   int points_not_extreme = 0;
+  // Interval enclosures of the vertices, for filters only.
+  std::vector<std::array<Interval, 3>> ivertices;
 };
 
 // Builds the exact convex hull of `points`. Throws std::invalid_argument when the points do
