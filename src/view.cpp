@@ -521,6 +521,29 @@ Label View_classifier::classify_light(int light, const Rational& x, const Ration
   return view_test<Rational>(*impl_, scene_, L, cands, x, y);
 }
 
+View_classifier::Local View_classifier::local_visibility(int light, const Rational& x, const Rational& y,
+                                                         const Vector_3& d, const Rational& r) const {
+  if (d.z() <= 0) throw std::invalid_argument("local_visibility: the direction must point away from the plane");
+  const Impl::Light& L = impl_->lights.at(light);
+  std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
+  const Rational cx = d.x() / d.z(), cy = d.y() / d.z();
+  const P2<Rational> corner[4] = {{cx - r, cy - r}, {cx + r, cy - r}, {cx + r, cy + r}, {cx - r, cy + r}};
+  for (int i = 0; i < 4 && !P.empty(); ++i) P = clip(P, corner[i], corner[(i + 1) % 4], +1);
+  if (dim(P) < 2) return Local::no_light;
+  P = hull(P);
+  std::vector<std::vector<P2<Rational>>> fronts;
+  bool occluded = false;
+  for (const Impl::Pair& pr : L.pairs) {
+    if (sgn(sep_value(pr, x, y)) >= 0) continue;  // not in front of the light
+    std::vector<P2<Rational>> Q = projection(*impl_, scene_, pr.object, x, y);
+    if (overlap(P, Q) != Overlap::interior) continue;
+    occluded = true;
+    if (Q.size() >= 3) fronts.push_back(std::move(Q));
+  }
+  if (!occluded) return Local::fully;
+  return covered(P, fronts) ? Local::hidden : Local::partly;
+}
+
 Classification View_classifier::classify(const Rational& x, const Rational& y) const {
   Classification c;
   for (int i = 0; i < static_cast<int>(lights_.size()); ++i) c.per_light.push_back(classify_light(i, x, y));

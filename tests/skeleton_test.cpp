@@ -368,3 +368,132 @@ TEST(Skeleton, GermTypesOfALightAndOneOccluder) {
   EXPECT_GT(supporting, 0);
   EXPECT_GT(separating, 0);
 }
+
+#include "penumbra/view.h"
+
+namespace {
+
+// Whether the closed segment [a, b] meets object o (exact, independent of the skeleton code).
+bool segment_meets_object(const Scene& s, int o, const Point_3& a, const Point_3& b) {
+  const Polytope& P = s.objects[o].shape;
+  std::vector<std::pair<Vector_3, Rational>> h;
+  for (const Face& f : P.faces) h.push_back({f.plane.orthogonal_vector(), f.plane.d()});
+  if (P.flat) {
+    const Vector_3 n = P.faces[0].plane.orthogonal_vector();
+    const auto& cyc = P.faces[0].vertices;
+    for (std::size_t i = 0; i < cyc.size(); ++i) {
+      const Point_3& u = P.vertices[cyc[i]];
+      const Point_3& w = P.vertices[cyc[(i + 1) % cyc.size()]];
+      const Vector_3 m = CGAL::cross_product(w - u, n);
+      h.push_back({m, -(m * (u - CGAL::ORIGIN))});
+    }
+  }
+  Rational lo = 0, hi = 1;
+  for (const auto& [n, c] : h) {
+    const Rational f0 = n * (a - CGAL::ORIGIN) + c, f1 = n * (b - CGAL::ORIGIN) + c;
+    if (f0 == f1) {
+      if (f0 > 0) return false;
+      continue;
+    }
+    const Rational t = -f0 / (f1 - f0);
+    if (f1 > f0) hi = std::min(hi, t);
+    else lo = std::max(lo, t);
+  }
+  return lo <= hi;
+}
+
+}  // namespace
+
+// The germ types against the exact classifier's local view: from points just on either side of
+// an arc's trace, near the arc's sample ray (leaving the plane), a piece of the light appears or
+// vanishes exactly for the arcs of arrangement (a) (type 1 with the light last, type 3 ending on
+// the light), the light starts being hidden exactly for those of arrangement (b) (type 2, light
+// behind), and for every other arc that touches or reaches a light nothing changes.
+TEST(Skeleton, GermTypesAgreeWithTheClassifiersLocalView) {
+  int checked_a = 0, checked_b = 0, checked_other = 0;
+  for (const char* fam : {"cube", "slices", "cone"})
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      Generator_options g;
+      g.family = parse_family(fam);
+      g.k = 5;
+      g.p = 6;
+      g.seed = seed;
+      const Scene s = generate_scene(g);
+      const Skeleton sk = compute_skeleton(s);
+      const View_classifier vc(s);
+      const int light = vc.lights()[0];
+      const Rational r(1, 1000), delta(1, 10000000);
+      for (const Skeleton_arc& a : sk.arcs) {
+        if (!a.germ_known || a.up < 0 || !(a.tangent_to_light || a.ends_on_light)) continue;
+        const Vector_3 D = a.up == 0 ? a.sample.direction : -a.sample.direction;
+        const Point_3& P = a.sample.point;
+        const Point_3 q0 = P - (P.z() / D.z()) * D;  // where the upward ray leaves the plane
+        // The ray from the plane must see the configuration: free up to the farthest contact
+        // (contact objects are tangent and meet the line only at their contacts).
+        std::set<int> contacts;
+        Point_3 last = q0;
+        Rational last_pos = 0;
+        for (const Feature& f : a.sample_order) {
+          contacts.insert(f.object);
+          const Polytope& PF = s.objects[f.object].shape;
+          Point_3 c;
+          if (f.is_vertex) {
+            c = PF.vertices[f.index];
+          } else {
+            const Edge& E = PF.edges[f.index];
+            const Vector_3 u = PF.vertices[E.v1] - PF.vertices[E.v0];
+            const Vector_3 ud = CGAL::cross_product(u, D);
+            const Rational tau = (CGAL::cross_product(P - PF.vertices[E.v0], D) * ud) / ud.squared_length();
+            c = PF.vertices[E.v0] + tau * u;
+          }
+          const Rational pos = (c - q0) * D;
+          if (pos > last_pos) {
+            last_pos = pos;
+            last = c;
+          }
+        }
+        // From the plane to the farthest contact nothing else may stand in the way (past it, the
+        // first object entered is a light exactly when ends_on_light).
+        bool blocked = false;
+        for (int o = 0; o < static_cast<int>(s.objects.size()); ++o) {
+          if (contacts.count(o)) continue;
+          if (segment_meets_object(s, o, q0, last)) blocked = true;
+        }
+        if (blocked) continue;
+        // Across the trace: along the normal of plane(v, e) for ev arcs, a fixed transverse
+        // direction for eee arcs.
+        Vector_3 w(1, 2, 0);
+        if (a.kind == Arc_kind::ev) {
+          const Polytope& PV = s.objects[a.features[0].object].shape;
+          const Polytope& PE = s.objects[a.features[1].object].shape;
+          const Edge& E = PE.edges[a.features[1].index];
+          const Vector_3 n = CGAL::cross_product(PE.vertices[E.v1] - PE.vertices[E.v0],
+                                                 PV.vertices[a.features[0].index] - PE.vertices[E.v0]);
+          w = Vector_3(n.x(), n.y(), 0);
+          if (w == CGAL::NULL_VECTOR) continue;
+          const Rational m = std::max(CGAL::abs(w.x()), CGAL::abs(w.y()));
+          w = w / m;
+        }
+        const Point_3 qp = q0 + delta * w, qm = q0 - delta * w;
+        const auto lp = vc.local_visibility(0, qp.x(), qp.y(), D, r);
+        const auto lm = vc.local_visibility(0, qm.x(), qm.y(), D, r);
+        using L = View_classifier::Local;
+        const std::string what = std::string(fam) + " seed " + std::to_string(seed) + ": " +
+                                 arc_descriptor(s, sk, a) + " " + germ_name(a.germ[a.up]);
+        if (a.relevant_a) {
+          EXPECT_TRUE((lp == L::hidden && lm == L::partly) || (lp == L::partly && lm == L::hidden)) << what;
+          ++checked_a;
+        } else if (a.relevant_b) {
+          EXPECT_TRUE((lp == L::fully && lm == L::partly) || (lp == L::partly && lm == L::fully)) << what;
+          ++checked_b;
+        } else {
+          EXPECT_EQ(static_cast<int>(lp), static_cast<int>(lm)) << what;
+          ++checked_other;
+        }
+      }
+    }
+  std::cout << checked_a << " arcs of (a), " << checked_b << " of (b), " << checked_other << " others checked\n";
+  EXPECT_GT(checked_a, 5);
+  EXPECT_GT(checked_b, 5);
+  EXPECT_GT(checked_other, 5);
+}

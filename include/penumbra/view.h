@@ -54,6 +54,13 @@ class View_classifier {
   // Only light number `light` (a position in Scene::light_indices()).
   Label classify_light(int light, const Rational& x, const Rational& y) const;
 
+  // The light as seen from (x, y) near one direction: the part of proj(L) inside the square of
+  // half-size r around the image (d.x/d.z, d.y/d.z) of direction d (d.z > 0) in the projection
+  // plane, decided exactly like classify_light: no_light (that part has no area), hidden
+  // (covered by the objects in front), partly, fully (no object in front hides any of it).
+  enum class Local { no_light, hidden, partly, fully };
+  Local local_visibility(int light, const Rational& x, const Rational& y, const Vector_3& d, const Rational& r) const;
+
   const Scene& scene() const { return scene_; }
   const std::vector<int>& lights() const { return lights_; }
 
