@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   g.k = 10;
   g.p = 16;
   int threads = 2;
-  bool header = true, brute = false;
+  bool header = true, brute = false, classical = false;
   std::string family = "cube", commit = PENUMBRA_GIT_COMMIT;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -40,9 +40,10 @@ int main(int argc, char** argv) {
     else if (a == "--commit") commit = next();
     else if (a == "--no-header") header = false;
     else if (a == "--brute-force") brute = true;
+    else if (a == "--classical") classical = true;
     else {
       std::cerr << "usage: skeleton_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--threads T] "
-                   "[--brute-force] [--no-header] [--commit ID]\n";
+                   "[--brute-force] [--classical] [--no-header] [--commit ID]\n";
       return 2;
     }
   }
@@ -52,25 +53,33 @@ int main(int argc, char** argv) {
   const double t_generate = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Skeleton_options opt;
   opt.threads = threads;
+  opt.classical = classical;
   const auto t1 = std::chrono::steady_clock::now();
   const Skeleton sk = brute ? brute_force_skeleton(scene) : compute_skeleton(scene, opt);
   const double t_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   const Skeleton_stats st = sk.stats();
   // Phases of the product algorithm, in order (the brute force reports its own names).
-  double ph[4] = {0, 0, 0, 0};
+  double ph[5] = {0, 0, 0, 0, 0};
   for (const auto& [name, secs] : sk.timings) {
     if (name == "vv+vee nodes" || name == "vv" || name == "vee" || name == "eeee") ph[0] += secs;
     else if (name == "ev arcs" || name == "ev") ph[1] += secs;
     else if (name == "eee arcs + eeee nodes" || name == "eee") ph[2] += secs;
     else if (name == "germs") ph[3] += secs;
+    else if (name == "classical") ph[4] += secs;
   }
   if (header)
     std::cout << "machine,cores,build,commit,algorithm,family,k,p,seed,threads,generate_s,nodes_s,ev_arcs_s,eee_arcs_s,"
-                 "germs_s,skeleton_s,peak_mb,nodes,vv,vee,eeee,arcs,ev,eee,relevant_a,relevant_b,degeneracies\n";
-  std::printf("%s,%u,%s,%s,%s,%s,%d,%d,%llu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu\n",
+                 "germs_s,classical_s,skeleton_s,peak_mb,nodes,vv,vee,eeee,arcs,ev,eee,relevant_a,relevant_b,degeneracies,"
+                 "classical_nodes,classical_vv,fve,fee,ff,gain1,gain2\n";
+  const Classical_counts& c = sk.classical;
+  const double gain1 = c.computed && c.total() ? 1.0 - static_cast<double>(sk.nodes.size()) / c.total() : -1.0;
+  const double gain2 = sk.arcs.empty() ? 0.0 : 1.0 - static_cast<double>(st.relevant_a + st.relevant_b) / sk.arcs.size();
+  std::printf("%s,%u,%s,%s,%s,%s,%d,%d,%llu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,"
+              "%zu,%zu,%zu,%zu,%zu,%.4f,%.4f\n",
               bench::cpu_model().c_str(), std::thread::hardware_concurrency(), bench::build_type(), commit.c_str(),
               brute ? "brute-force" : "product", family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed),
-              threads, t_generate, ph[0], ph[1], ph[2], ph[3], t_total, bench::peak_memory_mb(), sk.nodes.size(), st.vv,
-              st.vee, st.eeee, sk.arcs.size(), st.ev, st.eee, st.relevant_a, st.relevant_b, sk.degeneracies.size());
+              threads, t_generate, ph[0], ph[1], ph[2], ph[3], ph[4], t_total, bench::peak_memory_mb(), sk.nodes.size(),
+              st.vv, st.vee, st.eeee, sk.arcs.size(), st.ev, st.eee, st.relevant_a, st.relevant_b, sk.degeneracies.size(),
+              c.total(), c.vv, c.fve, c.fee, c.ff, gain1, gain2);
   return 0;
 }

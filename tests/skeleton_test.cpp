@@ -497,3 +497,57 @@ TEST(Skeleton, GermTypesAgreeWithTheClassifiersLocalView) {
   EXPECT_GT(checked_b, 5);
   EXPECT_GT(checked_other, 5);
 }
+
+TEST(Skeleton, ClassicalCountByHand) {
+  // tests/data/crossing_planes.json: the counts are derived in the file's comment.
+  const Scene s = load("crossing_planes.json");
+  Skeleton_options opt;
+  opt.classical = true;
+  const Skeleton sk = compute_skeleton(s, opt);
+  ASSERT_TRUE(sk.classical.computed);
+  EXPECT_EQ(sk.classical.vv, 9u);
+  EXPECT_EQ(sk.classical.vee, 0u);
+  EXPECT_EQ(sk.classical.eeee, 0u);
+  EXPECT_EQ(sk.classical.fve, 12u);
+  EXPECT_EQ(sk.classical.fee, 0u);
+  EXPECT_EQ(sk.classical.ff, 1u);
+  EXPECT_EQ(sk.classical.degenerate, 0u);
+  EXPECT_EQ(sk.classical.total(), 22u);
+  // Two parallel triangles: no face plane meets the other triangle, so only the 9 VV lines.
+  const Scene t = load("two_triangles.json");
+  const Skeleton st = compute_skeleton(t, opt);
+  EXPECT_EQ(st.classical.total(), 9u);
+  EXPECT_EQ(st.classical.fve + st.classical.fee + st.classical.ff, 0u);
+}
+
+TEST(Skeleton, ClassicalCountsContainTheTopologicalOnes) {
+  // Every topological node is a classical one; the classical VV count includes the vv lines no
+  // arc reaches; face nodes exist in random scenes.
+  std::size_t face_nodes = 0;
+  for (const char* fam : {"cube", "slices", "cone"}) {
+    Generator_options g;
+    g.family = parse_family(fam);
+    g.k = 6;
+    g.p = 8;
+    Skeleton_options opt;
+    opt.classical = true;
+    const Scene s = generate_scene(g);
+    const Skeleton sk = compute_skeleton(s, opt);
+    const Skeleton_stats st = sk.stats();
+    EXPECT_GE(sk.classical.vv, st.vv) << fam;
+    EXPECT_EQ(sk.classical.vv, sk.vv_lines) << fam;
+    EXPECT_EQ(sk.classical.vee, st.vee) << fam;
+    EXPECT_GE(sk.classical.total(), sk.nodes.size()) << fam;
+    EXPECT_EQ(sk.classical.degenerate, 0u) << fam;
+    face_nodes += sk.classical.fve + sk.classical.fee + sk.classical.ff;
+    // An FEE line (in a face plane, through two edges of two other objects, crossing the face) is
+    // exactly an edge-to-edge joint of an eee arc: two independent computations of one set.
+    std::size_t joints = 0;
+    for (const Skeleton_arc& a : sk.arcs)
+      for (const auto& ch : a.chains) joints += ch.size() - 1;
+    EXPECT_EQ(sk.classical.fee, joints) << fam;
+    // The reference algorithm finds the same vv lines, before dropping those without arcs.
+    EXPECT_EQ(brute_force_skeleton(s).vv_lines, sk.vv_lines) << fam;
+  }
+  EXPECT_GT(face_nodes, 0u);
+}

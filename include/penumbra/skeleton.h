@@ -83,7 +83,22 @@ struct Skeleton_stats {
   std::size_t no_trace = 0;                        // arcs parallel to the plane
 };
 
+// Node count of the classical visibility skeleton (Durand, Drettakis, Puech 1997), as defined in
+// docs/skeleton.md: every tangent free VV, VEE, EEEE line (features on distinct objects, no
+// topological condition) and the face nodes FvE, FEE, FF.
+struct Classical_counts {
+  bool computed = false;
+  std::size_t vv = 0, vee = 0, eeee = 0;  // VV includes the vv lines without ev arcs
+  std::size_t fve = 0;                    // in a face plane, through a vertex of that face and an edge elsewhere
+  std::size_t fee = 0;                    // in a face plane, through two edges of two other objects
+  std::size_t ff = 0;                     // the line common to two face planes of distinct objects
+  std::size_t degenerate = 0;             // candidates skipped as non-generic
+  std::size_t total() const { return vv + vee + eeee + fve + fee + ff; }
+};
+
 struct Skeleton {
+  Classical_counts classical;  // filled when Skeleton_options::classical is set
+  std::size_t vv_lines = 0;    // tangent free vv lines, including those no arc reaches
   std::vector<Skeleton_node> nodes;
   std::vector<Skeleton_arc> arcs;
   std::vector<Degeneracy> degeneracies;  // configurations the algorithm cannot handle, by name
@@ -100,7 +115,8 @@ void annotate_arcs(const Scene& scene, Skeleton& skeleton);
 Skeleton brute_force_skeleton(const Scene& scene);
 
 struct Skeleton_options {
-  int threads = 0;  // 0: all hardware threads. The result does not depend on it.
+  int threads = 0;         // 0: all hardware threads. The result does not depend on it.
+  bool classical = false;  // also count the nodes of the classical skeleton (Skeleton::classical)
 };
 
 // Product algorithm: vv by enumeration of silhouette vertices, vee from the silhouettes seen from

@@ -32,7 +32,7 @@ usage:
       random scene of the paper's experiments
   penumbra check SCENE
       validate a scene and report what breaks general position
-  penumbra skeleton SCENE [--brute-force] [--threads N] [-o skeleton.json]
+  penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json]
       the topological visibility skeleton: node and arc counts by kind, degeneracies
   penumbra demo [--out DIR]
       run on the built-in scene (four triangles, one of them the light)
@@ -254,12 +254,13 @@ int cmd_check(int argc, char** argv) {
 }
 
 int cmd_skeleton(int argc, char** argv) {
-  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}, {"-o", {1, 1}}});
+  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}, {"-o", {1, 1}}, {"--classical", {0, 0}}});
   if (a.positional.size() != 1) throw Usage_error("skeleton needs one SCENE");
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
   Skeleton_options so;
   if (const std::string* t = opt1(a, "--threads")) so.threads = to_int(*t, "--threads");
+  so.classical = a.options.count("--classical") > 0;
   const bool brute = a.options.count("--brute-force") > 0;
   const auto t0 = std::chrono::steady_clock::now();
   const Skeleton sk = brute ? brute_force_skeleton(scene) : compute_skeleton(scene, so);
@@ -284,6 +285,13 @@ int cmd_skeleton(int argc, char** argv) {
   const double gain2 = sk.arcs.empty() ? 0.0 : 1.0 - static_cast<double>(st.relevant_a + st.relevant_b) / sk.arcs.size();
   std::cout << "step 2 uses " << st.relevant_a << " arcs in arrangement (a), " << st.relevant_b
             << " in (b): gain2 = " << gain2 << "\n";
+  if (sk.classical.computed) {
+    const Classical_counts& c = sk.classical;
+    std::cout << "classical skeleton: " << c.total() << " nodes (VV " << c.vv << ", VEE " << c.vee << ", EEEE " << c.eeee
+              << ", FvE " << c.fve << ", FEE " << c.fee << ", FF " << c.ff << "; " << c.degenerate
+              << " non-generic candidates skipped): gain1 = "
+              << (c.total() ? 1.0 - static_cast<double>(sk.nodes.size()) / static_cast<double>(c.total()) : 0.0) << "\n";
+  }
   std::size_t shown = 0;
   for (const auto& d : sk.degeneracies)
     if (shown++ < 20) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
