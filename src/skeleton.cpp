@@ -2202,7 +2202,14 @@ std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
   for (int g = 0; g < 8; ++g) os << (g ? ", " : "") << "\"" << germ_name(static_cast<Germ>(g)) << "\": " << st.germ[g];
   os << "}, \"types\": {";
   for (int t = 1; t <= 4; ++t) os << (t > 1 ? ", " : "") << "\"" << t << "\": " << st.type[t];
-  os << "}},\n  \"nodes\": [";
+  os << "}, \"vv_lines\": " << sk.vv_lines;
+  if (sk.classical.computed) {
+    const Classical_counts& c = sk.classical;
+    os << ", \"classical\": {\"nodes\": " << c.total() << ", \"vv\": " << c.vv << ", \"vee\": " << c.vee
+       << ", \"eeee\": " << c.eeee << ", \"fve\": " << c.fve << ", \"fee\": " << c.fee << ", \"ff\": " << c.ff
+       << ", \"non_generic\": " << c.degenerate << "}";
+  }
+  os << "},\n  \"nodes\": [";
   for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
     const Skeleton_node& n = sk.nodes[i];
     os << (i ? ",\n" : "\n") << "    {\"kind\": \"" << node_kind_name(n.kind) << "\", \"features\": " << features_json(scene, n.features)

@@ -291,7 +291,8 @@ TEST(SkeletonProduct, SameAsReferenceOnRandomConeScenes) { compare_family("cone"
 
 TEST(SkeletonProduct, SameAsReferenceOnHandMadeScenes) {
   for (const char* name : {"two_triangles.json", "four_triangles.json", "joint_umbra.json", "boxes.json",
-                           "triangle_light.json", "light_behind_light.json", "high_occluder.json"}) {
+                           "triangle_light.json", "light_behind_light.json", "high_occluder.json",
+                           "light_between.json", "crossing_planes.json"}) {
     const Scene s = load(name);
     const Skeleton ref = brute_force_skeleton(s);
     const Skeleton prod = compute_skeleton(s);
@@ -321,6 +322,8 @@ TEST(SkeletonProduct, OutputDoesNotDependOnThreads) {
     EXPECT_EQ(a.arcs[i].sample.point, b.arcs[i].sample.point);
     EXPECT_EQ(a.arcs[i].sample.direction, b.arcs[i].sample.direction);
   }
+  // Byte for byte.
+  EXPECT_EQ(skeleton_to_json(s, a), skeleton_to_json(s, b));
 }
 
 // A light and one occluder: an ev arc whose plane has both triangles on one side (a supporting

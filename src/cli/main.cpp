@@ -276,7 +276,9 @@ int cmd_skeleton(int argc, char** argv) {
   std::cout << "nodes: " << sk.nodes.size() << " (vv " << st.vv << ", vee " << st.vee << ", eeee " << st.eeee << ")\n"
             << "arcs: " << sk.arcs.size() << " (ev " << st.ev << ", eee " << st.eee << "; " << jointed
             << " eee arcs pass " << joints << " edge-to-edge joints within faces)\n"
-            << "time: " << secs << " s (" << (brute ? "brute force" : "product algorithm") << ")\n";
+            << "time: " << secs << " s (" << (brute ? "brute force" : "product algorithm") << ";";
+  for (const auto& [phase, t] : sk.timings) std::cout << " " << phase << " " << t << " s,";
+  std::cout << " threads: " << (so.threads > 0 ? std::to_string(so.threads) : std::string("all")) << ")\n";
   std::cout << "germs (orientation leaving the plane):";
   for (int g = 0; g < 8; ++g) std::cout << " " << germ_name(static_cast<Germ>(g)) << " " << st.germ[g];
   std::cout << "\ntypes:";
