@@ -217,7 +217,9 @@ struct Builder {
     }
   }
 
-  // The contacts lie on one free segment (detail::contacts_free, with bounding-sphere culling).
+  // Whether the contacts lie on one free segment: the closed segment spanning them meets no object
+  // but theirs (the contacts' own objects are tangent, so they meet the line only at the contact).
+  // Bounding spheres cull the objects certainly away from the segment.
   template <class FT>
   bool free_span(const std::vector<Contact_point<FT>>& c, const V3<FT>& d, std::vector<int>* order = nullptr) const {
     std::vector<FT> lam;

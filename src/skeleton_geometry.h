@@ -161,29 +161,6 @@ struct Contact_point {
   V3<FT> p;
 };
 
-// Whether the contacts lie on one free segment: the closed segment spanning them meets no other
-// object. The contacts' own objects are tangent to the line, so they meet it only at the contact.
-template <class FT>
-bool contacts_free(const std::vector<Object_geometry>& g, const std::vector<Contact_point<FT>>& c, const V3<FT>& d,
-                   std::vector<int>* order = nullptr) {
-  // Sort the contacts along d.
-  std::vector<FT> lam;
-  for (const auto& x : c) lam.push_back(dot(sub(x.p, c[0].p), d));
-  std::vector<int> idx(c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) idx[i] = static_cast<int>(i);
-  std::sort(idx.begin(), idx.end(), [&](int i, int j) { return lam[i] < lam[j]; });
-  if (order) *order = idx;
-  const V3<FT>& a = c[idx.front()].p;
-  const V3<FT>& b = c[idx.back()].p;
-  for (int o = 0; o < static_cast<int>(g.size()); ++o) {
-    bool mine = false;
-    for (const auto& x : c) mine = mine || x.object == o;
-    if (mine) continue;
-    if (segment_meets(g, o, a, b)) return false;
-  }
-  return true;
-}
-
 // Parameter s of the point where the line p + l d meets the line a + s u (they must meet).
 template <class FT>
 std::optional<FT> meet_parameter(const V3<FT>& p, const V3<FT>& d, const V3<FT>& a, const V3<FT>& u) {

@@ -378,31 +378,7 @@ namespace {
 
 // Whether the closed segment [a, b] meets object o (exact, independent of the skeleton code).
 bool segment_meets_object(const Scene& s, int o, const Point_3& a, const Point_3& b) {
-  const Polytope& P = s.objects[o].shape;
-  std::vector<std::pair<Vector_3, Rational>> h;
-  for (const Face& f : P.faces) h.push_back({f.plane.orthogonal_vector(), f.plane.d()});
-  if (P.flat) {
-    const Vector_3 n = P.faces[0].plane.orthogonal_vector();
-    const auto& cyc = P.faces[0].vertices;
-    for (std::size_t i = 0; i < cyc.size(); ++i) {
-      const Point_3& u = P.vertices[cyc[i]];
-      const Point_3& w = P.vertices[cyc[(i + 1) % cyc.size()]];
-      const Vector_3 m = CGAL::cross_product(w - u, n);
-      h.push_back({m, -(m * (u - CGAL::ORIGIN))});
-    }
-  }
-  Rational lo = 0, hi = 1;
-  for (const auto& [n, c] : h) {
-    const Rational f0 = n * (a - CGAL::ORIGIN) + c, f1 = n * (b - CGAL::ORIGIN) + c;
-    if (f0 == f1) {
-      if (f0 > 0) return false;
-      continue;
-    }
-    const Rational t = -f0 / (f1 - f0);
-    if (f1 > f0) hi = std::min(hi, t);
-    else lo = std::max(lo, t);
-  }
-  return lo <= hi;
+  return penumbra::testing::closed_segment_meets(s.objects[o].shape, a, b);
 }
 
 }  // namespace

@@ -14,9 +14,6 @@ std::string data(const std::string& name) { return std::string(PENUMBRA_TEST_DAT
 
 Scene load(const std::string& name) { return read_scene(data(name)); }
 
-namespace {
-
-// Closed convex object as linear inequalities n.x + d <= 0.
 std::vector<std::pair<Vector_3, Rational>> inequalities(const Polytope& P) {
   std::vector<std::pair<Vector_3, Rational>> h;
   for (const Face& f : P.faces) h.push_back({f.plane.orthogonal_vector(), f.plane.d()});
@@ -33,6 +30,23 @@ std::vector<std::pair<Vector_3, Rational>> inequalities(const Polytope& P) {
   }
   return h;
 }
+
+bool closed_segment_meets(const Polytope& P, const Point_3& a, const Point_3& b) {
+  Rational lo = 0, hi = 1;
+  for (const auto& [n, c] : inequalities(P)) {
+    const Rational f0 = n * (a - CGAL::ORIGIN) + c, f1 = n * (b - CGAL::ORIGIN) + c;
+    if (f0 == f1) {
+      if (f0 > 0) return false;
+      continue;
+    }
+    const Rational t = -f0 / (f1 - f0);
+    if (f1 > f0) hi = std::min(hi, t);
+    else lo = std::max(lo, t);
+  }
+  return lo <= hi;
+}
+
+namespace {
 
 // Whether the segment [q, l) (without its endpoint l on the light) meets the closed object.
 bool segment_hits(const Point_3& q, const Point_3& l, const std::vector<std::pair<Vector_3, Rational>>& h) {

@@ -23,6 +23,12 @@ struct Brute_result {
 Brute_result brute_force(const Scene& scene, int light_object, const Rational& x, const Rational& y, int samples,
                          std::mt19937& rng);
 
+// The closed object as inequalities n.x + c <= 0 (faces; for a flat polygon also its side walls).
+std::vector<std::pair<Vector_3, Rational>> inequalities(const Polytope& P);
+
+// Whether the closed segment [a, b] meets the closed object (exact).
+bool closed_segment_meets(const Polytope& P, const Point_3& a, const Point_3& b);
+
 // Whether a label is consistent with a brute-force result (a blocked sample rules out full,
 // a free sample rules out umbra).
 bool consistent(Label l, const Brute_result& b);
