@@ -36,6 +36,10 @@ const char* node_kind_name(Node_kind k) {
 
 const char* arc_kind_name(Arc_kind k) { return k == Arc_kind::ev ? "ev" : "eee"; }
 
+double Quadratic_number::approx() const {
+  return to_double(a) + to_double(b) * std::sqrt(to_double(d));
+}
+
 Skeleton_stats Skeleton::stats() const {
   Skeleton_stats s;
   for (const auto& n : nodes) {
@@ -807,6 +811,7 @@ struct Builder {
     Skeleton_arc current;
     auto close_arc = [&](std::size_t end_cut) {
       current.ends = {node_at(static_cast<std::size_t>(open_start)), node_at(end_cut)};
+      current.tau = {cuts[static_cast<std::size_t>(open_start)], cuts[end_cut]};
       if (current.ends[0] < 0 || current.ends[1] < 0)
         degenerate("ev-arc-without-end-node", fs, "an ev arc ends where no node was found");
       out.arcs.push_back(current);
@@ -1031,6 +1036,7 @@ struct Builder {
     std::array<int, 2> node{{-1, -1}};        // end nodes
     std::array<std::string, 2> joint;         // or joint keys
     std::vector<int> order;                   // contact order at the sample
+    std::array<Root, 2> t;                    // parameter range on the first edge
   };
   std::vector<Piece> pieces;
 
@@ -1226,6 +1232,7 @@ struct Builder {
             if (c.kind == Cut_kind::meet) node = std::max(node, find_eeee(F, c));
           if (node >= 0) {
             cur.node[1] = node;
+            cur.t[1] = groups[gi][0].t;
             pieces.push_back(cur);
             open = -1;
           }
@@ -1236,16 +1243,19 @@ struct Builder {
           cur.F = F;
           cur.sample_t = t;
           cur.order = order;
+          cur.t[0] = groups[gi][0].t;
           end_of(gi, 0);
         }
       } else if (open >= 0) {
         end_of(gi, 1);
+        cur.t[1] = groups[gi][0].t;
         pieces.push_back(cur);
         open = -1;
       }
     }
     if (open >= 0) {
       end_of(static_cast<int>(groups.size()) - 1, 1);
+      cur.t[1] = groups.back()[0].t;
       pieces.push_back(cur);
     }
   }
@@ -1911,8 +1921,22 @@ struct Builder {
       std::map<int, std::vector<int>> chain;  // object -> edges in order
       int p = start, side = start_side;
       arc.ends[0] = pieces[start].node[start_side];
+      auto qn = [](const Root& r) {
+        Quadratic_number q;
+        q.a = r.a0();
+        if (r.is_extended()) {
+          q.b = r.a1();
+          q.d = r.root();
+        }
+        return q;
+      };
       while (true) {
         used[p] = true;
+        Eee_piece ep;
+        for (int i = 0; i < 3; ++i) ep.edges[i] = {pieces[p].F.obj[i], false, pieces[p].F.edge[i]};
+        ep.t_from = qn(pieces[p].t[side]);
+        ep.t_to = qn(pieces[p].t[1 - side]);
+        arc.pieces.push_back(ep);
         for (int i = 0; i < 3; ++i) {
           auto& ch = chain[pieces[p].F.obj[i]];
           if (ch.empty() || ch.back() != pieces[p].F.edge[i]) ch.push_back(pieces[p].F.edge[i]);
@@ -2238,7 +2262,18 @@ std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
         for (int e : a.chains[c]) ch.push_back({a.features[c].object, false, e});
         os << (c ? ", " : "") << features_json(scene, ch);
       }
+      os << "], \"pieces\": [";
+      auto qj = [&](const Quadratic_number& x) {
+        return "[" + q(x.a) + ", " + q(x.b) + ", " + q(x.d) + "]";
+      };
+      for (std::size_t k = 0; k < a.pieces.size(); ++k) {
+        std::vector<Feature> ed(a.pieces[k].edges.begin(), a.pieces[k].edges.end());
+        os << (k ? ", " : "") << "{\"edges\": " << features_json(scene, ed) << ", \"t\": [" << qj(a.pieces[k].t_from)
+           << ", " << qj(a.pieces[k].t_to) << "]}";
+      }
       os << "]";
+    } else {
+      os << ", \"tau\": [" << q(a.tau[0]) << ", " << q(a.tau[1]) << "]";
     }
     os << ", \"ends\": [" << a.ends[0] << ", " << a.ends[1] << "], \"sample\": {\"point\": " << qv(a.sample.point)
        << ", \"direction\": " << qv(a.sample.direction) << ", \"order\": " << features_json(scene, a.sample_order)

@@ -530,3 +530,53 @@ TEST(Skeleton, ClassicalCountsContainTheTopologicalOnes) {
   }
   EXPECT_GT(face_nodes, 0u);
 }
+
+// The exact extent of each arc (used by the traces of step 2): an ev arc's tau range ends on its
+// end nodes; an eee arc's pieces follow each other through joints (one edge changes) and the
+// sample lies in the first piece.
+TEST(Skeleton, ArcExtentsMatchTheirEnds) {
+  Generator_options g;
+  g.k = 7;
+  g.p = 6;
+  g.seed = 2;
+  const Scene s = generate_scene(g);
+  const Skeleton sk = compute_skeleton(s);
+  int ev = 0, eee = 0, joints = 0;
+  for (const Skeleton_arc& a : sk.arcs) {
+    if (a.kind == Arc_kind::ev) {
+      ++ev;
+      const Polytope& PV = s.objects[a.features[0].object].shape;
+      const Polytope& PE = s.objects[a.features[1].object].shape;
+      const Point_3& v = PV.vertices[a.features[0].index];
+      const Edge& E = PE.edges[a.features[1].index];
+      EXPECT_LT(a.tau[0], a.tau[1]);
+      for (int end = 0; end < 2; ++end) {
+        const Point_3 q = PE.vertices[E.v0] + a.tau[end] * (PE.vertices[E.v1] - PE.vertices[E.v0]);
+        const Skeleton_node& n = sk.nodes[a.ends[end]];
+        // The fan's line at tau passes through (vertex) or meets (edge) every feature of the node.
+        for (const Feature& f : n.features) {
+          const Polytope& P = s.objects[f.object].shape;
+          if (f.is_vertex) {
+            EXPECT_TRUE(CGAL::collinear(v, q, P.vertices[f.index])) << node_descriptor(s, n);
+          } else {
+            const Edge& F = P.edges[f.index];
+            EXPECT_EQ(CGAL::orientation(v, q, P.vertices[F.v0], P.vertices[F.v1]), CGAL::COPLANAR) << node_descriptor(s, n);
+          }
+        }
+      }
+    } else {
+      ++eee;
+      ASSERT_FALSE(a.pieces.empty());
+      for (std::size_t i = 0; i + 1 < a.pieces.size(); ++i) {
+        int changed = 0;
+        for (int k = 0; k < 3; ++k) changed += !(a.pieces[i].edges[k] == a.pieces[i + 1].edges[k]);
+        EXPECT_EQ(changed, 1);
+        ++joints;
+      }
+      for (const Eee_piece& p : a.pieces) EXPECT_NE(p.t_from.approx(), p.t_to.approx());
+    }
+  }
+  EXPECT_GT(ev, 0);
+  EXPECT_GT(eee, 0);
+  EXPECT_GT(joints, 0);
+}

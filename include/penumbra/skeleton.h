@@ -47,6 +47,20 @@ struct Skeleton_node {
   std::vector<Feature> order;  // the contacts in order along `direction`
 };
 
+// An exact number a + b sqrt(d) (b = 0 for a rational).
+struct Quadratic_number {
+  Rational a = 0, b = 0, d = 0;
+  double approx() const;
+};
+
+// One stretch of an eee arc between joints: the family of transversals of three edge lines,
+// parametrised by t on the first edge (in feature order: point e0 + t (e1 - e0)), from t_from to
+// t_to in the arc's direction (from end 0 to end 1).
+struct Eee_piece {
+  std::array<Feature, 3> edges;
+  Quadratic_number t_from, t_to;
+};
+
 struct Skeleton_arc {
   Arc_kind kind = Arc_kind::ev;
   // ev: {vertex feature, edge feature}; eee: the three edges at the sample line, sorted.
@@ -55,6 +69,11 @@ struct Skeleton_arc {
   // the arc, from end 0 to end 1 (one edge when the arc has no joint).
   std::vector<std::vector<int>> chains;
   std::array<int, 2> ends{{-1, -1}};  // node indices (-1: a closed arc without nodes)
+  // The exact extent of the arc, for its trace on the plane (step 2):
+  // ev: the lines through the vertex and e0 + tau (e1 - e0) for tau from tau[0] (end 0) to tau[1]
+  // (end 1), e0 -> e1 the edge's vertices v0 -> v1; eee: its pieces in order from end 0 to end 1.
+  std::array<Rational, 2> tau{{Rational(0), Rational(0)}};
+  std::vector<Eee_piece> pieces;
   Oriented_line sample;               // a rational line strictly inside the arc
   std::vector<Feature> sample_order;  // contacts of the sample line in order along its direction
 
