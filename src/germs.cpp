@@ -76,19 +76,6 @@ struct Side_filter {
   }
 };
 
-// Sign of n.(x - o), filtered: interval arithmetic first, rationals when the interval is unsure.
-int side_sign(const Vector_3& n, const Point_3& x, const Point_3& o) {
-  const Interval nx = to_interval(n.x()), ny = to_interval(n.y()), nz = to_interval(n.z());
-  const Interval dx = to_interval(x.x()), dy = to_interval(x.y()), dz = to_interval(x.z());
-  const Interval ox = to_interval(o.x()), oy = to_interval(o.y()), oz = to_interval(o.z());
-  {
-    CGAL::Protect_FPU_rounding<true> guard;
-    const Interval v = nx * (dx - ox) + ny * (dy - oy) + nz * (dz - oz);
-    if (v.inf() > 0) return 1;
-    if (v.sup() < 0) return -1;
-  }
-  return sgn(n * (x - o));
-}
 
 Rational det3(const Vector_3& a, const Vector_3& b, const Vector_3& c) {
   return CGAL::cross_product(a, b) * c;

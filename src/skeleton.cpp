@@ -859,10 +859,6 @@ struct Builder {
     Rational sn0, sn1, sd0, sd1, rn0, rn1, rd0, rd1;
   };
 
-  static Rational mob(const Rational& n0, const Rational& n1, const Rational& d0, const Rational& d1, const Rational& t) {
-    return (n0 + n1 * t) / (d0 + d1 * t);
-  }
-
   Family make_family(int A, int e1, int B, int e2, int C, int e3) {
     Family F;
     F.obj[0] = A; F.obj[1] = B; F.obj[2] = C;
