@@ -39,6 +39,7 @@ add_library(penumbra_lib
   src/progress.cpp
   src/skeleton.cpp
   src/germs.cpp
+  src/regions.cpp
 )
 target_include_directories(penumbra_lib PUBLIC include PRIVATE src)
 target_link_libraries(penumbra_lib PUBLIC CGAL::CGAL PNG::PNG Threads::Threads nlohmann_json::nlohmann_json)
@@ -54,7 +55,7 @@ if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test cli_test)
+  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test cli_test)
   foreach(t ${PENUMBRA_TESTS})
     add_executable(${t} tests/${t}.cpp tests/test_support.cpp)
     target_link_libraries(${t} PRIVATE penumbra_lib GTest::gtest_main)

@@ -544,6 +544,18 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
   return covered(P, fronts) ? Local::hidden : Local::partly;
 }
 
+std::vector<View_classifier::Half_plane_2> View_classifier::not_fully_lit_region(int light, int object, bool& never) const {
+  const Impl::Light& L = impl_->lights.at(light);
+  for (const Impl::Pair& p : L.pairs)
+    if (p.object == object) {
+      never = p.never;
+      std::vector<Half_plane_2> out;
+      for (const Half_plane& h : p.region) out.push_back({h.a, h.b, h.c});
+      return out;
+    }
+  throw std::invalid_argument("not_fully_lit_region: no such occluder");
+}
+
 Classification View_classifier::classify(const Rational& x, const Rational& y) const {
   Classification c;
   for (int i = 0; i < static_cast<int>(lights_.size()); ++i) c.per_light.push_back(classify_light(i, x, y));

@@ -61,6 +61,15 @@ class View_classifier {
   enum class Local { no_light, hidden, partly, fully };
   Local local_visibility(int light, const Rational& x, const Rational& y, const Vector_3& d, const Rational& r) const;
 
+  // The closed region of the plane from which object `object` hides part of light `light` (a
+  // position in lights()): the intersection of the half-planes a x + b y + c <= 0 returned, or the
+  // empty set when `never` is set. Exact (method.md section 2); used by the classifier's filter
+  // and as the independent second path to the penumbra/full-light boundary (regions.h).
+  struct Half_plane_2 {
+    Rational a, b, c;
+  };
+  std::vector<Half_plane_2> not_fully_lit_region(int light, int object, bool& never) const;
+
   const Scene& scene() const { return scene_; }
   const std::vector<int>& lights() const { return lights_; }
 
