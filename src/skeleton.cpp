@@ -1543,6 +1543,19 @@ struct Builder {
     return free_span(cs, d) ? 1 : 0;
   }
 
+  // 1 if the vertices have both strict sides, 2 if some lie on the plane and the others on one
+  // side, 0 otherwise.
+  static int straddles(const std::vector<int>& vertices, const std::vector<signed char>& side) {
+    bool pos = false, neg = false, zero = false;
+    for (int v : vertices) {
+      pos = pos || side[v] > 0;
+      neg = neg || side[v] < 0;
+      zero = zero || side[v] == 0;
+    }
+    if (pos && neg) return 1;
+    return zero && (pos || neg) ? 2 : 0;
+  }
+
   // Counts the face nodes with a face of object A (FvE, FEE) and, for objects after A, FF.
   void face_nodes(int A, int f, const std::vector<std::vector<std::vector<signed char>>>& sides_of_A,
                   const std::vector<std::vector<std::vector<std::vector<signed char>>>>& all_sides, Classical_counts& cnt) {
@@ -1623,27 +1636,16 @@ struct Builder {
     for (int B = A + 1; B < static_cast<int>(g.size()); ++B) {
       const Polytope& PB = scene.objects[B].shape;
       for (int f2 = 0; f2 < (PB.flat ? 1 : static_cast<int>(PB.faces.size())); ++f2) {
-        bool pos = false, neg = false, zero = false;
-        for (int v : PB.faces[f2].vertices) {
-          const int sv = side[B][v];
-          pos = pos || sv > 0;
-          neg = neg || sv < 0;
-          zero = zero || sv == 0;
-        }
-        if (!(pos && neg)) {
-          if (zero && (pos || neg)) ++cnt.degenerate;
+        // Each face's vertices must lie strictly on both sides of the other's plane (a vertex on
+        // it is non-generic).
+        const int s1 = straddles(PB.faces[f2].vertices, side[B]);
+        if (s1 != 1) {
+          if (s1 == 2) ++cnt.degenerate;
           continue;
         }
-        const std::vector<std::vector<signed char>>& side2 = all_sides[B][f2];
-        bool pos2 = false, neg2 = false, zero2 = false;
-        for (int v : face.vertices) {
-          const int sv = side2[A][v];
-          pos2 = pos2 || sv > 0;
-          neg2 = neg2 || sv < 0;
-          zero2 = zero2 || sv == 0;
-        }
-        if (!(pos2 && neg2)) {
-          if (zero2 && (pos2 || neg2)) ++cnt.degenerate;
+        const int s2 = straddles(face.vertices, all_sides[B][f2][A]);
+        if (s2 != 1) {
+          if (s2 == 2) ++cnt.degenerate;
           continue;
         }
         // The common line: direction n1 x n2 through a point of both planes.
