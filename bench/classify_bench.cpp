@@ -1,6 +1,7 @@
 // Benchmark of the exact point classifier on a generated scene.
 // Prints a header and one CSV line per run: the machine, the build, the scene and the time of
 // each phase (generate, precompute, classify). Plots and tables are made from this CSV elsewhere.
+#include "bench_common.h"
 #include "penumbra/generate.h"
 #include "penumbra/view.h"
 
@@ -22,19 +23,6 @@
 using namespace penumbra;
 
 namespace {
-std::string cpu_model() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) {
-      auto p = line.find(':');
-      std::string m = line.substr(p + 2);
-      for (char& c : m)
-        if (c == ',') c = ' ';
-      return m;
-    }
-  return "unknown";
-}
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -117,13 +105,9 @@ int main(int argc, char** argv) {
   if (header)
     std::cout << "machine,cores,build,commit,family,k,p,seed,points,threads,generate_s,precompute_s,classify_s,"
                  "us_per_point_per_thread,umbra,penumbra,full,penumbra_full\n";
-  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld\n", cpu_model().c_str(),
+  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld\n", bench::cpu_model().c_str(),
               std::thread::hardware_concurrency(),
-#ifdef NDEBUG
-              "release",
-#else
-              "debug",
-#endif
+              bench::build_type(),
               commit.c_str(), family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), points, threads,
               t_generate, t_precompute, t_classify, 1e6 * t_classify * threads / static_cast<double>(points),
               counts[0].load(), counts[1].load(), counts[2].load(), counts[3].load());
