@@ -24,6 +24,12 @@ find_package(CGAL 5.5 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# MPFI: the bigfloat intervals of CGAL's algebraic curve kernel (arrangements of conic traces).
+find_library(PENUMBRA_MPFI_LIBRARY mpfi)
+find_path(PENUMBRA_MPFI_INCLUDE mpfi.h)
+if(NOT PENUMBRA_MPFI_LIBRARY OR NOT PENUMBRA_MPFI_INCLUDE)
+  message(FATAL_ERROR "penumbra needs MPFI (Debian: apt-get install libmpfi-dev; `make` installs it)")
+endif()
 
 # The library: one translation unit per concept (small units keep CGAL builds within memory and time).
 add_library(penumbra_lib
@@ -40,9 +46,14 @@ add_library(penumbra_lib
   src/skeleton.cpp
   src/germs.cpp
   src/regions.cpp
+  src/traces.cpp
+  src/arrangements.cpp
+  src/shadows.cpp
+  src/drawing.cpp
 )
 target_include_directories(penumbra_lib PUBLIC include PRIVATE src)
-target_link_libraries(penumbra_lib PUBLIC CGAL::CGAL PNG::PNG Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(penumbra_lib PUBLIC CGAL::CGAL PNG::PNG Threads::Threads nlohmann_json::nlohmann_json ${PENUMBRA_MPFI_LIBRARY})
+target_compile_definitions(penumbra_lib PUBLIC CGAL_USE_MPFI)
 target_compile_options(penumbra_lib PRIVATE -Wall -Wextra)
 # Interval filters need the compiler to respect rounding modes.
 target_compile_options(penumbra_lib PUBLIC -frounding-math)
@@ -55,7 +66,7 @@ if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test cli_test)
+  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test traces_test arrangements_test shadows_test drawing_test cli_test)
   foreach(t ${PENUMBRA_TESTS})
     add_executable(${t} tests/${t}.cpp tests/test_support.cpp)
     target_link_libraries(${t} PRIVATE penumbra_lib GTest::gtest_main)

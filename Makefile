@@ -3,7 +3,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES := cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libboost-dev libpng-dev \
-                nlohmann-json3-dev libgtest-dev ccache
+                nlohmann-json3-dev libgtest-dev ccache libmpfi-dev
 
 .PHONY: all deps configure build demo test bench clean
 

@@ -113,4 +113,17 @@ Interval to_interval(const Rational& r) {
 
 int sign_of(const Rational& r) { return static_cast<int>(CGAL::sign(r)); }
 
+Rational simplest_rational(const Rational& lo, const Rational& hi) {
+  if (hi < lo) throw std::invalid_argument("simplest_rational: empty interval");
+  if (lo <= 0 && 0 <= hi) return Rational(0);
+  if (hi < 0) return -simplest_rational(-hi, -lo);
+  // 0 < lo <= hi: continued-fraction descent.
+  CGAL::Gmpz fl;
+  mpz_fdiv_q(fl.mpz(), lo.numerator().mpz(), lo.denominator().mpz());
+  const Rational f(fl);
+  if (f == lo) return f;
+  if (f + 1 <= hi) return f + 1;
+  return f + Rational(1) / simplest_rational(Rational(1) / (hi - f), Rational(1) / (lo - f));
+}
+
 }  // namespace penumbra

@@ -33,6 +33,15 @@ std::vector<P2> clip(const std::vector<P2>& poly, const Rational& a, const Ratio
 
 }  // namespace
 
+std::vector<P2> clip_to_half_planes(const Window& w, const std::vector<View_classifier::Half_plane_2>& hp) {
+  std::vector<P2> poly{P2(w.x0, w.y0), P2(w.x1, w.y0), P2(w.x1, w.y1), P2(w.x0, w.y1)};
+  for (const auto& h : hp) {
+    poly = clip(poly, h.a, h.b, h.c);
+    if (poly.size() < 3) return {};
+  }
+  return poly;
+}
+
 Region_set not_fully_lit(const View_classifier& vc, int light, const Window& w) {
   if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("not_fully_lit: empty window");
   Region_set out;
@@ -42,11 +51,7 @@ Region_set not_fully_lit(const View_classifier& vc, int light, const Window& w) 
     bool never = false;
     const auto hp = vc.not_fully_lit_region(light, o, never);
     if (never) continue;
-    std::vector<P2> poly{P2(w.x0, w.y0), P2(w.x1, w.y0), P2(w.x1, w.y1), P2(w.x0, w.y1)};
-    for (const auto& h : hp) {
-      poly = clip(poly, h.a, h.b, h.c);
-      if (poly.size() < 3) break;
-    }
+    const std::vector<P2> poly = clip_to_half_planes(w, hp);
     if (poly.size() < 3) continue;
     CGAL::Polygon_2<Kernel> pg(poly.begin(), poly.end());
     if (!pg.is_simple() || pg.area() == 0) continue;  // a sliver along the window's edge

@@ -2048,6 +2048,7 @@ void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, c
     const int sz = detail::sgn(a.sample.direction.z());
     a.up = sz > 0 ? 0 : sz < 0 ? 1 : -1;
     a.tangent_to_light = a.light_last = a.ends_on_light = a.relevant_a = a.relevant_b = false;
+    a.light = -1;
     if (a.up < 0) return;
     // Contacts in the upward order.
     std::vector<Feature> order = a.sample_order;
@@ -2132,6 +2133,7 @@ void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, c
     const int type = germ_type(a.germ[a.up]);
     a.relevant_a = (type == 1 && a.light_last) || (type == 3 && a.ends_on_light);
     a.relevant_b = type == 2 && a.light_last;  // ev-3 / ev-4 with the light behind
+    if (a.relevant_a || a.relevant_b) a.light = type == 3 ? first_hit : order.back().object;
   }
 }
 }  // namespace

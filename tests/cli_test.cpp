@@ -2,6 +2,9 @@
 #include "test_support.h"
 
 #include <gtest/gtest.h>
+#include <set>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 
@@ -86,7 +89,57 @@ TEST(Cli, DemoWritesItsFiles) {
   const std::string d = penumbra::testing::temp_dir();
   const auto r = run_cli("demo --out " + d);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(std::filesystem::exists(d + "/scene.json"));
-  EXPECT_TRUE(std::filesystem::exists(d + "/regions.png"));
-  EXPECT_NE(r.out.find("regions.png"), std::string::npos);
+  for (const char* f : {"/scene.json", "/result.json", "/shadows.svg", "/shadows.png"})
+    EXPECT_TRUE(std::filesystem::exists(d + f)) << f;
+  EXPECT_NE(r.out.find("result.json"), std::string::npos) << "the demo says where it wrote";
+  EXPECT_NE(r.out.find("shadows.png"), std::string::npos);
+}
+
+TEST(Cli, ShadowsWritesADocumentedResult) {
+  const std::string d = penumbra::testing::temp_dir();
+  const auto r = run_cli("shadows " + penumbra::testing::data("four_triangles.json") + " -o " + d + "/r.json --svg " + d +
+                         "/r.svg --png " + d + "/r.png --curves --tolerance 0.01");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(d + "/r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["tolerance"], 0.01);
+  ASSERT_EQ(j["window"].size(), 4u);
+  std::set<std::string> kinds;
+  for (const auto& reg : j["regions"]) {
+    EXPECT_EQ(reg["geometry"]["type"], "MultiPolygon");
+    if (reg["light"] == "*") kinds.insert(reg["kind"].get<std::string>());
+  }
+  EXPECT_EQ(kinds, (std::set<std::string>{"umbra", "penumbra", "full"}));
+  bool segment = false, up = false;
+  for (const auto& b : j["boundaries"]) {
+    if (b["kind"] == "umbra-penumbra" && !b["curves"].empty()) up = true;
+    for (const auto& c : b["curves"]) {
+      segment = segment || c["type"] == "segment";
+      EXPECT_EQ(c["conic"].size(), 6u);
+      EXPECT_TRUE(c["source"]["x"].contains("polynomial"));
+    }
+  }
+  EXPECT_TRUE(segment && up);
+  std::ifstream svg(d + "/r.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("arrangement (a)"), std::string::npos) << "--curves draws the arrangements";
+  EXPECT_TRUE(std::filesystem::file_size(d + "/r.png") > 100);
+}
+
+TEST(Cli, ShadowsRejectsBadInputWithoutWriting) {
+  const std::string d = penumbra::testing::temp_dir();
+  const std::string out = d + "/r.json";
+  const std::string scene = penumbra::testing::data("four_triangles.json");
+  for (const std::string& args : {"shadows " + d + "/missing.json -o " + out, "shadows " + scene + " --light nobody -o " + out,
+                                  "shadows " + scene + " --window 1 0 0 1 -o " + out, "shadows " + scene + " --tolerance -1 -o " + out,
+                                  "shadows " + scene, "shadows " + penumbra::testing::data("single_occluder.json") + " -o " + out}) {
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args << ": no partial output";
+  }
+  // The degenerate scene's message names the file and the defect of general position.
+  const auto r = run_cli("shadows " + penumbra::testing::data("single_occluder.json") + " -o " + out);
+  EXPECT_NE(r.err.find("single_occluder.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("general position"), std::string::npos) << r.err;
 }

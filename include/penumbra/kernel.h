@@ -34,6 +34,10 @@ using Interval = CGAL::Interval_nt<false>;
 Rational parse_rational(const std::string& text);
 
 // Exact text of a rational: "n" when it is an integer, otherwise "n/d" in lowest terms.
+// The rational with the smallest denominator (then numerator) in the closed interval [lo, hi]
+// (lo <= hi): short numbers for points whose exact position only has to lie in a range.
+Rational simplest_rational(const Rational& lo, const Rational& hi);
+
 std::string to_string(const Rational& r);
 
 // Nearest double (for drawing and for filters only).

@@ -11,6 +11,7 @@
 
 #include "penumbra/kernel.h"
 #include "penumbra/view.h"
+#include "penumbra/window.h"
 
 #include <CGAL/Polygon_set_2.h>
 
@@ -18,13 +19,15 @@ namespace penumbra {
 
 using Region_set = CGAL::Polygon_set_2<Kernel>;
 
-struct Window {
-  Rational x0, y0, x1, y1;  // x0 < x1, y0 < y1
-};
 
 // The part of the window from which light `light` (a position in classifier.lights()) is not
 // fully visible: the union of the not-fully-lit regions of every other object. Closed: its
 // boundary points are exactly on the penumbra/full-light boundary (or on the window's edge).
+// The convex polygon (counter-clockwise, possibly empty) of the points of the window that satisfy
+// every half-plane a x + b y + c <= 0. Exact.
+std::vector<Kernel::Point_2> clip_to_half_planes(const Window& window,
+                                                const std::vector<View_classifier::Half_plane_2>& half_planes);
+
 Region_set not_fully_lit(const View_classifier& classifier, int light, const Window& window);
 
 }  // namespace penumbra

@@ -92,6 +92,7 @@ struct Skeleton_arc {
   // Arrangement (a): type 1 with a light last, or type 3 ending on a light. Arrangement (b):
   // type 2 tangent to a light that is behind the occluder.
   bool relevant_a = false, relevant_b = false;
+  int light = -1;  // the light object (scene index) the arc is relevant for, -1 when neither
 };
 
 struct Skeleton_stats {

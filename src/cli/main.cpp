@@ -3,6 +3,7 @@
 #include "penumbra/io.h"
 #include "penumbra/raster.h"
 #include "penumbra/scene.h"
+#include "penumbra/shadows.h"
 #include "penumbra/skeleton.h"
 #include "penumbra/view.h"
 
@@ -34,8 +35,12 @@ usage:
       validate a scene and report what breaks general position
   penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json]
       the topological visibility skeleton: node and arc counts by kind, degeneracies
+  penumbra shadows SCENE [--window X0 Y0 X1 Y1] [--tolerance T] [--light NAME] [--threads N]
+                   -o RESULT.json [--svg OUT.svg] [--png OUT.png] [--curves]
+      the exact umbra, penumbra and full-light regions and their boundaries (docs/shadows.md);
+      --curves also draws the arrangements (a) and (b) in the pictures
   penumbra demo [--out DIR]
-      run on the built-in scene (four triangles, one of them the light)
+      exact shadows of the built-in scene (four triangles, one of them the light)
 
 Labels: umbra, penumbra, full, penumbra/full (exactly on the penumbra/full-light boundary).
 Exit status: 0 success, 2 bad input or usage (message on stderr, no output file written).
@@ -305,6 +310,105 @@ int cmd_skeleton(int argc, char** argv) {
   return 0;
 }
 
+struct Shadow_files {
+  std::string json, svg, png;
+  bool curves = false;
+};
+
+// Skeleton, then shadows; writes the files only once everything is computed.
+Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, const Shadow_files& files) {
+  Skeleton_options sko;
+  sko.threads = threads;
+  so.keep_arrangement_curves = files.curves;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Skeleton sk = compute_skeleton(scene, sko);
+  const double t_skel = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  View_classifier vc(scene);
+  Shadow_result res;
+  try {
+    res = compute_shadows(scene, sk, vc, so);
+  } catch (const std::invalid_argument& e) {
+    throw Scene_error(scene.source + ": " + e.what());
+  } catch (const Inconsistent_shadows& e) {
+    // Name the defects of general position, which is what usually causes it.
+    const auto defects = general_position_report(scene).defects;
+    std::string msg = scene.source + ": " + e.what();
+    if (!defects.empty()) msg += "; the scene is not in general position: " + defects[0].kind + ": " + defects[0].description +
+                                 (defects.size() > 1 ? " (and " + std::to_string(defects.size() - 1) + " more)" : "");
+    throw Scene_error(msg);
+  }
+  res.timings.insert(res.timings.begin(), {"skeleton", t_skel});
+  const std::string json = shadows_to_json(res);
+  const std::string layer = res.layers.back().light;
+  const Drawing d = shadows_drawing(res, so.light >= 0 ? res.layers.front().light : layer, files.curves);
+  if (!files.json.empty()) write_file_atomically(files.json, json);
+  if (!files.svg.empty()) write_svg(d, files.svg);
+  if (!files.png.empty()) write_png(d, files.png);
+  return res;
+}
+
+void print_shadow_summary(const Shadow_result& res, const Shadow_files& files) {
+  std::cout << "window [" << CGAL::to_double(res.window.x0) << ", " << CGAL::to_double(res.window.y0) << "] x ["
+            << CGAL::to_double(res.window.x1) << ", " << CGAL::to_double(res.window.y1) << "], tolerance " << res.tolerance
+            << "\n";
+  for (const Shadow_layer& L : res.layers) {
+    std::cout << "light " << L.light << ":";
+    if (L.light != "*")
+      std::cout << " (a) " << L.a.traces << " traces, " << L.a.edges << " edges, " << L.a.kept_edges << " kept; (b) "
+                << L.b.traces << " traces, " << L.b.edges << " edges, " << L.b.kept_edges << " kept;";
+    std::size_t polys[3] = {0, 0, 0};
+    for (const Shadow_region& r : L.regions) polys[static_cast<int>(r.kind)] += r.polygons.size();
+    std::cout << " umbra " << polys[0] << ", penumbra " << polys[1] << ", full " << polys[2] << " polygons; "
+              << L.umbra_penumbra.size() << " umbra-penumbra and " << L.penumbra_full.size() << " penumbra-full curves\n";
+  }
+  std::cout << "time:";
+  double total = 0;
+  for (const auto& [phase, t] : res.timings) {
+    std::cout << " " << phase << " " << t << " s,";
+    total += t;
+  }
+  std::cout << " total " << total << " s\n";
+  for (const std::string* f : {&files.json, &files.svg, &files.png})
+    if (!f->empty()) std::cout << "wrote " << *f << "\n";
+}
+
+int cmd_shadows(int argc, char** argv) {
+  Args a = scan(argc, argv, 2,
+                {{"--window", {4, 4}}, {"--tolerance", {1, 1}}, {"--light", {1, 1}}, {"--threads", {1, 1}}, {"-o", {1, 1}},
+                 {"--svg", {1, 1}}, {"--png", {1, 1}}, {"--curves", {0, 0}}});
+  if (a.positional.size() != 1) throw Usage_error("shadows needs one SCENE");
+  Shadow_files files;
+  if (const std::string* o = opt1(a, "-o")) files.json = *o;
+  if (const std::string* o = opt1(a, "--svg")) files.svg = *o;
+  if (const std::string* o = opt1(a, "--png")) files.png = *o;
+  files.curves = a.options.count("--curves") > 0;
+  if (files.json.empty() && files.svg.empty() && files.png.empty())
+    throw Usage_error("shadows needs an output: -o RESULT.json, --svg or --png");
+  Shadow_options so;
+  if (a.options.count("--window")) {
+    const auto& v = a.options.at("--window");
+    Window w{to_rational(v[0], "--window"), to_rational(v[1], "--window"), to_rational(v[2], "--window"),
+             to_rational(v[3], "--window")};
+    if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw Usage_error("--window: need X0 < X1 and Y0 < Y1");
+    so.window = w;
+  }
+  if (const std::string* t = opt1(a, "--tolerance")) {
+    const Rational tr = to_rational(*t, "--tolerance");
+    if (!(tr > 0)) throw Usage_error("--tolerance: must be positive");
+    // The nearest double of a decimal (CGAL::to_double may be one ulp off); fractions as converted.
+    so.tolerance = t->find('/') == std::string::npos ? std::stod(*t) : CGAL::to_double(tr);
+  }
+  int threads = 0;
+  if (const std::string* t = opt1(a, "--threads")) threads = to_int(*t, "--threads");
+  Scene scene = read_scene(a.positional[0]);
+  print_warnings(scene);
+  if (const std::string* l = opt1(a, "--light")) so.light = light_position(scene, *l);
+  if (scene.light_indices().empty()) throw Scene_error(scene.source + ": the scene has no light (set \"light\": true on an object)");
+  const Shadow_result res = run_shadows(scene, so, threads, files);
+  print_shadow_summary(res, files);
+  return 0;
+}
+
 const char* kDemoScene = R"({
   "comment": "Built-in demo: four triangles, one of them the light (the paper's Figure 4 setting).",
   "objects": [
@@ -323,26 +427,14 @@ int cmd_demo(int argc, char** argv) {
   const std::string scene_path = dir + "/scene.json";
   write_file_atomically(scene_path, kDemoScene);
   Scene scene = read_scene(scene_path);
-  View_classifier vc(scene);
-  Raster_options o;
-  o.x0 = -8;
-  o.y0 = -8;
-  o.x1 = 8;
-  o.y1 = 8;
-  o.width = o.height = 400;
-  o.progress = true;
-  Raster r = rasterize(vc, o);
-  const std::string png = dir + "/regions.png";
-  write_png(r, png);
-  std::size_t count[4] = {0, 0, 0, 0};
-  for (Label l : r.labels) ++count[static_cast<int>(l)];
+  Shadow_files files{dir + "/result.json", dir + "/shadows.svg", dir + "/shadows.png", true};
   std::cout << "penumbra demo: scene " << scene_path << " (" << scene.objects.size() << " objects, light '"
-            << scene.objects[scene.light_indices()[0]].name << "')\n"
-            << "penumbra demo: exact reference image " << png << " (" << o.width << "x" << o.height
-            << ", window [-8,8]^2): umbra " << count[0] << ", penumbra " << count[1] << ", full " << count[2]
-            << " pixels, " << count[3] << " exactly on the penumbra/full boundary\n";
+            << scene.objects[scene.light_indices()[0]].name << "')\n";
+  const Shadow_result res = run_shadows(scene, Shadow_options(), 0, files);
+  print_shadow_summary(res, files);
+  View_classifier vc(scene);
   std::istringstream pts("0 0\n-2 -4\n3 2\n8 8\n");
-  std::cout << classify_lines(vc, pts, "demo points");
+  std::cout << "exact classification of four points:\n" << classify_lines(vc, pts, "demo points");
   return 0;
 }
 
@@ -369,6 +461,7 @@ int main(int argc, char** argv) {
     if (cmd == "check") return cmd_check(argc, argv);
     if (cmd == "demo") return cmd_demo(argc, argv);
     if (cmd == "skeleton") return cmd_skeleton(argc, argv);
+    if (cmd == "shadows") return cmd_shadows(argc, argv);
     throw Usage_error("unknown command '" + cmd + "'");
   } catch (const Usage_error& e) {
     std::cerr << "penumbra: error: " << e.what() << "\n(see 'penumbra --help')\n";

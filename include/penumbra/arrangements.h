@@ -1,0 +1,109 @@
+// penumbra/arrangements.h -- exact arrangements in the plane of trace curves, with labelled faces.
+//
+// Concept: a Plane_arrangement is the planar map cut out of a Window by a set of curves: the four
+// window sides and the x-monotone pieces, inside the window, of traces (traces.h) or of the kept
+// edges of other arrangements. Its faces inside the window are labelled by a caller-given exact
+// point function (the classifier); `remove_unlabelled_edges` then deletes every edge whose two
+// sides carry the same label. What remains are the boundaries between differently labelled
+// regions, and each face is one connected region of one label (method.md section 7: the exact
+// counterpart of the crossing filter and of the loop test, one classifier point per face).
+//
+// Exact: CGAL's Arr_algebraic_segment_traits_2 over GMP integers. Curves are real algebraic
+// curves given by integer polynomials, points have algebraic coordinates, every predicate is exact
+// (CGAL 5.5.1's Arr_conic_traits_2 is not used: it builds wrong data for rotated hyperbolic arcs
+// and crashes on line pairs). Every input point of a curve piece is rational or a vertical tangency
+// point of its conic; parameters in Q(sqrt d) are rounded outward, which can only add edges that
+// the labelling removes. Face sample points are rational, checked exactly (CGAL::locate) to lie in
+// their face. Doubles appear only in polylines (drawing) and in choosing candidate sample points.
+//
+// Not thread-safe: CGAL's curve kernel has a global cache. Use one arrangement at a time per
+// process (parallelise around it, per scene or per process).
+#pragma once
+
+#include "penumbra/kernel.h"
+#include "penumbra/traces.h"
+#include "penumbra/window.h"
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+// The supporting curve of a set of edges: r x^2 + s y^2 + t xy + u x + v y + w = 0.
+struct Curve_info {
+  bool window_side = false;  // one of the window's four sides
+  bool linear = true;
+  std::array<Rational, 6> conic;
+  int trace = -1;            // index of the trace it came from in the inserting call, -1 otherwise
+};
+
+struct Arrangement_stats {
+  std::size_t vertices = 0, edges = 0, faces = 0;  // faces inside the window (the bounded ones)
+  std::size_t curves = 0;                           // x-monotone pieces inserted (window sides excluded)
+};
+
+// An algebraic number: the root of `polynomial` (integer coefficients, constant term first) in the
+// isolating interval [lo, hi] (rationals as strings); `approx` is a double close to it.
+struct Exact_coordinate {
+  std::vector<std::string> polynomial;
+  std::string lo, hi;
+  double approx = 0;
+};
+
+using Polyline_2 = std::vector<std::array<double, 2>>;
+using Ring_2 = Polyline_2;                     // closed implicitly
+using Polygon_rings = std::vector<Ring_2>;     // outer ring counter-clockwise, then holes clockwise
+
+struct Boundary_edge {
+  int curve = -1;                 // index into Plane_arrangement::curves()
+  int label_left = -1, label_right = -1;  // labels of the faces left / right of source -> target
+  std::array<Exact_coordinate, 2> source, target;  // x, y
+  Polyline_2 polyline;            // from source to target, within the tolerance of the exact curve
+};
+
+class Plane_arrangement {
+ public:
+  explicit Plane_arrangement(const Window& window);
+  ~Plane_arrangement();
+  Plane_arrangement(Plane_arrangement&&) noexcept;
+  Plane_arrangement& operator=(Plane_arrangement&&) noexcept;
+
+  const Window& window() const;
+
+  // Inserts the part of each trace inside the window (every piece is cut at its vertical
+  // tangents, at its points at infinity and where it crosses the window). Throws
+  // std::invalid_argument naming the trace for a degenerate trace it cannot represent.
+  void insert_traces(const std::vector<Trace>& traces);
+  // Inserts the edges of `other` that are not window sides (its boundaries after filtering).
+  void insert_edges_of(const Plane_arrangement& other);
+
+  Arrangement_stats stats() const;
+
+  // Labels each face inside the window with label(x, y) (>= 0) at one rational point strictly
+  // inside it; faces outside the window get -1. Throws std::runtime_error if a face is so thin
+  // that no sample point is found (it reports the face's position).
+  void label_faces(const std::function<int(const Rational&, const Rational&)>& label);
+  // Deletes the edges whose two faces carry the same label; returns how many were deleted.
+  std::size_t remove_unlabelled_edges();
+
+  // Label of the face containing (x, y): -1 outside the window, -2 on an edge or a vertex.
+  std::vector<int> labels_at(const std::vector<std::pair<Rational, Rational>>& points) const;
+
+  const std::vector<Curve_info>& curves() const;
+  // Faces by label: for each face inside the window, its label and rings (polylines within
+  // `tolerance`; an edge's polyline is shared by both faces, so the rings of all faces tile the window).
+  std::vector<std::pair<int, Polygon_rings>> faces(double tolerance) const;
+  // The edges that are not window sides; without `exact`, the end points' Exact_coordinate
+  // fields are left empty (computing them costs more than the polylines).
+  std::vector<Boundary_edge> edges(double tolerance, bool exact = true) const;
+  std::size_t edge_count() const;  // edges that are not window sides
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace penumbra

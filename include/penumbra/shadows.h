@@ -1,0 +1,107 @@
+// penumbra/shadows.h -- the exact umbra, penumbra and fully lit regions of the plane (steps 2, 3).
+//
+// Concept (method.md sections 5-7): for each light L, arrangement (a) holds the traces of the
+// arcs that can bound the umbra of L (type 1 with L last, type 3 ending on L) and arrangement (b)
+// those that can bound its penumbra (type 2 tangent to L, L behind). Each face of (a) is labelled
+// umbra / not umbra and each face of (b) full / not full by the exact classifier at one rational
+// point; edges with the same label on both sides are dropped (the exact crossing filter and loop
+// test). The kept edges of (a) and (b) form the per-light map, labelled umbra / penumbra / full;
+// the kept edges of every light form the combined map "*" (umbra: no light seen at all, full:
+// every light fully seen).
+//
+// Invariants of a result: for each layer (a light, or "*"), the regions tile the window, every
+// face of a layer is one connected region of one label, and every boundary edge separates two
+// different labels. Exact: the maps are exact CGAL arrangements (arrangements.h), the labels come
+// from the exact classifier (view.h); only polylines (GeoJSON rings, drawings) are approximations,
+// within `tolerance` of the exact curves.
+#pragma once
+
+#include "penumbra/arrangements.h"
+#include "penumbra/drawing.h"
+#include "penumbra/scene.h"
+#include "penumbra/skeleton.h"
+#include "penumbra/view.h"
+#include "penumbra/window.h"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+struct Shadow_options {
+  std::optional<Window> window;  // default: default_window()
+  double tolerance = 0;          // polyline tolerance in plane units; 0: 1/2000 of the window's diagonal
+  int light = -1;                // a position in Scene::light_indices(), -1 for every light
+  bool keep_arrangement_curves = false;  // keep the unfiltered (a) and (b) edges as polylines (figures)
+  // Self-check: the labels of verify_grid^2 points of the window (a jittered grid) located in
+  // each layer's map must equal the classifier's (0: off). A mismatch means a boundary is missing,
+  // which general position excludes; compute_shadows then throws Inconsistent_shadows.
+  int verify_grid = 40;
+};
+
+// The exact map disagrees with the classifier somewhere (a degenerate input the skeleton does not
+// handle, or a bug): the message gives the point and both labels.
+class Inconsistent_shadows : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Shadow_region {
+  Label kind = Label::full;  // umbra, penumbra or full
+  std::vector<Polygon_rings> polygons;
+};
+
+struct Shadow_boundary_curve {
+  bool conic = false;
+  std::array<Rational, 6> coefficients;  // r, s, t, u, v, w of the supporting curve
+  std::array<Exact_coordinate, 2> source, target;
+  Polyline_2 polyline;
+};
+
+struct Arrangement_counts {
+  std::size_t traces = 0;                           // trace curves inserted
+  std::size_t vertices = 0, edges = 0, faces = 0;   // before the filter
+  std::size_t kept_edges = 0;                       // edges that bound differently labelled faces
+};
+
+struct Shadow_layer {
+  std::string light;  // a light's name, or "*"
+  std::vector<Shadow_region> regions;                        // umbra, penumbra, full (possibly empty)
+  std::vector<Shadow_boundary_curve> umbra_penumbra, penumbra_full, umbra_full;
+  // Per light only: arrangements (a) and (b); the map of the layer (kept edges) for every layer.
+  Arrangement_counts a, b, map;
+  std::size_t arcs_a = 0, arcs_b = 0;                         // skeleton arcs behind the traces
+  std::vector<Polyline_2> curves_a, curves_b;                 // unfiltered edges (keep_arrangement_curves)
+};
+
+struct Shadow_result {
+  Window window;
+  double tolerance = 0;
+  std::vector<Shadow_layer> layers;  // the lights in scene order, then "*"
+  std::size_t skeleton_arcs = 0, skeleton_nodes = 0;
+  std::vector<std::pair<std::string, double>> timings;  // seconds per phase
+  // The exact map of each layer (same order as `layers`): faces labelled with Label values
+  // (umbra 0, penumbra 1, full 2), for exact point queries (Plane_arrangement::labels_at).
+  std::vector<Plane_arrangement> maps;
+};
+
+// A window containing every object's orthogonal projection and every bounded region that is not
+// fully lit, with a margin of 10 % on each side, rounded outward to multiples of 1/64.
+Window default_window(const View_classifier& classifier);
+
+// Steps 2 and 3 on a computed skeleton. Throws std::invalid_argument on a degenerate input the
+// arrangements cannot represent (the message names it), std::logic_error on an internal
+// inconsistency (a face the classifier finds on a boundary).
+Shadow_result compute_shadows(const Scene& scene, const Skeleton& skeleton, const View_classifier& classifier,
+                              const Shadow_options& options);
+
+// result.json (docs/shadows.md). `exact` adds the exact curve data (coefficients, algebraic end points).
+std::string shadows_to_json(const Shadow_result& result);
+
+// The picture of one layer ("*" by default): the three regions and, when `curves` is set and the
+// layer kept them, the edges of arrangements (a) (red) and (b) (blue) and the kept boundaries.
+Drawing shadows_drawing(const Shadow_result& result, const std::string& layer = "*", bool curves = false);
+
+}  // namespace penumbra

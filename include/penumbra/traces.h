@@ -1,0 +1,72 @@
+// penumbra/traces.h -- the traces on the receiving plane of the arcs used by step 2 (method.md 6).
+//
+// Concept: a Trace is the image on the plane z = 0 of a one-parameter family of lines of the
+// skeleton, P(t) = (X(t) / W(t), Y(t) / W(t)) for t in a rational interval [t0, t1], where X, Y, W
+// are polynomials of degree at most 2 in t with rational coefficients. Every P(t) lies on the
+// supporting curve r x^2 + s y^2 + t xy + u x + v y + w = 0 (`conic`, rational coefficients,
+// r = s = t = 0 for a line). An ev arc (vertex v, edge e0 -> e1) gives a line: the trace of the
+// line through v and e0 + tau (e1 - e0), linear in tau. An eee arc gives one conic per piece (one
+// triple of edges of its chains): t is the parameter on the piece's first edge.
+//
+// Invariants: t0 < t1; X, Y, W have no common root (a common factor is divided out, so a
+// degenerate eee section that is a line becomes `linear`); `conic` is primitive (integer
+// coefficients with no common factor, first non-zero one positive) and vanishes on every P(t).
+//
+// Exact: all coefficients are rationals computed from the scene's coordinates. The parameter
+// interval is the arc's exact extent rounded outward to rationals (eeee node parameters lie in
+// Q(sqrt d)): a trace covers its arc's trace and may overhang it by a stub shorter than 1e-12 at
+// such ends. The arrangements label their faces exactly, so a stub, which has the same label on
+// both sides, never shows in a result. Arcs of one family (the same vertex and edge, or the same
+// three edges) that meet are merged into one trace.
+#pragma once
+
+#include "penumbra/kernel.h"
+#include "penumbra/scene.h"
+#include "penumbra/skeleton.h"
+
+#include <array>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace penumbra {
+
+// c[0] + c[1] t + c[2] t^2
+struct Poly_t {
+  std::array<Rational, 3> c{{Rational(0), Rational(0), Rational(0)}};
+  Rational operator()(const Rational& t) const { return c[0] + t * (c[1] + t * c[2]); }
+  int degree() const { return c[2] != 0 ? 2 : c[1] != 0 ? 1 : c[0] != 0 ? 0 : -1; }
+};
+
+enum class Trace_arrangement { a, b };
+
+struct Trace {
+  Trace_arrangement arrangement = Trace_arrangement::a;
+  int light = -1;                 // position of the light in Scene::light_indices()
+  std::vector<int> arcs;          // the skeleton arcs (indices) this trace covers
+  std::vector<Feature> family;    // {vertex, edge} or the three edges, parametrised by family[1] / family[0]
+  bool linear = false;
+  std::array<Rational, 6> conic;  // r, s, t, u, v, w
+  Poly_t X, Y, W;                 // P(t) = (X / W, Y / W)
+  Rational t0, t1;                // the parameter interval, t0 < t1
+  // Germ type of the arc (1, 2 or 3) read from the plane towards the light.
+  int type = 0;
+};
+
+// The point P(t), or nothing when W(t) = 0 (the line of parameter t is parallel to the plane).
+std::optional<std::pair<Rational, Rational>> trace_point(const Trace& tr, const Rational& t);
+
+// Value of the supporting curve's polynomial at (x, y) (zero exactly on the curve).
+Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const Rational& y);
+
+// The traces of the arcs relevant for light `light` (a position in Scene::light_indices(), or -1
+// for every light) in arrangement (a) and (b), merged by family. Arcs parallel to the plane have
+// no trace and are skipped. Throws std::invalid_argument naming the arc when a family is
+// degenerate in a way the traces cannot represent (which general position excludes).
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light = -1);
+
+// Rational bounds lo <= a + b sqrt(d) <= hi with hi - lo <= 2^-60 (1 + |a| + |b| sqrt(d)).
+std::pair<Rational, Rational> enclose(const Quadratic_number& q);
+
+}  // namespace penumbra

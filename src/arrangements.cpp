@@ -1,0 +1,761 @@
+#include "penumbra/arrangements.h"
+
+#include <CGAL/Arr_algebraic_segment_traits_2.h>
+#include <CGAL/Arr_batched_point_location.h>
+#include <CGAL/Arr_trapezoid_ric_point_location.h>
+#include <CGAL/Arr_consolidated_curve_data_traits_2.h>
+#include <CGAL/Arr_extended_dcel.h>
+#include <CGAL/Arrangement_2.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace penumbra {
+
+namespace {
+
+using Z = CGAL::Gmpz;
+using Base_traits = CGAL::Arr_algebraic_segment_traits_2<Z>;
+using Traits = CGAL::Arr_consolidated_curve_data_traits_2<Base_traits, int>;
+using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;
+using Arr = CGAL::Arrangement_2<Traits, Dcel>;
+using Alg = Base_traits::Algebraic_real_1;
+using Bound = Base_traits::Bound;
+using Poly2 = Base_traits::Polynomial_2;
+using PT2 = CGAL::Polynomial_traits_d<Poly2>;
+using Poly1 = PT2::Coefficient_type;
+using Base_xcv = Base_traits::X_monotone_curve_2;
+using Xcv = Traits::X_monotone_curve_2;
+using Point = Traits::Point_2;
+using Curve_2 = Base_traits::Curve_2;
+
+static_assert(std::is_same<Bound, Rational>::value, "the curve kernel's bounds are our rationals");
+
+const Base_traits& base_traits() {
+  static const Base_traits t;
+  return t;
+}
+
+// Integer polynomial in t proportional to p (exactly zero when p is).
+Poly1 integer_poly(const Poly_t& p) {
+  Z l = 1;
+  for (const Rational& c : p.c)
+    if (c != 0) l = l / CGAL::gcd(l, c.denominator()) * c.denominator();
+  std::vector<Z> coeffs;
+  for (const Rational& c : p.c) {
+    const Rational v = c * Rational(l);
+    coeffs.push_back(v.numerator());
+  }
+  while (!coeffs.empty() && coeffs.back() == 0) coeffs.pop_back();
+  if (coeffs.empty()) return Poly1(0);
+  return Poly1(coeffs.begin(), coeffs.end());
+}
+
+Poly_t minus(const Poly_t& a, const Poly_t& b) {
+  Poly_t r;
+  for (int i = 0; i < 3; ++i) r.c[i] = a.c[i] - b.c[i];
+  return r;
+}
+Poly_t scaled(const Poly_t& a, const Rational& k) {
+  Poly_t r;
+  for (int i = 0; i < 3; ++i) r.c[i] = a.c[i] * k;
+  return r;
+}
+
+// X' W - X W' (degree <= 2 for quadratic X, W: the cubic terms cancel).
+Poly_t x_derivative_numerator(const Poly_t& X, const Poly_t& W) {
+  Poly_t r;
+  // Coefficients of X'W - XW' computed directly (the t^3 terms cancel).
+  const auto& x = X.c;
+  const auto& w = W.c;
+  r.c[0] = x[1] * w[0] - x[0] * w[1];
+  r.c[1] = 2 * (x[2] * w[0] - x[0] * w[2]);
+  r.c[2] = x[2] * w[1] - x[1] * w[2];
+  return r;
+}
+
+Poly2 conic_polynomial(const std::array<Rational, 6>& c) {
+  // Integer coefficients (the conic is primitive already; scale anyway).
+  Z l = 1;
+  for (const Rational& q : c)
+    if (q != 0) l = l / CGAL::gcd(l, q.denominator()) * q.denominator();
+  std::array<Z, 6> n;
+  for (int i = 0; i < 6; ++i) n[i] = (c[i] * Rational(l)).numerator();
+  const Poly2 x = PT2::Shift()(Poly2(1), 1, 0), y = PT2::Shift()(Poly2(1), 1, 1);
+  return Poly2(n[0]) * x * x + Poly2(n[1]) * y * y + Poly2(n[2]) * x * y + Poly2(n[3]) * x + Poly2(n[4]) * y + Poly2(n[5]);
+}
+
+// A rational strictly between the algebraic reals a < b, short when possible.
+Rational rational_between(const Alg& a, const Alg& b) {
+  for (int prec = 8;; prec *= 2) {
+    const auto ia = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, prec);
+    const auto ib = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(b, prec);
+    if (ia.second < ib.first) {
+      // Short, and away from both ends: within the middle half of the gap.
+      const Rational q = (ib.first - ia.second) / 4;
+      return simplest_rational(ia.second + q, ib.first - q);
+    }
+    if (prec > 1 << 16) return Base_traits::Algebraic_kernel_d_2().bound_between_1_object()(a, b);
+  }
+}
+
+// A short rational beyond the algebraic real a, towards `bound` (above a when `above`), at most
+// 1e-12 (relative) from a and strictly between a and bound.
+Rational rational_near(const Alg& a, const Alg& bound, bool above) {
+  auto approx_abs = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object();
+  for (int prec = 64;; prec *= 2) {
+    const auto ia = approx_abs(a, prec);
+    const auto ib = approx_abs(bound, prec);
+    const Rational slack = (CGAL::abs(ia.first) + 1) / (Rational(1000000) * Rational(1000000));
+    if (above && ia.second < ib.first) return simplest_rational(ia.second, CGAL::min(ia.second + slack, (ia.second + ib.first) / 2));
+    if (!above && ib.second < ia.first) return simplest_rational(CGAL::max(ia.first - slack, (ib.second + ia.first) / 2), ia.first);
+    if (prec > 1 << 16) throw std::logic_error("arrangement: cannot separate two break points");
+  }
+}
+
+Exact_coordinate exact_coordinate(const Alg& a) {
+  Exact_coordinate e;
+  const Poly1& p = a.polynomial();
+  for (int i = 0; i <= CGAL::degree(p); ++i) {
+    std::ostringstream os;
+    os << p[i];
+    e.polynomial.push_back(os.str());
+  }
+  const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, 64);
+  e.lo = to_string(iv.first);
+  e.hi = to_string(iv.second);
+  e.approx = CGAL::to_double((iv.first + iv.second) / 2);
+  if (a.is_rational()) {
+    e.lo = e.hi = to_string(a.rational());
+    e.approx = CGAL::to_double(a.rational());
+  }
+  return e;
+}
+
+std::array<double, 2> approx(const Point& p) {
+  const auto d = p.xy().to_double();
+  return {d.first, d.second};
+}
+
+}  // namespace
+
+struct Plane_arrangement::Impl {
+  Window window;
+  Arr arr;
+  std::vector<Curve_info> curves;
+  std::size_t inserted = 0;
+
+  explicit Impl(const Window& w) : window(w) {
+    if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("arrangement: empty window");
+    auto cp = base_traits().construct_point_2_object();
+    auto seg = base_traits().construct_x_monotone_segment_2_object();
+    const Point c[4] = {cp(w.x0, w.y0), cp(w.x1, w.y0), cp(w.x1, w.y1), cp(w.x0, w.y1)};
+    std::vector<Xcv> sides;
+    for (int i = 0; i < 4; ++i) {
+      Curve_info ci;
+      ci.window_side = true;
+      ci.linear = true;
+      const Rational& ax = i % 2 == 0 ? w.x0 : w.x1;
+      (void)ax;
+      curves.push_back(ci);
+      std::vector<Base_xcv> out;
+      seg(c[i], c[(i + 1) % 4], std::back_inserter(out));
+      for (const Base_xcv& b : out) sides.emplace_back(b, static_cast<int>(curves.size()) - 1);
+    }
+    CGAL::insert(arr, sides.begin(), sides.end());
+  }
+
+  bool is_window_edge(Arr::Halfedge_const_handle h) const {
+    for (int id : h->curve().data())
+      if (curves[id].window_side) return true;
+    return false;
+  }
+  int first_curve(Arr::Halfedge_const_handle h) const {
+    int best = -1;
+    for (int id : h->curve().data())
+      if (!curves[id].window_side && (best < 0 || id < best)) best = id;
+    return best;
+  }
+
+  // The line supporting a non-window edge, or nullptr for a conic (window sides: handled by
+  // their own data, the window's lines).
+  const Curve_info* linear_curve(Arr::Halfedge_const_handle h) const {
+    const int id = first_curve(h);
+    if (id < 0) return nullptr;
+    const Curve_info& c = curves[id];
+    return c.linear && c.conic[4] != 0 ? &c : nullptr;
+  }
+
+  bool strictly_inside(const Rational& x, const Rational& y) const {
+    return window.x0 < x && x < window.x1 && window.y0 < y && y < window.y1;
+  }
+
+  void add_trace(const Trace& tr, int trace_index, std::vector<Xcv>& out) {
+    const auto& ak = Base_traits::Algebraic_kernel_d_2();
+    auto solve = ak.solve_1_object();
+    auto cmp = ak.compare_1_object();
+    Curve_info ci;
+    ci.linear = tr.linear;
+    ci.conic = tr.conic;
+    ci.trace = trace_index;
+    curves.push_back(ci);
+    const int id = static_cast<int>(curves.size()) - 1;
+
+    if (tr.linear && std::max({tr.X.degree(), tr.Y.degree(), tr.W.degree()}) <= 1) {
+      add_linear_trace(tr, id, out);
+      return;
+    }
+    const Poly_t D = x_derivative_numerator(tr.X, tr.W);
+    // Breakpoints strictly inside (t0, t1): kind 1 = at infinity, 2 = vertical tangent (or fold),
+    // 4 = on a line of a window side.
+    std::vector<std::pair<Alg, int>> br;
+    const Alg lo(tr.t0), hi(tr.t1);
+    const auto add_roots = [&](const Poly_t& p, int kind) {
+      const Poly1 ip = integer_poly(p);
+      if (CGAL::degree(ip) < 1) return;  // constant (or zero: the whole trace is on that line)
+      std::vector<std::pair<Alg, int>> roots;
+      solve(ip, std::back_inserter(roots));
+      for (const auto& [r, m] : roots) {
+        (void)m;
+        if (cmp(r, lo) == CGAL::LARGER && cmp(r, hi) == CGAL::SMALLER) br.emplace_back(r, kind);
+      }
+    };
+    add_roots(tr.W, 1);
+    add_roots(D, 2);
+    const Window& w = window;
+    add_roots(minus(tr.X, scaled(tr.W, w.x0)), 4);
+    add_roots(minus(tr.X, scaled(tr.W, w.x1)), 4);
+    add_roots(minus(tr.Y, scaled(tr.W, w.y0)), 4);
+    add_roots(minus(tr.Y, scaled(tr.W, w.y1)), 4);
+    std::sort(br.begin(), br.end(), [&](const auto& a, const auto& b) { return cmp(a.first, b.first) == CGAL::SMALLER; });
+    std::vector<std::pair<Alg, int>> nodes{{lo, 0}};
+    for (const auto& b : br) {
+      if (cmp(nodes.back().first, b.first) == CGAL::EQUAL) nodes.back().second |= b.second;
+      else nodes.push_back(b);
+    }
+    nodes.emplace_back(hi, 0);
+
+    auto cp = base_traits().construct_point_2_object();
+    auto seg = base_traits().construct_x_monotone_segment_2_object();
+    std::optional<Curve_2> cv;
+    const auto point_at = [&](const Rational& t) {
+      const auto p = trace_point(tr, t);
+      if (!p) throw std::logic_error("arrangement: trace point at infinity");
+      return *p;
+    };
+    const auto emit = [&](const std::vector<Base_xcv>& xs) {
+      for (const Base_xcv& b : xs) out.emplace_back(b, id);
+      ++inserted;
+    };
+    // An x-monotone piece between rational parameters, or from a rational one to a vertical
+    // tangency point (`critical_end`: 0 none, 1 the lower end, 2 the upper end).
+    const auto build = [&](const Rational& ta, const Rational& tb, int critical_end) {
+      const Rational tm = critical_end == 1 ? tb : critical_end == 2 ? ta : (ta + tb) / 2;
+      std::vector<Base_xcv> xs;
+      if (tr.linear) {
+        if (critical_end) throw std::invalid_argument("fold");
+        const auto [ax, ay] = point_at(ta);
+        const auto [bx, by] = point_at(tb);
+        if (ax == bx && ay == by) return;
+        seg(cp(ax, ay), cp(bx, by), std::back_inserter(xs));
+        emit(xs);
+        return;
+      }
+      if (!cv) cv = base_traits().construct_curve_2_object()(conic_polynomial(tr.conic));
+      if (critical_end == 0) {
+        auto a = point_at(ta), b = point_at(tb);
+        if (a.first == b.first) return;  // a zero-length piece
+        if (b.first < a.first) std::swap(a, b);
+        // Directly on the curve: the arc number of a point (x, y) of the conic is 1 iff the
+        // other root y' = -(t x + v) / s - y of the conic at x lies below y (s != 0).
+        const auto& c = tr.conic;
+        const auto arcno_of = [&](const std::pair<Rational, Rational>& p) {
+          if (c[1] == 0) return 0;
+          const Rational other = -(c[2] * p.first + c[4]) / c[1] - p.second;
+          return other < p.second ? 1 : 0;
+        };
+        const auto m = point_at((ta + tb) / 2);
+        const int an = arcno_of(m), ap = arcno_of(a), aq = arcno_of(b);
+        if (ap != an || aq != an) throw std::logic_error("arrangement: an x-monotone conic piece changes branch");
+        xs.push_back(Base_xcv(Point(Alg(a.first), *cv, ap), Point(Alg(b.first), *cv, aq), *cv, an, ap, aq));
+      } else {
+        const auto [px, py] = point_at(tm);
+        // Does x grow with t on this piece? sign of X'W - XW' inside it.
+        const Rational inside = critical_end == 1 ? tb - (tb - ta) / 1024 : ta + (tb - ta) / 1024;
+        (void)inside;
+        const int s = CGAL::sign(D(critical_end == 1 ? (ta + tb) / 2 : (ta + tb) / 2));
+        if (s == 0) throw std::logic_error("arrangement: vertical tangent inside an x-monotone piece");
+        // The rational end is the left (min) end iff moving from it towards the critical end
+        // increases x.
+        const bool towards_increasing_t = critical_end == 2;
+        const bool rational_is_left = (s > 0) == towards_increasing_t;
+        seg(*cv, cp(px, py), rational_is_left ? Base_traits::MIN_ENDPOINT : Base_traits::MAX_ENDPOINT, std::back_inserter(xs));
+      }
+      emit(xs);
+    };
+
+    for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
+      const Rational tm = rational_between(nodes[i].first, nodes[i + 1].first);
+      const auto pm = trace_point(tr, tm);
+      if (!pm || !strictly_inside(pm->first, pm->second)) continue;
+      // Ends: rational, rounded outward (a crossing of a window side), or critical.
+      Rational ta, tb;
+      bool crit_a = false, crit_b = false;
+      const auto& A = nodes[i];
+      const auto& B = nodes[i + 1];
+      if ((A.second & 1) || (B.second & 1)) throw std::logic_error("arrangement: a piece inside the window reaches infinity");
+      if (A.second & 2) crit_a = true;
+      else if (A.first.is_rational()) ta = A.first.rational();
+      else ta = rational_near(A.first, nodes[i - 1].first, false);
+      if (B.second & 2) crit_b = true;
+      else if (B.first.is_rational()) tb = B.first.rational();
+      else tb = rational_near(B.first, nodes[i + 2].first, true);
+      try {
+        if (!crit_a && !crit_b) build(ta, tb, 0);
+        else if (crit_a && crit_b) {
+          build(tm, tm, 1);  // from tm down to the lower critical end
+          build(tm, tm, 2);  // from tm up to the upper critical end
+        } else if (crit_a) build(tb, tb, 1);
+        else build(ta, ta, 2);
+      } catch (const std::invalid_argument&) {
+        std::ostringstream os;
+        os << "trace " << trace_index << " (arc " << (tr.arcs.empty() ? -1 : tr.arcs[0])
+           << ") folds back on its line: a degenerate eee section the arrangement cannot represent";
+        throw std::invalid_argument(os.str());
+      }
+    }
+  }
+
+  // A trace that is a line with P(t) projective-linear in t: every break point is rational
+  // (where the line of parameter t is parallel to the plane, or crosses a window side's line).
+  void add_linear_trace(const Trace& tr, int id, std::vector<Xcv>& out) {
+    std::vector<Rational> ts{tr.t0, tr.t1};
+    const auto root = [&](const Poly_t& p) {
+      if (p.c[1] != 0) {
+        const Rational r = -p.c[0] / p.c[1];
+        if (tr.t0 < r && r < tr.t1) ts.push_back(r);
+      }
+    };
+    const Window& w = window;
+    root(tr.W);
+    root(minus(tr.X, scaled(tr.W, w.x0)));
+    root(minus(tr.X, scaled(tr.W, w.x1)));
+    root(minus(tr.Y, scaled(tr.W, w.y0)));
+    root(minus(tr.Y, scaled(tr.W, w.y1)));
+    std::sort(ts.begin(), ts.end());
+    ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
+    // Consecutive kept pieces are joined into one segment (the line is the same).
+    std::optional<std::pair<Rational, Rational>> start, end;
+    const auto flush = [&]() {
+      if (start && end && *start != *end) {
+        out.emplace_back(rational_segment(*start, *end), id);
+        ++inserted;
+      }
+      start.reset();
+      end.reset();
+    };
+    for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
+      const Rational tm = (ts[i] + ts[i + 1]) / 2;
+      const auto pm = trace_point(tr, tm);
+      if (!pm || !strictly_inside(pm->first, pm->second)) {
+        flush();
+        continue;
+      }
+      const auto a = trace_point(tr, ts[i]), b = trace_point(tr, ts[i + 1]);
+      if (!a || !b) throw std::logic_error("arrangement: a piece inside the window reaches infinity");
+      if (!start) start = *a;
+      end = *b;
+    }
+    flush();
+  }
+
+  // The segment between two rational points, built directly on its line's curve (the generic
+  // constructor re-derives the points' positions on the curve, which costs much more).
+  Base_xcv rational_segment(std::pair<Rational, Rational> a, std::pair<Rational, Rational> b) {
+    if (b < a) std::swap(a, b);
+    const Z one = 1;
+    if (a.first == b.first) {
+      auto cp = base_traits().construct_point_2_object();
+      auto seg = base_traits().construct_x_monotone_segment_2_object();
+      std::vector<Base_xcv> xs;
+      seg(cp(a.first, a.second), cp(b.first, b.second), std::back_inserter(xs));
+      return xs.at(0);
+    }
+    // (y1 - y0) x - (x1 - x0) y + (x1 y0 - x0 y1) = 0, with integer coefficients.
+    std::array<Rational, 6> c{Rational(0), Rational(0), Rational(0), b.second - a.second, a.first - b.first,
+                              b.first * a.second - a.first * b.second};
+    const Curve_2 cv = base_traits().construct_curve_2_object()(conic_polynomial(c));
+    const Point p(Alg(a.first), cv, 0), q(Alg(b.first), cv, 0);
+    (void)one;
+    return Base_xcv(p, q, cv, 0, 0, 0);
+  }
+
+  // Faces inside the window: reached from the inner side of the window's sides.
+  std::vector<Arr::Face_handle> inside_faces() {
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(-3);
+    std::deque<Arr::Face_handle> queue;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      if (!is_window_edge(e)) continue;
+      for (Arr::Halfedge_handle h : {Arr::Halfedge_handle(e), Arr::Halfedge_handle(e->twin())}) {
+        // Inner side: a sample point just off the edge, decided from the edge's end points.
+        const Point& s = h->source()->point();
+        const Point& t = h->target()->point();
+        const auto ps = approx(s), pt = approx(t);
+        // Left of s -> t (the face of h) is inside iff the window centre is on that side.
+        const double cx = 0.5 * (CGAL::to_double(window.x0) + CGAL::to_double(window.x1));
+        const double cy = 0.5 * (CGAL::to_double(window.y0) + CGAL::to_double(window.y1));
+        const double cross = (pt[0] - ps[0]) * (cy - ps[1]) - (pt[1] - ps[1]) * (cx - ps[0]);
+        if (cross > 0 && h->face()->data() == -3) {
+          h->face()->set_data(-4);
+          queue.push_back(h->face());
+        }
+      }
+    }
+    std::vector<Arr::Face_handle> inside;
+    while (!queue.empty()) {
+      Arr::Face_handle f = queue.front();
+      queue.pop_front();
+      inside.push_back(f);
+      const auto visit = [&](Arr::Ccb_halfedge_circulator c) {
+        const auto first = c;
+        do {
+          if (!is_window_edge(c)) {
+            Arr::Face_handle g = c->twin()->face();
+            if (g->data() == -3) {
+              g->set_data(-4);
+              queue.push_back(g);
+            }
+          }
+        } while (++c != first);
+      };
+      if (f->has_outer_ccb())
+        for (auto o = f->outer_ccbs_begin(); o != f->outer_ccbs_end(); ++o) visit(*o);
+      for (auto in = f->inner_ccbs_begin(); in != f->inner_ccbs_end(); ++in) visit(*in);
+    }
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f)
+      if (f->data() == -3) f->set_data(-1);
+    return inside;
+  }
+
+  void label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<Arr::Face_handle> inside = inside_faces();
+    const auto t_inside = std::chrono::steady_clock::now();
+    // Candidate halfedges per face: those of its outer boundary, longest x-extent first.
+    struct Job {
+      Arr::Face_handle f;
+      std::vector<Arr::Halfedge_handle> hs;
+      double size = 0;
+      bool done = false;
+      std::pair<Rational, Rational> point;
+    };
+    std::vector<Job> jobs;
+    std::map<Arr::Vertex_const_handle, double> vertex_x;
+    const auto xapprox = [&](Arr::Vertex_const_handle v) {
+      auto it = vertex_x.find(v);
+      if (it == vertex_x.end()) {
+        const Alg& x = v->point().x();
+        it = vertex_x.emplace(v, CGAL::to_double((x.low() + x.high()) / 2)).first;
+      }
+      return it->second;
+    };
+    for (Arr::Face_handle f : inside) {
+      Job j;
+      j.f = f;
+      // Halfedges by x-extent (from the cheap isolating intervals of the end points' x).
+      double xmin = 1e300, xmax = -1e300;
+      std::vector<std::pair<double, Arr::Halfedge_handle>> hs;
+      auto c = *f->outer_ccbs_begin();
+      const auto first = c;
+      do {
+        const double a = xapprox(c->source()), b = xapprox(c->target());
+        xmin = std::min({xmin, a, b});
+        xmax = std::max({xmax, a, b});
+        if (!c->curve().is_vertical()) hs.emplace_back(-std::abs(b - a), Arr::Halfedge_handle(c));
+      } while (++c != first);
+      std::stable_sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (std::size_t k = 0; k < hs.size() && k < 4; ++k) j.hs.push_back(hs[k].second);
+      j.size = std::max(1e-300, xmax - xmin);
+      jobs.push_back(std::move(j));
+    }
+    auto cp = base_traits().construct_point_2_object();
+    // Trapezoidal-map point location, built once for every round (CGAL's landmarks strategy
+    // hangs on curved arrangements; this one and the batched sweep answer correctly).
+    const auto t_jobs = std::chrono::steady_clock::now();
+    const CGAL::Arr_trapezoid_ric_point_location<Arr> pl(arr);
+    const auto t_pl = std::chrono::steady_clock::now();
+    double t_cand = 0, t_loc = 0;
+    int rounds = 0;
+    for (int round = 0; round < 24; ++round) {
+      const auto t_cand_start = std::chrono::steady_clock::now();
+      std::vector<Point> queries;
+      std::vector<std::pair<std::size_t, std::pair<Rational, Rational>>> owner;
+      for (std::size_t ji = 0; ji < jobs.size(); ++ji) {
+        Job& j = jobs[ji];
+        if (j.done) continue;
+        const Rational delta = Rational(j.size / 4) / Rational(CGAL::Gmpz(1) << (3 * round));
+        for (Arr::Halfedge_handle h : j.hs) {
+          const Alg xa = h->source()->point().x(), xb = h->target()->point().x();
+          const bool l2r = h->direction() == CGAL::ARR_LEFT_TO_RIGHT;
+          const Rational xm = l2r ? rational_between(xa, xb) : rational_between(xb, xa);
+          // The face lies above a left-to-right halfedge and below a right-to-left one.
+          Rational y;
+          const Curve_info* line = linear_curve(h);
+          if (line) {
+            const auto& c = line->conic;  // u x + v y + w = 0, v != 0 (not vertical)
+            const Rational yl = -(c[3] * xm + c[5]) / c[4];
+            y = l2r ? simplest_rational(yl + delta / 2, yl + delta) : simplest_rational(yl - delta, yl - delta / 2);
+          } else {
+            const Point on = base_traits().construct_point_2_object()(Alg(xm), static_cast<const Base_xcv&>(h->curve()));
+            while (Rational(on.xy().upper_bound_y() - on.xy().lower_bound_y()) > delta / 4) on.xy().refine_y();
+            const Rational up = on.xy().upper_bound_y(), dn = on.xy().lower_bound_y();
+            y = l2r ? simplest_rational(up + delta / 2, up + delta) : simplest_rational(dn - delta, dn - delta / 2);
+          }
+          queries.push_back(cp(xm, y));
+          owner.push_back({ji, {xm, y}});
+        }
+      }
+      if (queries.empty()) break;
+      ++rounds;
+      const auto tq = std::chrono::steady_clock::now();
+      t_cand += std::chrono::duration<double>(tq - t_cand_start).count();
+      for (std::size_t qi = 0; qi < queries.size(); ++qi) {
+        Job& j = jobs[owner[qi].first];
+        if (j.done) continue;
+        const auto r = pl.locate(queries[qi]);
+        if (const Arr::Face_const_handle* f = boost::get<Arr::Face_const_handle>(&r)) {
+          if (*f == Arr::Face_const_handle(j.f)) {
+            j.done = true;
+            j.point = owner[qi].second;
+          }
+        }
+      }
+      t_loc += std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count();
+    }
+    if (std::getenv("PENUMBRA_ARR_TIMES"))
+      std::fprintf(stderr, "  inside %.3f jobs %.3f pl %.3f candidates %.3f locate %.3f rounds %d\n",
+                   std::chrono::duration<double>(t_inside - t0).count(), std::chrono::duration<double>(t_jobs - t_inside).count(),
+                   std::chrono::duration<double>(t_pl - t_jobs).count(), t_cand, t_loc, rounds);
+    for (const Job& j : jobs) {
+      if (!j.done) {
+        const double a = j.hs.empty() ? 0.0 : xapprox(j.hs[0]->source());
+        std::ostringstream os;
+        os << "arrangement: no interior sample point found for a face near x = " << a
+           << ": the face is thinner than the sampling reaches";
+        throw std::runtime_error(os.str());
+      }
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    for (Job& j : jobs) {
+      const int l = label(j.point.first, j.point.second);
+      if (l < 0) throw std::logic_error("arrangement: negative face label");
+      j.f->set_data(l);
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    if (std::getenv("PENUMBRA_ARR_TIMES"))
+      std::fprintf(stderr, "label_faces: %zu faces: sample points %.3f s, labels %.3f s\n", jobs.size(),
+                   std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+  }
+
+  std::size_t remove_unlabelled_edges() {
+    std::vector<Arr::Halfedge_handle> dead;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      if (is_window_edge(e)) continue;
+      if (e->face()->data() == e->twin()->face()->data()) dead.push_back(e);
+    }
+    for (Arr::Halfedge_handle h : dead) arr.remove_edge(h);
+    return dead.size();
+  }
+
+  // Polyline of the edge of halfedge h, from its left (xy-smaller) end to its right end.
+  Polyline_2 polyline(Arr::Halfedge_const_handle h, double tol) const {
+    const Point& pl = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->source()->point() : h->target()->point();
+    const Point& pr = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->target()->point() : h->source()->point();
+    const auto a = approx(pl), b = approx(pr);
+    const int id = first_curve(h);
+    if (id < 0 || curves[id].linear || h->curve().is_vertical()) return {a, b};
+    const auto& c = curves[id].conic;
+    const double r = CGAL::to_double(c[0]), s = CGAL::to_double(c[1]), t = CGAL::to_double(c[2]),
+                 u = CGAL::to_double(c[3]), v = CGAL::to_double(c[4]), w = CGAL::to_double(c[5]);
+    // y on the branch of the arc at x: the root of s y^2 + (t x + v) y + (r x^2 + u x + w).
+    int branch = 0;
+    const auto y_at = [&](double x, int br) {
+      const double B = t * x + v, C = r * x * x + u * x + w;
+      if (s == 0) return -C / B;
+      const double disc = std::max(0.0, B * B - 4 * s * C);
+      return (-B + br * std::sqrt(disc)) / (2 * s);
+    };
+    {
+      // Decide the branch from an exact point of the arc.
+      const Rational xm = rational_between(pl.x(), pr.x());
+      const Point on = base_traits().construct_point_2_object()(Alg(xm), static_cast<const Base_xcv&>(h->curve()));
+      const double ym = on.xy().to_double().second, xmd = CGAL::to_double(xm);
+      branch = std::abs(y_at(xmd, 1) - ym) <= std::abs(y_at(xmd, -1) - ym) ? 1 : -1;
+    }
+    Polyline_2 out{a};
+    std::function<void(std::array<double, 2>, std::array<double, 2>, int)> rec = [&](std::array<double, 2> p,
+                                                                                      std::array<double, 2> q, int depth) {
+      const double xm = 0.5 * (p[0] + q[0]);
+      const std::array<double, 2> m{xm, y_at(xm, branch)};
+      const double dx = q[0] - p[0], dy = q[1] - p[1], len = std::hypot(dx, dy);
+      const double dev = len > 0 ? std::abs(dx * (m[1] - p[1]) - dy * (m[0] - p[0])) / len : std::hypot(m[0] - p[0], m[1] - p[1]);
+      if (depth < 30 && (dev > tol / 2 || !std::isfinite(dev))) {
+        rec(p, m, depth + 1);
+        rec(m, q, depth + 1);
+      } else {
+        out.push_back(q);
+      }
+    };
+    rec(a, b, 0);
+    out.back() = b;
+    return out;
+  }
+};
+
+Plane_arrangement::Plane_arrangement(const Window& window) : impl_(std::make_unique<Impl>(window)) {}
+Plane_arrangement::~Plane_arrangement() = default;
+Plane_arrangement::Plane_arrangement(Plane_arrangement&&) noexcept = default;
+Plane_arrangement& Plane_arrangement::operator=(Plane_arrangement&&) noexcept = default;
+
+const Window& Plane_arrangement::window() const { return impl_->window; }
+
+void Plane_arrangement::insert_traces(const std::vector<Trace>& traces) {
+  std::vector<Xcv> xs;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < traces.size(); ++i) impl_->add_trace(traces[i], static_cast<int>(i), xs);
+  const auto t1 = std::chrono::steady_clock::now();
+  CGAL::insert(impl_->arr, xs.begin(), xs.end());
+  const auto t2 = std::chrono::steady_clock::now();
+  if (std::getenv("PENUMBRA_ARR_TIMES"))
+    std::fprintf(stderr, "insert_traces: %zu traces, %zu pieces: pieces %.3f s, sweep %.3f s\n", traces.size(), xs.size(),
+                 std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+}
+
+void Plane_arrangement::insert_edges_of(const Plane_arrangement& other) {
+  const int offset = static_cast<int>(impl_->curves.size());
+  for (const Curve_info& c : other.impl_->curves) impl_->curves.push_back(c);
+  std::vector<Xcv> xs;
+  for (auto e = other.impl_->arr.edges_begin(); e != other.impl_->arr.edges_end(); ++e) {
+    if (other.impl_->is_window_edge(e)) continue;
+    xs.emplace_back(static_cast<const Base_xcv&>(e->curve()), offset + other.impl_->first_curve(e));
+    ++impl_->inserted;
+  }
+  CGAL::insert(impl_->arr, xs.begin(), xs.end());
+}
+
+Arrangement_stats Plane_arrangement::stats() const {
+  Arrangement_stats s;
+  s.vertices = impl_->arr.number_of_vertices();
+  s.edges = impl_->arr.number_of_edges();
+  s.faces = 0;
+  for (auto f = impl_->arr.faces_begin(); f != impl_->arr.faces_end(); ++f)
+    if (!f->is_unbounded()) ++s.faces;
+  s.faces = s.faces >= 1 ? s.faces : 0;
+  s.curves = impl_->inserted;
+  return s;
+}
+
+void Plane_arrangement::label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
+  impl_->label_faces(label);
+}
+
+std::size_t Plane_arrangement::remove_unlabelled_edges() { return impl_->remove_unlabelled_edges(); }
+
+std::vector<int> Plane_arrangement::labels_at(const std::vector<std::pair<Rational, Rational>>& points) const {
+  auto cp = base_traits().construct_point_2_object();
+  std::vector<Point> qs;
+  for (const auto& [x, y] : points) qs.push_back(cp(x, y));
+  using Result = CGAL::Arr_point_location_result<Arr>;
+  std::vector<std::pair<Point, Result::Type>> located;
+  CGAL::locate(impl_->arr, qs.begin(), qs.end(), std::back_inserter(located));
+  // Results come back sorted; map them to the inputs by exact comparison after sorting both.
+  std::vector<std::size_t> order(qs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto cmp = base_traits().compare_xy_2_object();
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cmp(qs[a], qs[b]) == CGAL::SMALLER; });
+  std::sort(located.begin(), located.end(), [&](const auto& a, const auto& b) { return cmp(a.first, b.first) == CGAL::SMALLER; });
+  std::vector<int> out(qs.size(), -2);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    while (k < located.size() && cmp(located[k].first, qs[order[i]]) == CGAL::SMALLER) ++k;
+    if (k < located.size() && cmp(located[k].first, qs[order[i]]) == CGAL::EQUAL) {
+      if (const Arr::Face_const_handle* f = boost::get<Arr::Face_const_handle>(&located[k].second))
+        out[order[i]] = (*f)->data() >= 0 ? (*f)->data() : -1;
+      else out[order[i]] = -2;
+    }
+  }
+  // A query outside the window lies in an unlabelled face: report -1.
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!impl_->window.contains(points[i].first, points[i].second)) out[i] = -1;
+  return out;
+}
+
+const std::vector<Curve_info>& Plane_arrangement::curves() const { return impl_->curves; }
+
+std::vector<std::pair<int, Polygon_rings>> Plane_arrangement::faces(double tolerance) const {
+  std::map<Arr::Halfedge_const_handle, Polyline_2> cache;  // keyed by the left-to-right halfedge
+  const auto edge_polyline = [&](Arr::Halfedge_const_handle h) -> Polyline_2 {
+    Arr::Halfedge_const_handle key = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h : h->twin();
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, impl_->polyline(key, tolerance)).first;
+    Polyline_2 p = it->second;
+    if (key != h) std::reverse(p.begin(), p.end());
+    return p;
+  };
+  const auto ring_of = [&](Arr::Ccb_halfedge_const_circulator c) {
+    Ring_2 ring;
+    const auto first = c;
+    do {
+      const Polyline_2 p = edge_polyline(c);
+      for (std::size_t i = 0; i + 1 < p.size(); ++i) ring.push_back(p[i]);  // the end is the next edge's start
+    } while (++c != first);
+    return ring;
+  };
+  std::vector<std::pair<int, Polygon_rings>> out;
+  for (auto f = impl_->arr.faces_begin(); f != impl_->arr.faces_end(); ++f) {
+    if (f->data() < 0 || !f->has_outer_ccb()) continue;
+    Polygon_rings rings;
+    rings.push_back(ring_of(*f->outer_ccbs_begin()));
+    for (auto in = f->inner_ccbs_begin(); in != f->inner_ccbs_end(); ++in) rings.push_back(ring_of(*in));
+    out.emplace_back(f->data(), std::move(rings));
+  }
+  return out;
+}
+
+std::size_t Plane_arrangement::edge_count() const {
+  std::size_t n = 0;
+  for (auto e = impl_->arr.edges_begin(); e != impl_->arr.edges_end(); ++e)
+    if (!impl_->is_window_edge(e)) ++n;
+  return n;
+}
+
+std::vector<Boundary_edge> Plane_arrangement::edges(double tolerance, bool exact) const {
+  std::vector<Boundary_edge> out;
+  for (auto e = impl_->arr.edges_begin(); e != impl_->arr.edges_end(); ++e) {
+    if (impl_->is_window_edge(e)) continue;
+    Arr::Halfedge_const_handle h = e;
+    if (h->direction() != CGAL::ARR_LEFT_TO_RIGHT) h = h->twin();
+    Boundary_edge b;
+    b.curve = impl_->first_curve(h);
+    b.label_left = h->face()->data();
+    b.label_right = h->twin()->face()->data();
+    const Point& s = h->source()->point();
+    const Point& t = h->target()->point();
+    if (exact) {
+      b.source = {exact_coordinate(s.x()), exact_coordinate(s.xy().y())};
+      b.target = {exact_coordinate(t.x()), exact_coordinate(t.xy().y())};
+    }
+    b.polyline = impl_->polyline(h, tolerance);
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,391 @@
+#include "penumbra/shadows.h"
+
+#include "penumbra/raster.h"
+#include "penumbra/regions.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace penumbra {
+
+namespace {
+
+constexpr int kUmbra = static_cast<int>(Label::umbra);
+constexpr int kPenumbra = static_cast<int>(Label::penumbra);
+constexpr int kFull = static_cast<int>(Label::full);
+
+Rational floor_to(const Rational& x, int denominator) {
+  const double d = std::floor(CGAL::to_double(x) * denominator) - 1;
+  Rational r = Rational(d) / denominator;
+  while (r > x) r -= Rational(1, denominator);
+  return r;
+}
+Rational ceil_to(const Rational& x, int denominator) {
+  const double d = std::ceil(CGAL::to_double(x) * denominator) + 1;
+  Rational r = Rational(d) / denominator;
+  while (r < x) r += Rational(1, denominator);
+  return r;
+}
+
+std::string point_text(const Rational& x, const Rational& y) {
+  std::ostringstream os;
+  os << "(" << CGAL::to_double(x) << ", " << CGAL::to_double(y) << ")";
+  return os.str();
+}
+
+// A face sample must not lie on a boundary the arrangement lacks.
+int checked(Label l, const Rational& x, const Rational& y, const char* what) {
+  if (l == Label::penumbra_full)
+    throw std::logic_error(std::string("shadows: the sample point ") + point_text(x, y) + " of a face of " + what +
+                           " lies on a penumbra/full-light boundary that is not in the arrangement");
+  return static_cast<int>(l);
+}
+
+Arrangement_counts counts(const Plane_arrangement& arr, std::size_t traces) {
+  const Arrangement_stats s = arr.stats();
+  Arrangement_counts c;
+  c.traces = traces;
+  c.vertices = s.vertices;
+  c.edges = s.edges;
+  c.faces = s.faces;
+  return c;
+}
+
+std::size_t non_window_edges(const Plane_arrangement& arr) { return arr.edge_count(); }
+
+std::vector<Polyline_2> edge_polylines(const Plane_arrangement& arr, double tol) {
+  std::vector<Polyline_2> out;
+  for (const Boundary_edge& e : arr.edges(tol, false)) out.push_back(e.polyline);
+  return out;
+}
+
+void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
+  Shadow_region regions[3];
+  for (int k = 0; k < 3; ++k) regions[k].kind = static_cast<Label>(k);
+  for (auto& [label, rings] : map.faces(tol)) {
+    if (label < 0 || label > 2) throw std::logic_error("shadows: bad face label");
+    regions[label].polygons.push_back(std::move(rings));
+  }
+  for (auto& r : regions) layer.regions.push_back(std::move(r));
+  for (const Boundary_edge& e : map.edges(tol)) {
+    Shadow_boundary_curve c;
+    const Curve_info& info = map.curves().at(e.curve);
+    c.conic = !info.linear;
+    c.coefficients = info.conic;
+    c.source = e.source;
+    c.target = e.target;
+    c.polyline = e.polyline;
+    const int lo = std::min(e.label_left, e.label_right), hi = std::max(e.label_left, e.label_right);
+    if (lo == kUmbra && hi == kPenumbra) layer.umbra_penumbra.push_back(std::move(c));
+    else if (lo == kPenumbra && hi == kFull) layer.penumbra_full.push_back(std::move(c));
+    else if (lo == kUmbra && hi == kFull) layer.umbra_full.push_back(std::move(c));
+    else throw std::logic_error("shadows: a kept edge between equal labels");
+  }
+}
+
+// Locates a jittered grid of the window in `map` and compares with `truth`.
+void verify(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
+            const std::function<Label(const Rational&, const Rational&)>& truth) {
+  if (n <= 0) return;
+  std::vector<std::pair<Rational, Rational>> pts;
+  const Rational dx = (w.x1 - w.x0) / n, dy = (w.y1 - w.y0) / n;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      // Offsets with large prime denominators keep the points off the scene's rational lines.
+      const Rational fx = Rational(1, 2) + Rational((i * 7919 + j * 104729) % 997, 2 * 997 + 1) - Rational(1, 4);
+      const Rational fy = Rational(1, 2) + Rational((j * 7907 + i * 104723) % 991, 2 * 991 + 1) - Rational(1, 4);
+      pts.emplace_back(w.x0 + (i + fx) * dx, w.y0 + (j + fy) * dy);
+    }
+  const std::vector<int> got = map.labels_at(pts);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    if (got[k] < 0) continue;  // on an edge
+    const Label want = truth(pts[k].first, pts[k].second);
+    if (want == Label::penumbra_full) continue;
+    if (static_cast<int>(want) != got[k])
+      throw Inconsistent_shadows("shadows: the exact map of light " + layer + " says " +
+                                 label_name(static_cast<Label>(got[k])) + " at " + point_text(pts[k].first, pts[k].second) +
+                                 " but the classifier says " + label_name(want) +
+                                 ": a boundary is missing (is the scene in general position? see `penumbra check`)");
+  }
+}
+
+}  // namespace
+
+Window default_window(const View_classifier& vc) {
+  const Scene& scene = vc.scene();
+  bool any = false;
+  Rational x0, y0, x1, y1;
+  const auto grow = [&](const Rational& x, const Rational& y) {
+    if (!any) {
+      x0 = x1 = x;
+      y0 = y1 = y;
+      any = true;
+      return;
+    }
+    x0 = CGAL::min(x0, x);
+    x1 = CGAL::max(x1, x);
+    y0 = CGAL::min(y0, y);
+    y1 = CGAL::max(y1, y);
+  };
+  for (const Scene_object& o : scene.objects)
+    for (const Point_3& p : o.shape.vertices) grow(p.x(), p.y());
+  if (!any) return Window{Rational(-1), Rational(-1), Rational(1), Rational(1)};
+  // Bounded not-fully-lit regions: clip to a box far larger than the scene; a region reaching
+  // the far box is unbounded there and only its other vertices count.
+  const Rational size = CGAL::max(x1 - x0, y1 - y0) + 1;
+  const Window far{x0 - 1000 * size, y0 - 1000 * size, x1 + 1000 * size, y1 + 1000 * size};
+  std::vector<std::pair<Rational, Rational>> extra;
+  for (int li = 0; li < static_cast<int>(vc.lights().size()); ++li)
+    for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o) {
+      if (o == vc.lights()[li]) continue;
+      bool never = false;
+      const auto hp = vc.not_fully_lit_region(li, o, never);
+      if (never) continue;
+      for (const auto& p : clip_to_half_planes(far, hp))
+        if (p.x() != far.x0 && p.x() != far.x1 && p.y() != far.y0 && p.y() != far.y1) extra.emplace_back(p.x(), p.y());
+    }
+  for (const auto& [x, y] : extra) grow(x, y);
+  const Rational margin = CGAL::max(x1 - x0, y1 - y0) / 10 + Rational(1, 64);
+  return Window{floor_to(x0 - margin, 64), floor_to(y0 - margin, 64), ceil_to(x1 + margin, 64), ceil_to(y1 + margin, 64)};
+}
+
+Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View_classifier& vc, const Shadow_options& opt) {
+  Shadow_result res;
+  res.window = opt.window ? *opt.window : default_window(vc);
+  const Window& w = res.window;
+  if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("shadows: the window is empty (x0 < x1 and y0 < y1 are needed)");
+  const double diag = std::hypot(CGAL::to_double(w.x1 - w.x0), CGAL::to_double(w.y1 - w.y0));
+  res.tolerance = opt.tolerance > 0 ? opt.tolerance : diag / 2000;
+  res.skeleton_arcs = sk.arcs.size();
+  res.skeleton_nodes = sk.nodes.size();
+  const double tol = res.tolerance;
+  auto t0 = std::chrono::steady_clock::now();
+  const auto lap = [&](const std::string& what) {
+    const auto t1 = std::chrono::steady_clock::now();
+    bool found = false;
+    for (auto& [name, s] : res.timings)
+      if (name == what) {
+        s += std::chrono::duration<double>(t1 - t0).count();
+        found = true;
+      }
+    if (!found) res.timings.emplace_back(what, std::chrono::duration<double>(t1 - t0).count());
+    t0 = t1;
+  };
+
+  const std::vector<int> lights = scene.light_indices();
+  if (opt.light >= static_cast<int>(lights.size())) throw std::invalid_argument("shadows: no such light");
+  std::vector<Plane_arrangement> maps;
+  for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
+    if (opt.light >= 0 && li != opt.light) continue;
+    Shadow_layer layer;
+    layer.light = scene.objects[lights[li]].name;
+    std::vector<Trace> ta, tb;
+    for (Trace& t : traces_on_plane(scene, sk, li)) (t.arrangement == Trace_arrangement::a ? ta : tb).push_back(std::move(t));
+    for (const Trace& t : ta) layer.arcs_a += t.arcs.size();
+    if (std::getenv("PENUMBRA_ARR_TIMES")) {
+      std::size_t n[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
+      for (const Trace& t : ta) ++n[t.linear ? 0 : 1][t.type];
+      std::fprintf(stderr, "(a) traces: linear type1 %zu type3 %zu; conic type1 %zu type3 %zu\n", n[0][1], n[0][3], n[1][1], n[1][3]);
+    }
+    for (const Trace& t : tb) layer.arcs_b += t.arcs.size();
+    lap("traces");
+
+    Plane_arrangement arr_a(w), arr_b(w);
+    arr_a.insert_traces(ta);
+    layer.a = counts(arr_a, ta.size());
+    lap("arrangement_a");
+    arr_a.label_faces([&](const Rational& x, const Rational& y) {
+      return vc.classify_light(li, x, y) == Label::umbra ? kUmbra : kPenumbra;
+    });
+    if (opt.keep_arrangement_curves) layer.curves_a = edge_polylines(arr_a, tol);
+    arr_a.remove_unlabelled_edges();
+    layer.a.kept_edges = non_window_edges(arr_a);
+    lap("filter_a");
+
+    arr_b.insert_traces(tb);
+    layer.b = counts(arr_b, tb.size());
+    lap("arrangement_b");
+    arr_b.label_faces([&](const Rational& x, const Rational& y) {
+      const Label l = vc.classify_light(li, x, y);
+      return checked(l, x, y, "arrangement (b)") == kFull ? kFull : kPenumbra;
+    });
+    if (opt.keep_arrangement_curves) layer.curves_b = edge_polylines(arr_b, tol);
+    arr_b.remove_unlabelled_edges();
+    layer.b.kept_edges = non_window_edges(arr_b);
+    lap("filter_b");
+
+    Plane_arrangement map(w);
+    map.insert_edges_of(arr_a);
+    map.insert_edges_of(arr_b);
+    layer.map = counts(map, 0);
+    map.label_faces([&](const Rational& x, const Rational& y) { return checked(vc.classify_light(li, x, y), x, y, "the light's map"); });
+    map.remove_unlabelled_edges();
+    layer.map.kept_edges = non_window_edges(map);
+    lap("map");
+    verify(map, w, opt.verify_grid, layer.light, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
+    lap("verify");
+    fill_layer(layer, map, tol);
+    lap("output");
+    res.layers.push_back(std::move(layer));
+    maps.push_back(std::move(map));
+  }
+
+
+  // The combined map.
+  Shadow_layer all;
+  all.light = "*";
+  Plane_arrangement combined(w);
+  for (const Plane_arrangement& m : maps) combined.insert_edges_of(m);
+  all.map = counts(combined, 0);
+  const bool single = opt.light >= 0 || lights.size() == 1;
+  combined.label_faces([&](const Rational& x, const Rational& y) {
+    if (single) {
+      const int li = opt.light >= 0 ? opt.light : 0;
+      return checked(vc.classify_light(li, x, y), x, y, "the combined map");
+    }
+    return checked(vc.classify(x, y).combined, x, y, "the combined map");
+  });
+  combined.remove_unlabelled_edges();
+  all.map.kept_edges = non_window_edges(combined);
+  lap("combined");
+  verify(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) {
+    return single ? vc.classify_light(opt.light >= 0 ? opt.light : 0, x, y) : vc.classify(x, y).combined;
+  });
+  lap("verify");
+  fill_layer(all, combined, tol);
+  lap("output");
+  res.layers.push_back(std::move(all));
+  res.maps = std::move(maps);
+  res.maps.push_back(std::move(combined));
+  return res;
+}
+
+namespace {
+
+nlohmann::json coordinate_json(const Exact_coordinate& c) {
+  return {{"polynomial", c.polynomial}, {"interval", {c.lo, c.hi}}, {"approx", c.approx}};
+}
+
+nlohmann::json ring_json(const Ring_2& ring) {
+  nlohmann::json r = nlohmann::json::array();
+  for (const auto& p : ring) r.push_back({p[0], p[1]});
+  if (!ring.empty()) r.push_back({ring.front()[0], ring.front()[1]});  // GeoJSON rings are closed
+  return r;
+}
+
+nlohmann::json curves_json(const std::vector<Shadow_boundary_curve>& cs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : cs) {
+    nlohmann::json j;
+    j["type"] = c.conic ? "conic" : "segment";
+    nlohmann::json co = nlohmann::json::array();
+    for (const Rational& q : c.coefficients) co.push_back(to_string(q));
+    j["conic"] = co;
+    j["source"] = {{"x", coordinate_json(c.source[0])}, {"y", coordinate_json(c.source[1])}};
+    j["target"] = {{"x", coordinate_json(c.target[0])}, {"y", coordinate_json(c.target[1])}};
+    j["source_approx"] = {c.source[0].approx, c.source[1].approx};
+    j["target_approx"] = {c.target[0].approx, c.target[1].approx};
+    nlohmann::json pl = nlohmann::json::array();
+    for (const auto& p : c.polyline) pl.push_back({p[0], p[1]});
+    j["polyline"] = pl;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+nlohmann::json counts_json(const Arrangement_counts& c) {
+  return {{"traces", c.traces}, {"vertices", c.vertices}, {"edges", c.edges}, {"faces", c.faces}, {"kept_edges", c.kept_edges}};
+}
+
+}  // namespace
+
+std::string shadows_to_json(const Shadow_result& r) {
+  nlohmann::json j;
+  j["format"] = "penumbra-shadows-1";
+  j["window"] = {CGAL::to_double(r.window.x0), CGAL::to_double(r.window.y0), CGAL::to_double(r.window.x1), CGAL::to_double(r.window.y1)};
+  j["window_exact"] = {to_string(r.window.x0), to_string(r.window.y0), to_string(r.window.x1), to_string(r.window.y1)};
+  j["tolerance"] = r.tolerance;
+  nlohmann::json regions = nlohmann::json::array(), boundaries = nlohmann::json::array(), layers = nlohmann::json::array();
+  for (const Shadow_layer& L : r.layers) {
+    for (const Shadow_region& reg : L.regions) {
+      nlohmann::json coords = nlohmann::json::array();
+      for (const Polygon_rings& poly : reg.polygons) {
+        nlohmann::json pj = nlohmann::json::array();
+        for (const Ring_2& ring : poly) pj.push_back(ring_json(ring));
+        coords.push_back(std::move(pj));
+      }
+      regions.push_back({{"light", L.light}, {"kind", label_name(reg.kind)}, {"geometry", {{"type", "MultiPolygon"}, {"coordinates", coords}}}});
+    }
+    boundaries.push_back({{"light", L.light}, {"kind", "umbra-penumbra"}, {"curves", curves_json(L.umbra_penumbra)}});
+    boundaries.push_back({{"light", L.light}, {"kind", "penumbra-full"}, {"curves", curves_json(L.penumbra_full)}});
+    if (!L.umbra_full.empty()) boundaries.push_back({{"light", L.light}, {"kind", "umbra-full"}, {"curves", curves_json(L.umbra_full)}});
+    nlohmann::json s;
+    s["light"] = L.light;
+    if (L.light != "*") {
+      s["arcs_a"] = L.arcs_a;
+      s["arcs_b"] = L.arcs_b;
+      s["arrangement_a"] = counts_json(L.a);
+      s["arrangement_b"] = counts_json(L.b);
+      // gain3 = (e - f) / e: edges of the arrangement vs edges kept after the filter.
+      s["gain3_a"] = L.a.edges ? double(L.a.edges - L.a.kept_edges) / double(L.a.edges) : 0.0;
+      s["gain3_b"] = L.b.edges ? double(L.b.edges - L.b.kept_edges) / double(L.b.edges) : 0.0;
+      if (r.skeleton_arcs) {
+        s["gain2_a"] = double(r.skeleton_arcs - L.arcs_a) / double(r.skeleton_arcs);
+        s["gain2_b"] = double(r.skeleton_arcs - L.arcs_b) / double(r.skeleton_arcs);
+      }
+    }
+    s["map"] = counts_json(L.map);
+    s["boundary_curves"] = {{"umbra-penumbra", L.umbra_penumbra.size()}, {"penumbra-full", L.penumbra_full.size()}, {"umbra-full", L.umbra_full.size()}};
+    layers.push_back(std::move(s));
+  }
+  j["regions"] = regions;
+  j["boundaries"] = boundaries;
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& [name, s] : r.timings) timings[name] = s;
+  j["stats"] = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs}, {"layers", layers}, {"seconds", timings}};
+  return j.dump(1) + "\n";
+}
+
+Drawing shadows_drawing(const Shadow_result& r, const std::string& layer_name, bool curves) {
+  const Shadow_layer* L = nullptr;
+  for (const Shadow_layer& l : r.layers)
+    if (l.light == layer_name) L = &l;
+  if (!L) throw std::invalid_argument("shadows: no layer called '" + layer_name + "'");
+  Drawing d;
+  d.x0 = CGAL::to_double(r.window.x0);
+  d.y0 = CGAL::to_double(r.window.y0);
+  d.x1 = CGAL::to_double(r.window.x1);
+  d.y1 = CGAL::to_double(r.window.y1);
+  d.title = "penumbra: exact shadows, light " + L->light;
+  for (const Shadow_region& reg : L->regions) {
+    Drawing_region dr;
+    dr.rgb = label_colour(reg.kind);
+    dr.name = label_name(reg.kind);
+    dr.polygons = reg.polygons;
+    d.regions.push_back(std::move(dr));
+  }
+  if (curves) {
+    // The unfiltered arrangements of the light (or of every light for "*").
+    for (const Shadow_layer& l : r.layers) {
+      if (l.light == "*" || (L->light != "*" && &l != L)) continue;
+      for (const Polyline_2& p : l.curves_a) d.curves.push_back({{220, 40, 40}, 1.0, false, p});
+      for (const Polyline_2& p : l.curves_b) d.curves.push_back({{40, 90, 230}, 1.0, false, p});
+    }
+    d.legend.push_back({"arrangement (a)", {220, 40, 40}});
+    d.legend.push_back({"arrangement (b)", {40, 90, 230}});
+  }
+  for (const auto* cs : {&L->umbra_penumbra, &L->penumbra_full, &L->umbra_full})
+    for (const Shadow_boundary_curve& c : *cs) d.curves.push_back({{0, 0, 0}, curves ? 2.5 : 1.5, false, c.polyline});
+  d.legend.push_back({"boundary", {0, 0, 0}});
+  return d;
+}
+
+}  // namespace penumbra

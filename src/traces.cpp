@@ -1,0 +1,496 @@
+#include "penumbra/traces.h"
+
+#include "penumbra/germs.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace penumbra {
+
+namespace {
+
+Poly_t constant(const Rational& a) {
+  Poly_t p;
+  p.c[0] = a;
+  return p;
+}
+Poly_t linear(const Rational& a, const Rational& b) {
+  Poly_t p;
+  p.c[0] = a;
+  p.c[1] = b;
+  return p;
+}
+Poly_t operator-(const Poly_t& p, const Poly_t& q) {
+  Poly_t r;
+  for (int i = 0; i < 3; ++i) r.c[i] = p.c[i] - q.c[i];
+  return r;
+}
+Poly_t operator*(const Rational& a, const Poly_t& p) {
+  Poly_t r;
+  for (int i = 0; i < 3; ++i) r.c[i] = a * p.c[i];
+  return r;
+}
+// Product of two polynomials whose degrees add up to at most 2.
+Poly_t operator*(const Poly_t& p, const Poly_t& q) {
+  if (p.degree() + q.degree() > 2) throw std::logic_error("traces: product of degree > 2");
+  Poly_t r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; i + j < 3; ++j) r.c[i + j] += p.c[i] * q.c[j];
+  return r;
+}
+
+// Long division: p = q * d + rem, deg rem < deg d (d != 0).
+void divide(const Poly_t& p, const Poly_t& d, Poly_t& q, Poly_t& rem) {
+  q = Poly_t();
+  rem = p;
+  const int dd = d.degree();
+  for (int k = rem.degree(); k >= dd && k >= 0; k = rem.degree()) {
+    const Rational f = rem.c[k] / d.c[dd];
+    q.c[k - dd] += f;
+    for (int i = 0; i <= dd; ++i) rem.c[i + k - dd] -= f * d.c[i];
+    rem.c[k] = 0;
+  }
+}
+
+Poly_t gcd(Poly_t a, Poly_t b) {
+  if (a.degree() < b.degree()) std::swap(a, b);
+  while (b.degree() >= 0) {
+    Poly_t q, r;
+    divide(a, b, q, r);
+    a = b;
+    b = r;
+  }
+  return a;
+}
+
+using V3 = std::array<Rational, 3>;
+V3 v3(const Point_3& p) { return {p.x(), p.y(), p.z()}; }
+V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Rational det(const V3& a, const V3& b, const V3& c) {
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+}
+// det[a, b, P(t)] with P(t) = p0 + t d, linear in t.
+Poly_t det_linear(const V3& a, const V3& b, const V3& p0, const V3& d) { return linear(det(a, b, p0), det(a, b, d)); }
+
+// Makes the coefficient vector primitive with integer entries and a positive leading entry.
+void make_primitive(std::array<Rational, 6>& c) {
+  CGAL::Gmpz l = 1;
+  for (const Rational& x : c)
+    if (x != 0) l = l / CGAL::gcd(l, x.denominator()) * x.denominator();
+  CGAL::Gmpz g = 0;
+  std::array<CGAL::Gmpz, 6> n;
+  for (int i = 0; i < 6; ++i) {
+    const Rational y = c[i] * Rational(l);
+    n[i] = y.numerator();
+    g = g == 0 ? CGAL::abs(n[i]) : n[i] == 0 ? g : CGAL::gcd(g, n[i]);
+  }
+  if (g == 0) return;
+  int sign = 0;
+  for (int i = 0; i < 6 && sign == 0; ++i) sign = CGAL::sign(n[i]);
+  for (int i = 0; i < 6; ++i) c[i] = Rational(sign < 0 ? -(n[i] / g) : n[i] / g);
+}
+
+// Null vector of the conic through the points (x_i, y_i), or of the line when they are collinear.
+// Returns false when the points do not determine a unique conic (rank < 5).
+bool conic_through(const std::vector<std::pair<Rational, Rational>>& pts, std::array<Rational, 6>& out) {
+  std::vector<std::array<Rational, 6>> m;
+  for (const auto& [x, y] : pts) m.push_back({x * x, y * y, x * y, x, y, Rational(1)});
+  // Row reduction.
+  const int rows = static_cast<int>(m.size());
+  std::vector<int> pivot_col;
+  int r = 0;
+  for (int col = 0; col < 6 && r < rows; ++col) {
+    int p = -1;
+    for (int i = r; i < rows; ++i)
+      if (m[i][col] != 0) {
+        p = i;
+        break;
+      }
+    if (p < 0) continue;
+    std::swap(m[p], m[r]);
+    const Rational inv = Rational(1) / m[r][col];
+    for (int j = 0; j < 6; ++j) m[r][j] *= inv;
+    for (int i = 0; i < rows; ++i)
+      if (i != r && m[i][col] != 0) {
+        const Rational f = m[i][col];
+        for (int j = 0; j < 6; ++j) m[i][j] -= f * m[r][j];
+      }
+    pivot_col.push_back(col);
+    ++r;
+  }
+  if (r != 5) return false;
+  int free_col = -1;
+  for (int col = 0; col < 6; ++col)
+    if (std::find(pivot_col.begin(), pivot_col.end(), col) == pivot_col.end()) free_col = col;
+  std::array<Rational, 6> v;
+  for (auto& x : v) x = 0;
+  v[free_col] = 1;
+  for (int i = 0; i < 5; ++i) v[pivot_col[i]] = -m[i][free_col];
+  out = v;
+  return true;
+}
+
+std::string family_name(const Scene& scene, const std::vector<Feature>& fam) {
+  std::ostringstream os;
+  for (std::size_t i = 0; i < fam.size(); ++i) {
+    if (i) os << ", ";
+    os << scene.objects[fam[i].object].name << (fam[i].is_vertex ? " vertex " : " edge ") << fam[i].index;
+  }
+  return os.str();
+}
+
+
+// Can a half-line {f + s (f - n) : s >= 0} with f on the segment [f0, f0 + df] and n on
+// [n0, n0 + dn] reach the box [lo, hi]? Substituting a = (1 + s) alpha, b = s beta makes the
+// question a linear program in (s, a, b); Fourier-Motzkin elimination in interval arithmetic
+// proves infeasibility ("false") or gives up ("true"): a conservative, exact-safe filter (rows
+// whose coefficient has an uncertain sign are dropped, which only relaxes the system).
+bool half_lines_may_reach(const V3& f0, const V3& df, const V3& n0, const V3& dn, const V3& lo, const V3& hi) {
+  CGAL::Protect_FPU_rounding<true> guard;
+  struct Row {
+    Interval a[3];
+    bool zero[3];
+    Interval c;  // a . x <= c
+  };
+  std::vector<Row> rows;
+  const auto add = [&](std::array<double, 3> exact_coeffs, const Interval* iv, const Interval& c) {
+    Row r;
+    for (int i = 0; i < 3; ++i) {
+      r.zero[i] = iv == nullptr ? exact_coeffs[i] == 0 : false;
+      r.a[i] = iv == nullptr ? Interval(exact_coeffs[i]) : iv[i];
+    }
+    r.c = c;
+    rows.push_back(r);
+  };
+  add({-1, 0, 0}, nullptr, Interval(0));
+  add({0, -1, 0}, nullptr, Interval(0));
+  add({-1, 1, 0}, nullptr, Interval(1));
+  add({0, 0, -1}, nullptr, Interval(0));
+  add({-1, 0, 1}, nullptr, Interval(0));
+  for (int k = 0; k < 3; ++k) {
+    const Interval fk = to_interval(f0[k]), nk = to_interval(n0[k]), dfk = to_interval(df[k]), dnk = to_interval(dn[k]);
+    const Interval coef[3] = {fk - nk, dfk, -dnk};
+    const Interval neg[3] = {-(fk - nk), -dfk, dnk};
+    Row r1, r2;
+    for (int i = 0; i < 3; ++i) {
+      const bool z = (i == 0 ? f0[k] == n0[k] : i == 1 ? df[k] == 0 : dn[k] == 0);
+      r1.a[i] = coef[i];
+      r2.a[i] = neg[i];
+      r1.zero[i] = r2.zero[i] = z;
+    }
+    r1.c = to_interval(hi[k]) - fk;
+    r2.c = fk - to_interval(lo[k]);
+    rows.push_back(r1);
+    rows.push_back(r2);
+  }
+  for (int var = 2; var >= 0; --var) {
+    std::vector<Row> pos, neg, next;
+    for (const Row& r : rows) {
+      if (r.zero[var]) next.push_back(r);
+      else if (r.a[var].inf() > 0) pos.push_back(r);
+      else if (r.a[var].sup() < 0) neg.push_back(r);
+      // Sign unknown: drop the row. A relaxed system that is infeasible proves the original one
+      // infeasible, so the filter stays conservative.
+    }
+    for (const Row& p : pos)
+      for (const Row& q : neg) {
+        // p.a[var] x_var + ... <= p.c and q.a[var] x_var + ... <= q.c with q.a[var] < 0:
+        // multiply p by -q.a[var] > 0 and q by p.a[var] > 0 and add.
+        const Interval mp = -q.a[var], mq = p.a[var];
+        Row r;
+        for (int i = 0; i < 3; ++i) {
+          r.zero[i] = (i == var) || (p.zero[i] && q.zero[i]);
+          r.a[i] = i == var ? Interval(0) : mp * p.a[i] + mq * q.a[i];
+        }
+        r.c = mp * p.c + mq * q.c;
+        next.push_back(r);
+      }
+    rows.swap(next);
+    if (rows.size() > 4000) return true;
+  }
+  // Only constants remain: 0 <= c for each.
+  for (const Row& r : rows)
+    if (r.c.sup() < 0) return false;
+  return true;
+}
+
+}  // namespace
+
+std::optional<std::pair<Rational, Rational>> trace_point(const Trace& tr, const Rational& t) {
+  const Rational w = tr.W(t);
+  if (w == 0) return std::nullopt;
+  return std::make_pair(tr.X(t) / w, tr.Y(t) / w);
+}
+
+Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const Rational& y) {
+  return c[0] * x * x + c[1] * y * y + c[2] * x * y + c[3] * x + c[4] * y + c[5];
+}
+
+std::pair<Rational, Rational> enclose(const Quadratic_number& q) {
+  if (q.b == 0 || q.d == 0) return {q.a, q.a};
+  if (q.d < 0) throw std::invalid_argument("enclose: negative radicand");
+  // sqrt(n / m) = sqrt(n m) / m; with an integer square root of n m 4^k:
+  // isqrt(n m 4^k) / (m 2^k) <= sqrt(d) < (isqrt(n m 4^k) + 1) / (m 2^k). k grows until the
+  // width |b| / (m 2^k) is at most 2^-60 (1 + |a| + |b| lo).
+  const CGAL::Gmpz n = q.d.numerator(), m = q.d.denominator();
+  const CGAL::Gmpz nm = n * m;
+  for (unsigned long k = 64;; k += 64) {
+    CGAL::Gmpz scaled, root;
+    mpz_mul_2exp(scaled.mpz(), nm.mpz(), 2 * k);
+    mpz_sqrt(root.mpz(), scaled.mpz());
+    CGAL::Gmpz den;
+    mpz_mul_2exp(den.mpz(), m.mpz(), k);
+    const Rational lo(root, den), hi(root + 1, den);
+    const Rational width = CGAL::abs(q.b) * (hi - lo);
+    Rational bound = 1 + CGAL::abs(q.a) + CGAL::abs(q.b) * lo;
+    CGAL::Gmpz two60;
+    mpz_ui_pow_ui(two60.mpz(), 2, 60);
+    if (width * Rational(two60) <= bound) {
+      if (q.b > 0) return {q.a + q.b * lo, q.a + q.b * hi};
+      return {q.a + q.b * hi, q.a + q.b * lo};
+    }
+  }
+}
+
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light) {
+  const std::vector<int> lights = scene.light_indices();
+  // One entry per (arrangement, light, family): the parameter intervals of its arcs.
+  struct Entry {
+    Trace proto;
+    std::vector<std::tuple<Rational, Rational, int>> ranges;  // t0 < t1, arc
+  };
+  std::map<std::tuple<int, int, std::vector<Feature>>, Entry> families;
+
+  const auto point_of = [&](const Feature& f) -> V3 { return v3(scene.objects[f.object].shape.vertices[f.index]); };
+  const auto edge_of = [&](const Feature& f) -> std::pair<V3, V3> {
+    const Polytope& P = scene.objects[f.object].shape;
+    const Edge& e = P.edges[f.index];
+    const V3 e0 = v3(P.vertices[e.v0]);
+    return {e0, sub(v3(P.vertices[e.v1]), e0)};
+  };
+
+  // Does W have a root in [ta, tb]? (exact; W of degree <= 2)
+  const auto w_root_in = [](const Poly_t& W, const Rational& ta, const Rational& tb) {
+    const int sa = CGAL::sign(W(ta)), sb = CGAL::sign(W(tb));
+    if (sa == 0 || sb == 0 || sa != sb) return true;
+    if (W.c[2] == 0) return false;
+    const Rational tv = -W.c[1] / (2 * W.c[2]);
+    return ta < tv && tv < tb && CGAL::sign(W(tv)) != sa;
+  };
+
+  std::vector<std::pair<V3, V3>> light_box;
+  for (int l : lights) {
+    const auto& vs = scene.objects[l].shape.vertices;
+    V3 lo = v3(vs.at(0)), hi = lo;
+    for (const Point_3& q : vs) {
+      const V3 c = v3(q);
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = CGAL::min(lo[k], c[k]);
+        hi[k] = CGAL::max(hi[k], c[k]);
+      }
+    }
+    light_box.emplace_back(lo, hi);
+  }
+  struct Piece {
+    std::vector<Feature> family;
+    Poly_t X, Y, W;
+    Rational ta, tb;
+  };
+  for (int ai = 0; ai < static_cast<int>(sk.arcs.size()); ++ai) {
+    const Skeleton_arc& arc = sk.arcs[ai];
+    if (arc.germ_known) {
+      // Cheap exit: neither orientation can put the arc into any arrangement.
+      bool any = false;
+      for (int o = 0; o < 2; ++o) {
+        const int type = germ_type(arc.germ[o]);
+        const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
+        any = any || type == 3 || ((type == 1 || type == 2) && scene.objects[last.object].light);
+      }
+      if (!any) continue;
+    }
+    std::vector<Piece> pieces;
+    if (arc.kind == Arc_kind::ev) {
+      const V3 v = point_of(arc.features[0]);
+      const auto [e0, d] = edge_of(arc.features[1]);
+      // q(tau) = e0 + tau d; X = qz vx - vz qx, Y = qz vy - vz qy, W = qz - vz.
+      const Poly_t qx = linear(e0[0], d[0]), qy = linear(e0[1], d[1]), qz = linear(e0[2], d[2]);
+      const Poly_t X = v[0] * qz - v[2] * qx, Y = v[1] * qz - v[2] * qy, W = qz - constant(v[2]);
+      if (arc.tau[0] == arc.tau[1]) continue;
+      pieces.push_back({{arc.features[0], arc.features[1]}, X, Y, W, CGAL::min(arc.tau[0], arc.tau[1]),
+                        CGAL::max(arc.tau[0], arc.tau[1])});
+    } else {
+      for (const Eee_piece& pc : arc.pieces) {
+        const auto [a1, d1] = edge_of(pc.edges[0]);
+        const auto [a2, d2] = edge_of(pc.edges[1]);
+        const auto [a3, d3] = edge_of(pc.edges[2]);
+        // P(t) = a1 + t d1; Num = det[a3 - a2, d2, P - a2], Dn = det[d3, d2, P - a2];
+        // Q = a3 - (Num / Dn) d3, homogeneously (Dn a3 - Num d3, Dn).
+        const V3 p0 = sub(a1, a2);
+        const Poly_t num = det_linear(sub(a3, a2), d2, p0, d1), dn = det_linear(d3, d2, p0, d1);
+        const Poly_t Px = linear(a1[0], d1[0]), Py = linear(a1[1], d1[1]), Pz = linear(a1[2], d1[2]);
+        const Poly_t Qx = a3[0] * dn - d3[0] * num, Qy = a3[1] * dn - d3[1] * num, Qz = a3[2] * dn - d3[2] * num;
+        const Poly_t X = Qz * Px - Pz * Qx, Y = Qz * Py - Pz * Qy, W = Qz - Pz * dn;
+        const auto [f0, f1] = enclose(pc.t_from);
+        const auto [g0, g1] = enclose(pc.t_to);
+        // Outward: the lower end rounded down, the upper end rounded up, to short rationals
+        // at most 1e-12 (relative) beyond the exact ends.
+        const Rational lo = CGAL::min(f0, g0), hi = CGAL::max(f1, g1);
+        const auto slack = [](const Rational& x) { return (CGAL::abs(x) + 1) / (Rational(1000000000) * Rational(1000000)); };
+        const Rational ta = simplest_rational(lo - slack(lo), lo), tb = simplest_rational(hi, hi + slack(hi));
+        if (!(ta < tb)) continue;
+        pieces.push_back({{pc.edges[0], pc.edges[1], pc.edges[2]}, X, Y, W, ta, tb});
+      }
+    }
+    if (pieces.empty()) continue;
+    // The orientation leaving the plane is `up` on the sample's side of every line of the family
+    // parallel to the plane (a root of W) and the other one beyond: both are read when the
+    // family has such a line. The arc then contributes its whole trace to every arrangement
+    // either orientation asks for (a superset: the labelling removes what is not a boundary).
+    std::vector<int> orientations;
+    bool flips = arc.up < 0;
+    for (const Piece& p : pieces) flips = flips || w_root_in(p.W, p.ta, p.tb);
+    if (arc.up >= 0) orientations.push_back(arc.up);
+    if (flips) {
+      if (arc.up < 0) orientations = {0, 1};
+      else orientations.push_back(1 - arc.up);
+    }
+    // (arrangement, light position) pairs.
+    std::vector<std::pair<Trace_arrangement, int>> wanted;
+    int type_seen = 0;
+    for (int o : orientations) {
+      if (!arc.germ_known) {
+        // A degenerate germ cannot be read: every arrangement of every light gets the arc.
+        for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
+          wanted.emplace_back(Trace_arrangement::a, li);
+          wanted.emplace_back(Trace_arrangement::b, li);
+        }
+        continue;
+      }
+      const int type = germ_type(arc.germ[o]);
+      const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
+      const bool light_last = scene.objects[last.object].light;
+      const int last_light = static_cast<int>(std::find(lights.begin(), lights.end(), last.object) - lights.begin());
+      if (type == 1 && light_last) wanted.emplace_back(Trace_arrangement::a, last_light);
+      if (type == 2 && light_last) wanted.emplace_back(Trace_arrangement::b, last_light);
+      // Type 3: the ray past the three contacts may end on any light somewhere along the arc;
+      // a light is ruled out only when no half-line from the farthest contact's edge, away from
+      // the nearest contact's edge, can reach its bounding box (proved in interval arithmetic).
+      if (type == 3) {
+        const Feature& first = o == 0 ? arc.sample_order.front() : arc.sample_order.back();
+        for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
+          bool may = false;
+          for (const Piece& p : pieces) {
+            if (may) break;
+            const Feature* fe = nullptr;
+            const Feature* ne = nullptr;
+            for (const Feature& f : p.family) {
+              if (f.object == last.object) fe = &f;
+              if (f.object == first.object) ne = &f;
+            }
+            if (!fe || !ne) {
+              may = true;
+              break;
+            }
+            const auto [f0, df] = edge_of(*fe);
+            const auto [n0, dn] = edge_of(*ne);
+            may = half_lines_may_reach(f0, df, n0, dn, light_box[li].first, light_box[li].second);
+          }
+          if (may) wanted.emplace_back(Trace_arrangement::a, li);
+        }
+      }
+      if (type >= 1 && type <= 3) type_seen = type;
+    }
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    for (const auto& [which, li] : wanted) {
+      if (light >= 0 && li != light) continue;
+      for (const Piece& p : pieces) {
+        auto key = std::make_tuple(static_cast<int>(which), li, p.family);
+        auto it = families.find(key);
+        if (it == families.end()) {
+          Entry e;
+          e.proto.arrangement = which;
+          e.proto.light = li;
+          e.proto.family = p.family;
+          e.proto.X = p.X;
+          e.proto.Y = p.Y;
+          e.proto.W = p.W;
+          e.proto.type = type_seen;
+          it = families.emplace(key, std::move(e)).first;
+        }
+        it->second.ranges.emplace_back(p.ta, p.tb, ai);
+      }
+    }
+  }
+
+  std::vector<Trace> out;
+  for (auto& [key, e] : families) {
+    Trace base = e.proto;
+    // Divide out a common factor of X, Y, W.
+    const Poly_t g = gcd(gcd(base.X, base.Y), base.W);
+    if (g.degree() < 0) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has no trace (every line lies in the plane)");
+    if (g.degree() > 0) {
+      Poly_t q, r;
+      divide(base.X, g, q, r);
+      base.X = q;
+      divide(base.Y, g, q, r);
+      base.Y = q;
+      divide(base.W, g, q, r);
+      base.W = q;
+    }
+    const int deg = std::max({base.X.degree(), base.Y.degree(), base.W.degree()});
+    if (deg <= 0)
+      throw std::invalid_argument("traces: the family " + family_name(scene, base.family) +
+                                  " traces a single point (its lines all meet on the plane)");
+    // Supporting curve.
+    std::vector<std::pair<Rational, Rational>> pts;
+    for (int k = 0; pts.size() < 7 && k < 40; ++k) {
+      const Rational t = k % 2 ? Rational(-(k + 1) / 2) : Rational(k / 2);
+      if (auto p = trace_point(base, t)) {
+        if (std::find(pts.begin(), pts.end(), *p) == pts.end()) pts.push_back(*p);
+      }
+    }
+    std::array<Rational, 6> c;
+    if (deg == 2 && pts.size() >= 6 && conic_through(pts, c)) {
+      base.linear = false;
+    } else {
+      // A line: through two distinct trace points.
+      if (pts.size() < 2) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a degenerate trace");
+      const auto& [x0, y0] = pts[0];
+      const auto& [x1, y1] = pts[1];
+      c = {Rational(0), Rational(0), Rational(0), y1 - y0, x0 - x1, x1 * y0 - x0 * y1};
+      base.linear = true;
+    }
+    make_primitive(c);
+    base.conic = c;
+    for (const auto& p : pts)
+      if (conic_value(c, p.first, p.second) != 0)
+        throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a trace off its supporting curve");
+    // Merge the overlapping parameter intervals.
+    std::sort(e.ranges.begin(), e.ranges.end());
+    std::size_t i = 0;
+    while (i < e.ranges.size()) {
+      Trace tr = base;
+      tr.t0 = std::get<0>(e.ranges[i]);
+      tr.t1 = std::get<1>(e.ranges[i]);
+      tr.arcs.push_back(std::get<2>(e.ranges[i]));
+      std::size_t j = i + 1;
+      while (j < e.ranges.size() && std::get<0>(e.ranges[j]) <= tr.t1) {
+        tr.t1 = CGAL::max(tr.t1, std::get<1>(e.ranges[j]));
+        tr.arcs.push_back(std::get<2>(e.ranges[j]));
+        ++j;
+      }
+      out.push_back(std::move(tr));
+      i = j;
+    }
+  }
+  return out;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,372 @@
+// Acceptance tests of the exact shadows (shadows.h): the regions and boundaries against the exact
+// point classifier (an independent computation: it never builds an arrangement), against the
+// union of the per-occluder not-fully-lit regions (regions.h, a second independent path), and the
+// written result.json read back as a user would (GeoJSON polygons, boundary polylines).
+#include "penumbra/generate.h"
+#include "penumbra/regions.h"
+#include "penumbra/shadows.h"
+#include "penumbra/skeleton.h"
+#include "test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+using namespace penumbra;
+using penumbra::testing::load;
+
+namespace {
+
+struct Computed {
+  Skeleton skeleton;
+  std::unique_ptr<View_classifier> vc;
+  Shadow_result result;
+  nlohmann::json json;
+};
+
+std::unique_ptr<Computed> compute(const Scene& s) {
+  auto c = std::make_unique<Computed>();
+  c->skeleton = compute_skeleton(s, Skeleton_options());
+  c->vc = std::make_unique<View_classifier>(s);
+  Shadow_options o;
+  o.verify_grid = 0;  // the tests below do their own, independent checking
+  c->result = compute_shadows(s, c->skeleton, *c->vc, o);
+  c->json = nlohmann::json::parse(shadows_to_json(c->result));
+  return c;
+}
+
+// Rational point in the window with a random 2^20 grid position plus a prime-denominator offset.
+std::pair<Rational, Rational> random_point(const Window& w, std::mt19937& rng) {
+  std::uniform_int_distribution<int> u(0, (1 << 20) - 1);
+  const Rational fx = (Rational(u(rng)) + Rational(1, 7919)) / (1 << 20), fy = (Rational(u(rng)) + Rational(1, 7907)) / (1 << 20);
+  return {w.x0 + fx * (w.x1 - w.x0), w.y0 + fy * (w.y1 - w.y0)};
+}
+
+Label truth(const Computed& c, const std::string& layer, const Rational& x, const Rational& y) {
+  const Scene& s = c.vc->scene();
+  const auto lights = s.light_indices();
+  if (layer == "*") return lights.size() == 1 ? c.vc->classify_light(0, x, y) : c.vc->classify(x, y).combined;
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    if (s.objects[lights[i]].name == layer) return c.vc->classify_light(static_cast<int>(i), x, y);
+  ADD_FAILURE() << "no light " << layer;
+  return Label::full;
+}
+
+// 1. The exact maps: labels_at equals the classifier at random points (every point not on an edge).
+void check_exact_maps(const Computed& c, int n, std::mt19937& rng, const std::string& what) {
+  const Window& w = c.result.window;
+  ASSERT_EQ(c.result.maps.size(), c.result.layers.size());
+  for (std::size_t L = 0; L < c.result.layers.size(); ++L) {
+    std::vector<std::pair<Rational, Rational>> pts;
+    for (int i = 0; i < n; ++i) pts.push_back(random_point(w, rng));
+    const auto got = c.result.maps[L].labels_at(pts);
+    int compared = 0;
+    for (int i = 0; i < n; ++i) {
+      const Label want = truth(c, c.result.layers[L].light, pts[i].first, pts[i].second);
+      if (got[i] == -2 || want == Label::penumbra_full) continue;  // exactly on a boundary
+      ASSERT_EQ(got[i], static_cast<int>(want)) << what << ", layer " << c.result.layers[L].light << ", point ("
+                                                 << CGAL::to_double(pts[i].first) << ", " << CGAL::to_double(pts[i].second) << ")";
+      ++compared;
+    }
+    EXPECT_GT(compared, n * 9 / 10) << what;
+  }
+}
+
+using P2d = std::array<double, 2>;
+
+double segment_distance(const P2d& p, const P2d& a, const P2d& b) {
+  const double dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+  double t = l2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2 : 0;
+  t = std::max(0.0, std::min(1.0, t));
+  return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
+}
+
+bool in_ring(const P2d& p, const nlohmann::json& ring) {
+  bool in = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const double xi = ring[i][0], yi = ring[i][1], xj = ring[j][0], yj = ring[j][1];
+    if ((yi > p[1]) != (yj > p[1]) && p[0] < (xj - xi) * (p[1] - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+double ring_area(const nlohmann::json& ring) {
+  double a = 0;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+    a += double(ring[j][0]) * double(ring[i][1]) - double(ring[i][0]) * double(ring[j][1]);
+  return a / 2;
+}
+
+// 2. result.json read back: labels of points away from every boundary, from the GeoJSON
+// polygons; the regions of each layer tile the window; ring orientations.
+void check_json_regions(const Computed& c, int n, std::mt19937& rng, const std::string& what) {
+  const nlohmann::json& j = c.json;
+  const double tol = j["tolerance"];
+  const double W = double(j["window"][2]) - double(j["window"][0]), H = double(j["window"][3]) - double(j["window"][1]);
+  for (const Shadow_layer& layer : c.result.layers) {
+    std::vector<std::vector<P2d>> curves;
+    for (const auto& b : j["boundaries"]) {
+      if (b["light"] != layer.light) continue;
+      for (const auto& cv : b["curves"]) {
+        std::vector<P2d> pl;
+        for (const auto& p : cv["polyline"]) pl.push_back({p[0], p[1]});
+        curves.push_back(pl);
+      }
+    }
+    double area = 0;
+    std::vector<std::pair<Label, const nlohmann::json*>> regions;
+    for (const auto& r : j["regions"]) {
+      if (r["light"] != layer.light) continue;
+      ASSERT_EQ(r["geometry"]["type"], "MultiPolygon");
+      const std::string kind = r["kind"];
+      const Label l = kind == "umbra" ? Label::umbra : kind == "penumbra" ? Label::penumbra : Label::full;
+      ASSERT_TRUE(kind == "umbra" || kind == "penumbra" || kind == "full") << kind;
+      regions.emplace_back(l, &r["geometry"]["coordinates"]);
+      for (const auto& poly : r["geometry"]["coordinates"]) {
+        ASSERT_GE(poly.size(), 1u);
+        for (std::size_t k = 0; k < poly.size(); ++k) {
+          const double a = ring_area(poly[k]);
+          if (k == 0) EXPECT_GT(a, 0) << what << ": outer rings are counter-clockwise";
+          else EXPECT_LT(a, 0) << what << ": holes are clockwise";
+          area += a;
+          EXPECT_EQ(poly[k].front(), poly[k].back()) << "GeoJSON rings are closed";
+        }
+      }
+    }
+    EXPECT_NEAR(area, W * H, 1e-7 * W * H) << what << ": the regions of layer " << layer.light << " tile the window";
+    int compared = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto [x, y] = random_point(c.result.window, rng);
+      const P2d p{CGAL::to_double(x), CGAL::to_double(y)};
+      bool near = false;
+      for (const auto& pl : curves) {
+        for (std::size_t k = 0; k + 1 < pl.size() && !near; ++k) near = segment_distance(p, pl[k], pl[k + 1]) < 3 * tol;
+        if (near) break;
+      }
+      if (near) continue;
+      int hits = 0;
+      Label got = Label::full;
+      for (const auto& [l, coords] : regions)
+        for (const auto& poly : *coords) {
+          bool in = false;
+          for (const auto& ring : poly) in = in != in_ring(p, ring);
+          if (in) {
+            ++hits;
+            got = l;
+          }
+        }
+      ASSERT_EQ(hits, 1) << what << ": point (" << p[0] << ", " << p[1] << ") in " << hits << " regions of layer " << layer.light;
+      const Label want = truth(c, layer.light, x, y);
+      ASSERT_EQ(got, want) << what << ": layer " << layer.light << " at (" << p[0] << ", " << p[1] << ")";
+      ++compared;
+    }
+    EXPECT_GT(compared, n / 2) << what;
+  }
+}
+
+// First-order distance of p to the curve F = 0, relative to the window size.
+double curve_distance(const nlohmann::json& conic, const P2d& p) {
+  double c[6];
+  for (int i = 0; i < 6; ++i) c[i] = CGAL::to_double(parse_rational(conic[i].get<std::string>()));
+  const double x = p[0], y = p[1];
+  const double F = c[0] * x * x + c[1] * y * y + c[2] * x * y + c[3] * x + c[4] * y + c[5];
+  const double gx = 2 * c[0] * x + c[2] * y + c[3], gy = 2 * c[1] * y + c[2] * x + c[4];
+  return std::abs(F) / std::hypot(gx, gy);
+}
+
+// 3. Boundaries: polylines on their exact curves within the tolerance; points just off a
+// boundary (on both sides) have the two labels its kind names; penumbra-full curves are segments.
+void check_boundaries(const Computed& c, const std::string& what) {
+  const nlohmann::json& j = c.json;
+  const double tol = j["tolerance"];
+  const double W = double(j["window"][2]) - double(j["window"][0]), H = double(j["window"][3]) - double(j["window"][1]);
+  const double diag = std::hypot(W, H), delta = 1e-7 * diag;
+  // End points of every curve: sides are checked away from them (junctions).
+  std::vector<P2d> ends;
+  for (const auto& b : j["boundaries"])
+    for (const auto& cv : b["curves"]) {
+      ends.push_back({cv["source_approx"][0], cv["source_approx"][1]});
+      ends.push_back({cv["target_approx"][0], cv["target_approx"][1]});
+    }
+  int sides = 0;
+  for (const auto& b : j["boundaries"]) {
+    const std::string kind = b["kind"], light = b["light"];
+    std::set<Label> expect;
+    if (kind == "umbra-penumbra") expect = {Label::umbra, Label::penumbra};
+    else if (kind == "penumbra-full") expect = {Label::penumbra, Label::full};
+    else expect = {Label::umbra, Label::full};
+    for (const auto& cv : b["curves"]) {
+      if (kind == "penumbra-full") EXPECT_EQ(cv["type"], "segment") << what << ": the penumbra/full boundary is made of segments";
+      const auto& pl = cv["polyline"];
+      ASSERT_GE(pl.size(), 2u);
+      EXPECT_NEAR(double(pl[0][0]), double(cv["source_approx"][0]), 1e-9 * diag);
+      EXPECT_NEAR(double(pl[pl.size() - 1][1]), double(cv["target_approx"][1]), 1e-9 * diag);
+      for (std::size_t k = 0; k < pl.size(); ++k) {
+        const P2d p{pl[k][0], pl[k][1]};
+        EXPECT_LT(curve_distance(cv["conic"], p), 1e-9 * diag) << what << ": polyline vertex off its curve";
+        if (k + 1 < pl.size()) {
+          const P2d q{pl[k + 1][0], pl[k + 1][1]};
+          const P2d m{(p[0] + q[0]) / 2, (p[1] + q[1]) / 2};
+          EXPECT_LT(curve_distance(cv["conic"], m), tol * 1.01 + 1e-9 * diag) << what << ": chord farther than the tolerance";
+          // Both sides of the chord's midpoint, when it is (nearly) on the curve and away from junctions.
+          if (curve_distance(cv["conic"], m) > 1e-9 * diag) continue;
+          bool junction = false;
+          for (const P2d& e : ends) junction = junction || std::hypot(e[0] - m[0], e[1] - m[1]) < 1e4 * delta;
+          if (junction) continue;
+          const double dx = q[0] - p[0], dy = q[1] - p[1], len = std::hypot(dx, dy);
+          if (len < 1e5 * delta) continue;
+          const Rational x1(m[0] - dy / len * delta), y1(m[1] + dx / len * delta), x2(m[0] + dy / len * delta),
+              y2(m[1] - dx / len * delta);
+          const Label a = truth(c, light, x1, y1), bb = truth(c, light, x2, y2);
+          EXPECT_TRUE(a != bb && expect.count(a) && expect.count(bb))
+              << what << ": " << kind << " curve of layer " << light << " near (" << m[0] << ", " << m[1] << "): sides "
+              << label_name(a) << " / " << label_name(bb);
+          ++sides;
+        }
+      }
+    }
+  }
+  (void)sides;
+}
+
+// 4. The second path: per light, the union of the not-fully-lit regions has the same
+// penumbra/full-light boundary (exactly: rational end points, midpoints on its boundary) and
+// the same inside at random points.
+void check_cross_path(const Computed& c, int n, std::mt19937& rng, const std::string& what) {
+  const Scene& s = c.vc->scene();
+  const auto lights = s.light_indices();
+  for (std::size_t L = 0; L < c.result.layers.size(); ++L) {
+    const Shadow_layer& layer = c.result.layers[L];
+    if (layer.light == "*") continue;
+    int li = -1;
+    for (std::size_t i = 0; i < lights.size(); ++i)
+      if (s.objects[lights[i]].name == layer.light) li = static_cast<int>(i);
+    ASSERT_GE(li, 0);
+    const Region_set nf = not_fully_lit(*c.vc, li, c.result.window);
+    for (const Shadow_boundary_curve& cv : layer.penumbra_full) {
+      ASSERT_FALSE(cv.conic);
+      for (const auto* e : {&cv.source, &cv.target}) {
+        ASSERT_EQ((*e)[0].lo, (*e)[0].hi) << what << ": penumbra/full end points are rational";
+        ASSERT_EQ((*e)[1].lo, (*e)[1].hi);
+      }
+      const Kernel::Point_2 a(parse_rational(cv.source[0].lo), parse_rational(cv.source[1].lo));
+      const Kernel::Point_2 b(parse_rational(cv.target[0].lo), parse_rational(cv.target[1].lo));
+      const Kernel::Point_2 m((a.x() + b.x()) / 2, (a.y() + b.y()) / 2);
+      EXPECT_EQ(nf.oriented_side(m), CGAL::ON_ORIENTED_BOUNDARY)
+          << what << ": a penumbra/full boundary segment of light " << layer.light << " is not on the union's boundary";
+    }
+    std::vector<std::pair<Rational, Rational>> pts;
+    for (int i = 0; i < n; ++i) pts.push_back(random_point(c.result.window, rng));
+    const auto got = c.result.maps[L].labels_at(pts);
+    for (int i = 0; i < n; ++i) {
+      if (got[i] < 0) continue;
+      const auto side = nf.oriented_side(Kernel::Point_2(pts[i].first, pts[i].second));
+      if (side == CGAL::ON_ORIENTED_BOUNDARY) continue;
+      EXPECT_EQ(got[i] == static_cast<int>(Label::full), side == CGAL::ON_NEGATIVE_SIDE)
+          << what << ": light " << layer.light << " at (" << CGAL::to_double(pts[i].first) << ", "
+          << CGAL::to_double(pts[i].second) << ")";
+    }
+  }
+}
+
+void check_stats(const Computed& c, const std::string& what) {
+  const auto& layers = c.json["stats"]["layers"];
+  ASSERT_EQ(layers.size(), c.result.layers.size());
+  for (std::size_t L = 0; L < c.result.layers.size(); ++L) {
+    const Shadow_layer& l = c.result.layers[L];
+    EXPECT_EQ(layers[L]["boundary_curves"]["umbra-penumbra"], l.umbra_penumbra.size());
+    EXPECT_EQ(layers[L]["boundary_curves"]["penumbra-full"], l.penumbra_full.size());
+    if (l.light == "*") continue;
+    EXPECT_LE(l.a.kept_edges, l.a.edges) << what;
+    EXPECT_LE(l.b.kept_edges, l.b.edges) << what;
+    for (const char* g : {"gain2_a", "gain2_b", "gain3_a", "gain3_b"}) {
+      const double v = layers[L][g];
+      EXPECT_TRUE(v >= 0 && v <= 1) << what << " " << g << " = " << v;
+    }
+  }
+}
+
+void check_all(const Scene& s, const std::string& what, int points, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  auto c = compute(s);
+  check_exact_maps(*c, points, rng, what);
+  check_json_regions(*c, points, rng, what);
+  check_boundaries(*c, what);
+  check_cross_path(*c, points / 2, rng, what);
+  check_stats(*c, what);
+}
+
+}  // namespace
+
+// Hand-made scenes (each file's comment says what it exercises).
+TEST(Shadows, FourTrianglesOneOfThemTheLight) { check_all(load("four_triangles.json"), "four_triangles", 3000, 1); }
+TEST(Shadows, JointUmbraOfTwoOccluders) {
+  const Scene s = load("joint_umbra_generic.json");
+  check_all(s, "joint_umbra_generic", 3000, 2);
+  // The origin is in the joint umbra (the file's comment derives it): the exact map agrees.
+  auto c = compute(s);
+  EXPECT_EQ(c->result.maps.back().labels_at({{Rational(0), Rational(0)}})[0], static_cast<int>(Label::umbra));
+}
+TEST(Shadows, WindowBetweenThreeOccluders) {
+  const Scene s = load("three_occluder_window.json");
+  check_all(s, "three_occluder_window", 3000, 3);
+  // The hole shows a conic umbra/penumbra boundary (eee traces of type 3).
+  auto c = compute(s);
+  bool conic = false;
+  for (const auto& cv : c->result.layers.back().umbra_penumbra) conic = conic || cv.conic;
+  EXPECT_TRUE(conic) << "the window between three occluders has a curved umbra boundary";
+}
+TEST(Shadows, FlatTriangleLight) { check_all(load("triangle_light_generic.json"), "triangle_light_generic", 3000, 4); }
+TEST(Shadows, OccluderReachingAboveTheLight) {
+  check_all(load("high_occluder_generic.json"), "high_occluder_generic", 3000, 5);
+}
+TEST(Shadows, LightBetweenOccluders) { check_all(load("light_between.json"), "light_between", 2000, 6); }
+
+// A scene outside general position (parallel edges of different objects) is not silently
+// answered: the self-check finds the missing boundary and says so.
+TEST(Shadows, DegenerateSceneIsReportedNotAnsweredWrongly) {
+  const Scene s = load("single_occluder.json");
+  const Skeleton sk = compute_skeleton(s, Skeleton_options());
+  View_classifier vc(s);
+  try {
+    const Shadow_result r = compute_shadows(s, sk, vc, Shadow_options());
+    // If it does succeed, it must be right: compare with the classifier everywhere on a grid.
+    std::mt19937 rng(7);
+    for (std::size_t L = 0; L < r.layers.size(); ++L) {
+      std::vector<std::pair<Rational, Rational>> pts;
+      for (int i = 0; i < 500; ++i) pts.push_back(random_point(r.window, rng));
+      const auto got = r.maps[L].labels_at(pts);
+      for (int i = 0; i < 500; ++i) {
+        const Label want = vc.classify_light(0, pts[i].first, pts[i].second);
+        if (got[i] >= 0 && want != Label::penumbra_full) ASSERT_EQ(got[i], static_cast<int>(want));
+      }
+    }
+  } catch (const Inconsistent_shadows& e) {
+    EXPECT_NE(std::string(e.what()).find("classifier says"), std::string::npos) << e.what();
+  }
+}
+
+// Random scenes of the three families, one and two lights (k up to 10, p up to 16).
+class Shadows_random : public ::testing::TestWithParam<std::tuple<Scene_family, int>> {};
+
+TEST_P(Shadows_random, AgreeWithTheClassifier) {
+  const auto [family, lights] = GetParam();
+  const int configs[][3] = {{4, 8, 11}, {7, 12, 12}, {10, 16, 13}};
+  for (const auto& cfg : configs) {
+    Generator_options o;
+    o.family = family;
+    o.k = cfg[0];
+    o.p = cfg[1];
+    o.seed = static_cast<std::uint64_t>(cfg[2] + 100 * lights);
+    o.lights = lights;
+    const Scene s = generate_scene(o);
+    check_all(s, s.source, 800, static_cast<std::uint32_t>(cfg[2]));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Families, Shadows_random,
+                         ::testing::Combine(::testing::Values(Scene_family::cube, Scene_family::slices, Scene_family::cone),
+                                            ::testing::Values(1, 2)));
