@@ -29,6 +29,7 @@ test: build
 bench: build
 	bash bench/classify_sweep.sh $(BUILD)
 	bash bench/skeleton_sweep.sh $(BUILD)
+	bash bench/shadows_sweep.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

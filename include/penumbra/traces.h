@@ -60,10 +60,18 @@ std::optional<std::pair<Rational, Rational>> trace_point(const Trace& tr, const 
 // Value of the supporting curve's polynomial at (x, y) (zero exactly on the curve).
 Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const Rational& y);
 
-// The traces of the arcs relevant for light `light` (a position in Scene::light_indices(), or -1
-// for every light) in arrangement (a) and (b), merged by family. Arcs parallel to the plane have
-// no trace and are skipped. Throws std::invalid_argument naming the arc when a family is
-// degenerate in a way the traces cannot represent (which general position excludes).
+// The traces of the arcs that can bound the shadows of light `light` (a position in
+// Scene::light_indices(), or -1 for every light), for arrangement (a) and (b), merged by family.
+// Selection (a superset of method.md section 5's rule; the labelling removes what is not a
+// boundary): an arc is read in the orientation leaving the plane, and in the other one too when
+// its family contains a line parallel to the plane (its trace passes through infinity and the
+// orientation flips there); type 1 with the light last goes to (a) of that light, type 2 with the
+// light last to (b); type 3 goes to (a) of every light that a half-line past the farthest contact
+// may reach (the ray past the three occluders can end on different objects along one arc: only
+// lights proved out of reach, by an interval Fourier-Motzkin test against their bounding boxes,
+// are left out); an arc whose germ is degenerate goes everywhere. Throws
+// std::invalid_argument naming the family when it is degenerate in a way the traces cannot
+// represent (which general position excludes).
 std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light = -1);
 
 // Rational bounds lo <= a + b sqrt(d) <= hi with hi - lo <= 2^-60 (1 + |a| + |b| sqrt(d)).

@@ -1,0 +1,110 @@
+// Benchmark of the whole pipeline on a generated scene: skeleton, then exact shadows (traces,
+// arrangements (a) and (b), labelling and filter, per-light and combined maps, output), and
+// optionally the reference raster of the same scene at N x N pixels for comparison.
+// One CSV line per run: machine, build, commit, scene, seconds per phase, peak memory, sizes.
+#include "bench_common.h"
+#include "penumbra/generate.h"
+#include "penumbra/raster.h"
+#include "penumbra/shadows.h"
+#include "penumbra/skeleton.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <thread>
+#include <string>
+
+#ifndef PENUMBRA_GIT_COMMIT
+#define PENUMBRA_GIT_COMMIT "unknown"
+#endif
+
+using namespace penumbra;
+
+int main(int argc, char** argv) {
+  Generator_options g;
+  g.k = 10;
+  g.p = 16;
+  int threads = 2, raster = 0;
+  bool header = true;
+  std::string family = "cube", commit = PENUMBRA_GIT_COMMIT;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "shadows_bench: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--k") g.k = std::stoi(next());
+    else if (a == "--p") g.p = std::stoi(next());
+    else if (a == "--seed") g.seed = std::stoull(next());
+    else if (a == "--lights") g.lights = std::stoi(next());
+    else if (a == "--family") family = next();
+    else if (a == "--threads") threads = std::stoi(next());
+    else if (a == "--raster") raster = std::stoi(next());
+    else if (a == "--commit") commit = next();
+    else if (a == "--no-header") header = false;
+    else {
+      std::cerr << "usage: shadows_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--lights L] "
+                   "[--threads T] [--raster N] [--no-header] [--commit ID]\n";
+      return 2;
+    }
+  }
+  g.family = parse_family(family);
+  const Scene scene = generate_scene(g);
+  Skeleton_options so;
+  so.threads = threads;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Skeleton sk = compute_skeleton(scene, so);
+  const double t_skeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  View_classifier vc(scene);
+  const auto t1 = std::chrono::steady_clock::now();
+  const Shadow_result res = compute_shadows(scene, sk, vc, Shadow_options());
+  const std::string json = shadows_to_json(res);
+  const double t_shadows = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  std::map<std::string, double> ph;
+  for (const auto& [name, s] : res.timings) ph[name] += s;
+  double t_raster = 0;
+  if (raster > 0) {
+    Raster_options ro;
+    ro.x0 = res.window.x0;
+    ro.y0 = res.window.y0;
+    ro.x1 = res.window.x1;
+    ro.y1 = res.window.y1;
+    ro.width = ro.height = raster;
+    ro.threads = threads;
+    const auto t2 = std::chrono::steady_clock::now();
+    const Raster r = rasterize(vc, ro);
+    t_raster = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
+    (void)r;
+  }
+  std::size_t ta = 0, ea = 0, ka = 0, tb = 0, eb = 0, kb = 0, curves = 0;
+  for (const Shadow_layer& L : res.layers) {
+    if (L.light == "*") {
+      curves = L.umbra_penumbra.size() + L.penumbra_full.size() + L.umbra_full.size();
+      continue;
+    }
+    ta += L.a.traces;
+    ea += L.a.edges;
+    ka += L.a.kept_edges;
+    tb += L.b.traces;
+    eb += L.b.edges;
+    kb += L.b.kept_edges;
+  }
+  if (header)
+    std::printf(
+        "machine,cores,build,commit,family,k,p,seed,lights,threads,skeleton_s,traces_s,arrangement_a_s,filter_a_s,"
+        "arrangement_b_s,filter_b_s,map_s,verify_s,combined_s,output_s,shadows_s,total_s,raster_px,raster_s,peak_mb,"
+        "skeleton_arcs,traces_a,edges_a,kept_a,traces_b,edges_b,kept_b,boundary_curves,gain3_a,gain3_b\n");
+  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,%.0f,"
+              "%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.4f,%.4f\n",
+              bench::cpu_model().c_str(), std::thread::hardware_concurrency(), bench::build_type(), commit.c_str(),
+              family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), g.lights, threads, t_skeleton, ph["traces"],
+              ph["arrangement_a"], ph["filter_a"], ph["arrangement_b"], ph["filter_b"], ph["map"], ph["verify"],
+              ph["combined"], ph["output"], t_shadows, t_skeleton + t_shadows, raster, t_raster, bench::peak_memory_mb(),
+              sk.arcs.size(), ta, ea, ka, tb, eb, kb, curves, ea ? double(ea - ka) / double(ea) : 0.0,
+              eb ? double(eb - kb) / double(eb) : 0.0);
+  return 0;
+}
