@@ -571,7 +571,32 @@ struct Plane_arrangement::Impl {
       if (e->face()->data() == e->twin()->face()->data()) dead.push_back(e);
     }
     for (Arr::Halfedge_handle h : dead) arr.remove_edge(h);
+    merge_through_degree_two_vertices();
     return dead.size();
+  }
+
+  // Joins the two edges at each vertex of degree 2 left by the removal when they lie on one
+  // curve (a crossing with a removed curve split them): a boundary arc becomes one edge.
+  void merge_through_degree_two_vertices() {
+    const Traits traits;
+    auto mergeable = traits.are_mergeable_2_object();
+    auto merge = traits.merge_2_object();
+    std::vector<Arr::Vertex_handle> candidates;
+    for (auto v = arr.vertices_begin(); v != arr.vertices_end(); ++v)
+      if (v->degree() == 2) candidates.push_back(v);
+    for (Arr::Vertex_handle v : candidates) {
+      if (v->degree() != 2) continue;
+      auto c = v->incident_halfedges();
+      Arr::Halfedge_handle h1 = c;
+      ++c;
+      Arr::Halfedge_handle h2 = c;
+      if (h1 == h2 || h1->twin() == h2 || is_window_edge(h1) || is_window_edge(h2)) continue;
+      if (h1->face()->data() != h2->twin()->face()->data() || h1->twin()->face()->data() != h2->face()->data()) continue;
+      if (!mergeable(h1->curve(), h2->curve())) continue;
+      Xcv merged;
+      merge(h1->curve(), h2->curve(), merged);
+      arr.merge_edge(h1, h2, merged);
+    }
   }
 
   // Polyline of the edge of halfedge h, from its left (xy-smaller) end to its right end.

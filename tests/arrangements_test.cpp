@@ -493,7 +493,17 @@ TEST(Arrangements, InsertEdgesOfCarriesTheKeptBoundaries) {
   map.insert_edges_of(arr);
   map.label_faces(label);
   EXPECT_EQ(map.remove_unlabelled_edges(), 0u);
-  EXPECT_EQ(map.edges(1e-3).size(), arr.edges(1e-3).size());
+  // The same boundary: edges may be joined where a vertex of degree 2 no longer separates
+  // different curve data, so compare the total length rather than the edge count.
+  EXPECT_LE(map.edges(1e-3).size(), arr.edges(1e-3).size());
+  const auto length = [](const std::vector<Boundary_edge>& es) {
+    double l = 0;
+    for (const Boundary_edge& e : es)
+      for (std::size_t k = 0; k + 1 < e.polyline.size(); ++k)
+        l += std::hypot(e.polyline[k + 1][0] - e.polyline[k][0], e.polyline[k + 1][1] - e.polyline[k][1]);
+    return l;
+  };
+  EXPECT_NEAR(length(map.edges(1e-6)), length(arr.edges(1e-6)), 1e-4);
   EXPECT_EQ(map.faces(1e-3).size(), arr.faces(1e-3).size());
   std::mt19937 rng(13);
   expect_labels_agree(map, s.curves, 1000, rng, "insert_edges_of");
@@ -738,4 +748,32 @@ TEST(Arrangements, TwentyRotatedHyperbolas) {
   EXPECT_EQ(arr.remove_unlabelled_edges(), outside);
   expect_faces_tile(arr, 1e-3, "20 hyperbolas");
   expect_edge_sides(arr, curves, "20 hyperbolas");
+}
+
+TEST(Arrangements, KeptCurveCrossedByRemovedCurvesIsOneEdge) {
+  // The rotated hyperbola's two branches are crossed by three lines; labelling by the sign of
+  // the hyperbola alone removes the lines, and each branch's in-window part becomes one edge
+  // again (the crossing vertices of degree 2 are merged away).
+  Curve_set s = scene();
+  const Conic hyper = s.curves[0];
+  Plane_arrangement arr(window3);
+  arr.insert_traces(s.traces);
+  arr.label_faces([&](const Rational& x, const Rational& y) { return F(hyper, x, y) > 0 ? 1 : 0; });
+  arr.remove_unlabelled_edges();
+  const auto kept = arr.edges(1e-3);
+  std::size_t on_hyperbola = 0;
+  for (const Boundary_edge& e : kept) {
+    EXPECT_EQ(arr.curves()[e.curve].conic, hyper) << "only the hyperbola separates the labels";
+    ++on_hyperbola;
+  }
+  // Each branch's part in the window is one arc, cut only at its vertical tangent (x-monotone
+  // edges): at most 2 edges per branch, against 10 or more before the merge (3 lines, the
+  // ellipse, the parabola and the other hyperbolas cross it).
+  EXPECT_GE(on_hyperbola, 2u);
+  EXPECT_LE(on_hyperbola, 4u) << "crossings with the removed curves should have been merged away";
+  std::mt19937 rng(5);
+  for (const auto& p : random_points(window3, 500, rng)) {
+    if (F(hyper, p.first, p.second) == 0) continue;
+    EXPECT_EQ(arr.labels_at({p})[0], F(hyper, p.first, p.second) > 0 ? 1 : 0);
+  }
 }

@@ -86,7 +86,9 @@ class Plane_arrangement {
   // inside it; faces outside the window get -1. Throws std::runtime_error if a face is so thin
   // that no sample point is found (it reports the face's position).
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label);
-  // Deletes the edges whose two faces carry the same label; returns how many were deleted.
+  // Deletes the edges whose two faces carry the same label, then joins the two edges at each
+  // vertex of degree 2 that lie on one curve (with the same curve data); returns how many edges
+  // were deleted.
   std::size_t remove_unlabelled_edges();
 
   // Label of the face containing (x, y): -1 outside the window, -2 on an edge or a vertex.
