@@ -330,13 +330,20 @@ Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, co
   } catch (const std::invalid_argument& e) {
     throw Scene_error(scene.source + ": " + e.what());
   } catch (const Inconsistent_shadows& e) {
-    // Name the defects of general position, which is what usually causes it.
-    const auto defects = general_position_report(scene).defects;
+    // Name what the skeleton skipped, or the defects of general position: what causes it.
     std::string msg = scene.source + ": " + e.what();
+    if (!sk.degeneracies.empty())
+      msg += "; the skeleton skipped " + std::to_string(sk.degeneracies.size()) +
+             " degenerate configuration(s), first: " + sk.degeneracies[0].kind + ": " + sk.degeneracies[0].description;
+    const auto defects = general_position_report(scene).defects;
     if (!defects.empty()) msg += "; the scene is not in general position: " + defects[0].kind + ": " + defects[0].description +
                                  (defects.size() > 1 ? " (and " + std::to_string(defects.size() - 1) + " more)" : "");
     throw Scene_error(msg);
   }
+  if (!sk.degeneracies.empty())
+    std::cerr << scene.source << ": warning: the skeleton skipped " << sk.degeneracies.size()
+              << " degenerate configuration(s) (first: " << sk.degeneracies[0].kind << ": " << sk.degeneracies[0].description
+              << "); the result passed the self-check on a 40 x 40 grid\n";
   res.timings.insert(res.timings.begin(), {"skeleton", t_skel});
   const std::string json = shadows_to_json(res);
   const std::string layer = res.layers.back().light;
