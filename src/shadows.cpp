@@ -183,12 +183,16 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   const std::vector<int> lights = scene.light_indices();
   if (opt.light >= static_cast<int>(lights.size())) throw std::invalid_argument("shadows: no such light");
   std::vector<Plane_arrangement> maps;
+  // Traces of every light at once (one pass over the arcs), then split by light.
+  std::vector<std::vector<Trace>> by_light(lights.size());
+  for (Trace& t : traces_on_plane(scene, sk, opt.light)) by_light.at(t.light).push_back(std::move(t));
+  lap("traces");
   for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
     if (opt.light >= 0 && li != opt.light) continue;
     Shadow_layer layer;
     layer.light = scene.objects[lights[li]].name;
     std::vector<Trace> ta, tb;
-    for (Trace& t : traces_on_plane(scene, sk, li)) (t.arrangement == Trace_arrangement::a ? ta : tb).push_back(std::move(t));
+    for (Trace& t : by_light[li]) (t.arrangement == Trace_arrangement::a ? ta : tb).push_back(std::move(t));
     for (const Trace& t : ta) layer.arcs_a += t.arcs.size();
     if (std::getenv("PENUMBRA_ARR_TIMES")) {
       std::size_t n[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};

@@ -370,3 +370,44 @@ TEST_P(Shadows_random, AgreeWithTheClassifier) {
 INSTANTIATE_TEST_SUITE_P(Families, Shadows_random,
                          ::testing::Combine(::testing::Values(Scene_family::cube, Scene_family::slices, Scene_family::cone),
                                             ::testing::Values(1, 2)));
+
+// One light of two (--light): its layer and "*" (which then equals it) only, and the labels are
+// that light's, not the combined ones.
+TEST(Shadows, OneLightOfTwo) {
+  Generator_options g;
+  g.family = Scene_family::cone;
+  g.k = 6;
+  g.p = 8;
+  g.seed = 21;
+  g.lights = 2;
+  const Scene s = generate_scene(g);
+  const Skeleton sk = compute_skeleton(s, Skeleton_options());
+  View_classifier vc(s);
+  Shadow_options o;
+  o.light = 1;
+  const Shadow_result r = compute_shadows(s, sk, vc, o);
+  ASSERT_EQ(r.layers.size(), 2u);
+  EXPECT_EQ(r.layers[0].light, s.objects[s.light_indices()[1]].name);
+  EXPECT_EQ(r.layers[1].light, "*");
+  std::mt19937 rng(9);
+  std::vector<std::pair<Rational, Rational>> pts;
+  for (int i = 0; i < 1500; ++i) pts.push_back(random_point(r.window, rng));
+  const auto a = r.maps[0].labels_at(pts), b = r.maps[1].labels_at(pts);
+  int differs_from_combined = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Label want = vc.classify_light(1, pts[i].first, pts[i].second);
+    if (want == Label::penumbra_full) continue;
+    if (a[i] >= 0) ASSERT_EQ(a[i], static_cast<int>(want));
+    if (b[i] >= 0) ASSERT_EQ(b[i], static_cast<int>(want));
+    const Label combined = vc.classify(pts[i].first, pts[i].second).combined;
+    if (a[i] >= 0 && combined != want) ++differs_from_combined;
+  }
+  EXPECT_GT(differs_from_combined, 0) << "the scene should tell one light from the combination";
+  EXPECT_THROW(
+      {
+        Shadow_options bad;
+        bad.light = 2;
+        compute_shadows(s, sk, vc, bad);
+      },
+      std::invalid_argument);
+}
