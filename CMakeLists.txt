@@ -77,6 +77,12 @@ if(PENUMBRA_BUILD_TESTS)
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
   add_dependencies(cli_test penumbra)
+  # The Python tools (python/): matplotlib pictures of result.json and of benchmark CSV.
+  find_program(PENUMBRA_PYTHON3 python3)
+  if(PENUMBRA_PYTHON3)
+    add_test(NAME python_tools COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh)
+    set_tests_properties(python_tools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  endif()
 endif()
 
 if(PENUMBRA_BUILD_BENCH)

@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES := cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libboost-dev libpng-dev \
                 nlohmann-json3-dev libgtest-dev ccache libmpfi-dev
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench plots clean
 
 all: build
 
@@ -30,6 +30,11 @@ bench: build
 	bash bench/classify_sweep.sh $(BUILD)
 	bash bench/skeleton_sweep.sh $(BUILD)
 	bash bench/shadows_sweep.sh $(BUILD)
+
+# Figures of docs/benchmarks.md from its CSV (matplotlib; python/requirements.txt).
+plots:
+	python3 -m pip install -q --break-system-packages -r python/requirements.txt || python3 -m pip install -q -r python/requirements.txt
+	python3 python/plot_benchmarks.py docs/benchmarks.md --out docs/figures
 
 clean:
 	rm -rf $(BUILD)

@@ -209,7 +209,7 @@ def read_inputs(paths):
             log("%s: %s table, %d row(s)" % (t.source, t.kind, len(t.rows)))
             for r in t.rows:
                 if t.kind == "skeleton":
-                    r["classical"] = "classical" if _num(r.get("classical_s", 0)) > 0 else ""
+                    r["classical"] = "with classical count" if _num(r.get("classical_s", 0)) > 0 else ""
                     r["_time_column"] = next((c for c in SKELETON_TIME_COLUMNS if c in t.columns),
                                              None)
             rows[t.kind] += t.rows
@@ -305,6 +305,12 @@ def new_figure(name, title, subtitle, nrows=1, ncols=1, **kw):
     return fig, axes
 
 
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def save(fig, path):
     """Write the figure through a temporary file in the same directory and a rename."""
     fig.tight_layout(rect=(0, 0, 1, 0.925))
@@ -313,6 +319,7 @@ def save(fig, path):
     os.close(fd)
     try:
         fig.savefig(tmp, dpi=DPI, format="png")
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -358,9 +365,9 @@ def plot_shadows_time(rows, path):
         phase_handles.append(Line2D([], [], color="0.6", marker="X", markersize=9,
                                     markeredgecolor="black", linestyle="none",
                                     label="penumbra raster %s px (same window)" % size))
-    leg1 = ax.legend(handles=k_handles, title="colour", loc="upper left", fontsize=8.5)
+    leg1 = ax.legend(handles=k_handles, title="k (spheres)", loc="upper left", fontsize=8.5)
     ax.add_artist(leg1)
-    ax.legend(handles=phase_handles, title="line", loc="lower right", fontsize=8.5)
+    ax.legend(handles=phase_handles, title="phase", loc="lower right", fontsize=8.5)
     return save(fig, path)
 
 
@@ -409,10 +416,10 @@ def plot_shadows_phases(rows, path):
     axf.set_title("share of each phase", fontsize=10)
     axf.set_xticks(xs)
     axf.set_xticklabels([b[1] for b in bars], fontsize=8)
-    axf.set_xlabel("p (points per sphere), grouped by k")
+    axf.set_xlabel("p (points per sphere), grouped by k", labelpad=20)
     for centre, label in group_centres:
         axf.annotate(label, xy=(centre, 0), xycoords=("data", "axes fraction"),
-                     xytext=(0, -30), textcoords="offset points", ha="center", va="top",
+                     xytext=(0, -17), textcoords="offset points", ha="center", va="top",
                      fontsize=9, fontweight="bold")
     for a in (ax, axf):
         a.grid(True, axis="y", alpha=0.3)
