@@ -205,6 +205,7 @@ struct Plane_arrangement::Impl {
     ci.linear = tr.linear;
     ci.conic = tr.conic;
     ci.trace = trace_index;
+    ci.lit_side = tr.lit_side;
     curves.push_back(ci);
     const int id = static_cast<int>(curves.size()) - 1;
 

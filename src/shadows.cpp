@@ -61,10 +61,48 @@ Arrangement_counts counts(const Plane_arrangement& arr, std::size_t traces) {
 
 std::size_t non_window_edges(const Plane_arrangement& arr) { return arr.edge_count(); }
 
-std::vector<Polyline_2> edge_polylines(const Plane_arrangement& arr, double tol) {
-  std::vector<Polyline_2> out;
-  for (const Boundary_edge& e : arr.edges(tol, false)) out.push_back(e.polyline);
+std::vector<Shadow_layer::Marked_curve> edge_polylines(const Plane_arrangement& arr, double tol) {
+  std::vector<Shadow_layer::Marked_curve> out;
+  for (const Boundary_edge& e : arr.edges(tol, false)) {
+    Shadow_layer::Marked_curve m;
+    m.polyline = e.polyline;
+    const Curve_info& c = arr.curves().at(e.curve);
+    for (int i = 0; i < 6; ++i) m.conic[i] = CGAL::to_double(c.conic[i]);
+    m.lit_side = c.lit_side;
+    out.push_back(std::move(m));
+  }
   return out;
+}
+
+// Side marks from the exact local view (the germ made visible): at the trace q0 of an arc's
+// sample line, from q0 +- delta grad F(q0), the part of the light near the ray's direction is
+// compared (View_classifier::local_visibility); the side that sees more of it is the lit side.
+void mark_sides(const Scene& scene, const Skeleton& sk, const View_classifier& vc, int li, std::vector<Trace>& traces,
+                const Rational& delta) {
+  using L = View_classifier::Local;
+  const Rational r(1, 1000);
+  for (Trace& tr : traces) {
+    for (int ai : tr.arcs) {
+      const Skeleton_arc& a = sk.arcs[ai];
+      if (a.up < 0) continue;
+      const Vector_3 D = a.up == 0 ? a.sample.direction : -a.sample.direction;
+      const Point_3& P = a.sample.point;
+      const Point_3 q0 = P - (P.z() / D.z()) * D;
+      const auto& c = tr.conic;
+      if (conic_value(c, q0.x(), q0.y()) != 0) continue;  // another piece of the arc's chain
+      Rational gx = 2 * c[0] * q0.x() + c[2] * q0.y() + c[3], gy = 2 * c[1] * q0.y() + c[2] * q0.x() + c[4];
+      const Rational m = CGAL::max(CGAL::abs(gx), CGAL::abs(gy));
+      if (m == 0) continue;
+      gx /= m;
+      gy /= m;
+      const L plus = vc.local_visibility(li, q0.x() + delta * gx, q0.y() + delta * gy, D, r);
+      const L minus = vc.local_visibility(li, q0.x() - delta * gx, q0.y() - delta * gy, D, r);
+      if (plus == minus) continue;
+      tr.lit_side = static_cast<int>(plus) > static_cast<int>(minus) ? 1 : -1;
+      break;
+    }
+    (void)scene;
+  }
 }
 
 void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
@@ -79,6 +117,7 @@ void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
     Shadow_boundary_curve c;
     const Curve_info& info = map.curves().at(e.curve);
     c.conic = !info.linear;
+    c.lit_side = info.lit_side;
     c.coefficients = info.conic;
     c.source = e.source;
     c.target = e.target;
@@ -202,6 +241,12 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     for (const Trace& t : tb) layer.arcs_b += t.arcs.size();
     lap("traces");
 
+    if (opt.keep_arrangement_curves) {
+      const Rational delta = simplest_rational(Rational(diag) / Rational(2000000000), Rational(diag) / Rational(1000000000));
+      mark_sides(scene, sk, vc, li, ta, delta);
+      mark_sides(scene, sk, vc, li, tb, delta);
+      lap("side_marks");
+    }
     Plane_arrangement arr_a(w), arr_b(w);
     arr_a.insert_traces(ta);
     layer.a = counts(arr_a, ta.size());
@@ -290,6 +335,8 @@ nlohmann::json curves_json(const std::vector<Shadow_boundary_curve>& cs) {
   for (const auto& c : cs) {
     nlohmann::json j;
     j["type"] = c.conic ? "conic" : "segment";
+    // The side where the light is locally more visible: "+" where the polynomial is positive.
+    j["lit_side"] = c.lit_side > 0 ? nlohmann::json("+") : c.lit_side < 0 ? nlohmann::json("-") : nlohmann::json();
     nlohmann::json co = nlohmann::json::array();
     for (const Rational& q : c.coefficients) co.push_back(to_string(q));
     j["conic"] = co;
@@ -380,11 +427,35 @@ Drawing shadows_drawing(const Shadow_result& r, const std::string& layer_name, b
     // The unfiltered arrangements of the light (or of every light for "*").
     for (const Shadow_layer& l : r.layers) {
       if (l.light == "*" || (L->light != "*" && &l != L)) continue;
-      for (const Polyline_2& p : l.curves_a) d.curves.push_back({{220, 40, 40}, 1.0, false, p});
-      for (const Polyline_2& p : l.curves_b) d.curves.push_back({{40, 90, 230}, 1.0, false, p});
+      // Each curve with short ticks on its lit side (the paper's shading), every ~1/80 of the window.
+      const double tick = 0.004 * std::hypot(d.x1 - d.x0, d.y1 - d.y0), every = 3 * tick;
+      const auto draw = [&](const Shadow_layer::Marked_curve& m, std::array<std::uint8_t, 3> rgb) {
+        d.curves.push_back({rgb, 1.0, false, m.polyline});
+        if (m.lit_side == 0) return;
+        const auto& c = m.conic;
+        double acc = 0, next_at = every / 2;
+        for (std::size_t k = 0; k + 1 < m.polyline.size(); ++k) {
+          const auto& p = m.polyline[k];
+          const auto& q = m.polyline[k + 1];
+          const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+          for (; len > 0 && next_at <= acc + len; next_at += every) {
+            const double f = (next_at - acc) / len;
+            const double x = p[0] + (q[0] - p[0]) * f, y = p[1] + (q[1] - p[1]) * f;
+            double gx = 2 * c[0] * x + c[2] * y + c[3], gy = 2 * c[1] * y + c[2] * x + c[4];
+            const double gl = std::hypot(gx, gy);
+            if (!(gl > 0)) continue;
+            gx *= m.lit_side * tick / gl;
+            gy *= m.lit_side * tick / gl;
+            d.curves.push_back({rgb, 1.0, false, {{x, y}, {x + gx, y + gy}}});
+          }
+          acc += len;
+        }
+      };
+      for (const auto& m : l.curves_a) draw(m, {220, 40, 40});
+      for (const auto& m : l.curves_b) draw(m, {40, 90, 230});
     }
-    d.legend.push_back({"arrangement (a)", {220, 40, 40}});
-    d.legend.push_back({"arrangement (b)", {40, 90, 230}});
+    d.legend.push_back({"arrangement (a), ticks on the lit side", {220, 40, 40}});
+    d.legend.push_back({"arrangement (b), ticks on the lit side", {40, 90, 230}});
   }
   for (const auto* cs : {&L->umbra_penumbra, &L->penumbra_full, &L->umbra_full})
     for (const Shadow_boundary_curve& c : *cs) d.curves.push_back({{0, 0, 0}, curves ? 2.5 : 1.5, false, c.polyline});

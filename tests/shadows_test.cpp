@@ -32,7 +32,8 @@ std::unique_ptr<Computed> compute(const Scene& s) {
   c->skeleton = compute_skeleton(s, Skeleton_options());
   c->vc = std::make_unique<View_classifier>(s);
   Shadow_options o;
-  o.verify_grid = 0;  // the tests below do their own, independent checking
+  o.verify_grid = 0;               // the tests below do their own, independent checking
+  o.keep_arrangement_curves = true;  // and the side marks, checked against the classifier
   c->result = compute_shadows(s, c->skeleton, *c->vc, o);
   c->json = nlohmann::json::parse(shadows_to_json(c->result));
   return c;
@@ -179,7 +180,7 @@ double curve_distance(const nlohmann::json& conic, const P2d& p) {
 
 // 3. Boundaries: polylines on their exact curves within the tolerance; points just off a
 // boundary (on both sides) have the two labels its kind names; penumbra-full curves are segments.
-void check_boundaries(const Computed& c, const std::string& what) {
+int check_boundaries(const Computed& c, const std::string& what) {
   const nlohmann::json& j = c.json;
   const double tol = j["tolerance"];
   const double W = double(j["window"][2]) - double(j["window"][0]), H = double(j["window"][3]) - double(j["window"][1]);
@@ -191,7 +192,7 @@ void check_boundaries(const Computed& c, const std::string& what) {
       ends.push_back({cv["source_approx"][0], cv["source_approx"][1]});
       ends.push_back({cv["target_approx"][0], cv["target_approx"][1]});
     }
-  int sides = 0;
+  int sides = 0, marks = 0;
   for (const auto& b : j["boundaries"]) {
     const std::string kind = b["kind"], light = b["light"];
     std::set<Label> expect;
@@ -201,7 +202,8 @@ void check_boundaries(const Computed& c, const std::string& what) {
     for (const auto& cv : b["curves"]) {
       if (kind == "penumbra-full") EXPECT_EQ(cv["type"], "segment") << what << ": the penumbra/full boundary is made of segments";
       const auto& pl = cv["polyline"];
-      ASSERT_GE(pl.size(), 2u);
+      EXPECT_GE(pl.size(), 2u);
+      if (pl.size() < 2) continue;
       EXPECT_NEAR(double(pl[0][0]), double(cv["source_approx"][0]), 1e-9 * diag);
       EXPECT_NEAR(double(pl[pl.size() - 1][1]), double(cv["target_approx"][1]), 1e-9 * diag);
       for (std::size_t k = 0; k < pl.size(); ++k) {
@@ -225,11 +227,30 @@ void check_boundaries(const Computed& c, const std::string& what) {
               << what << ": " << kind << " curve of layer " << light << " near (" << m[0] << ", " << m[1] << "): sides "
               << label_name(a) << " / " << label_name(bb);
           ++sides;
+          // The side mark (from the exact local view at one point of the trace) names the
+          // lighter side of the boundary (from the classifier, far from that point).
+          if (!cv["lit_side"].is_null() && a != bb) {
+            std::array<Rational, 6> co;
+            for (int i = 0; i < 6; ++i) co[i] = parse_rational(cv["conic"][i].get<std::string>());
+            const auto sign_at = [&](const Rational& x, const Rational& y) {
+              return CGAL::sign(co[0] * x * x + co[1] * y * y + co[2] * x * y + co[3] * x + co[4] * y + co[5]);
+            };
+            const int want = cv["lit_side"] == "+" ? 1 : -1;
+            const int s1 = sign_at(x1, y1), s2 = sign_at(x2, y2);
+            if (s1 != 0 && s2 != 0 && s1 != s2) {
+              const Label lit = s1 == want ? a : bb, dark = s1 == want ? bb : a;
+              EXPECT_GT(static_cast<int>(lit), static_cast<int>(dark))
+                  << what << ": the side mark of a " << kind << " curve near (" << m[0] << ", " << m[1] << ") points to "
+                  << label_name(lit) << ", away from " << label_name(dark);
+              ++marks;
+            }
+          }
         }
       }
     }
   }
   (void)sides;
+  return marks;
 }
 
 // 4. The second path: per light, the union of the not-fully-lit regions has the same
@@ -289,20 +310,24 @@ void check_stats(const Computed& c, const std::string& what) {
   }
 }
 
-void check_all(const Scene& s, const std::string& what, int points, std::uint32_t seed) {
+// Returns how many side marks were checked against the classifier.
+int check_all(const Scene& s, const std::string& what, int points, std::uint32_t seed) {
   std::mt19937 rng(seed);
   auto c = compute(s);
   check_exact_maps(*c, points, rng, what);
   check_json_regions(*c, points, rng, what);
-  check_boundaries(*c, what);
+  const int marks = check_boundaries(*c, what);
   check_cross_path(*c, points / 2, rng, what);
   check_stats(*c, what);
+  return marks;
 }
 
 }  // namespace
 
 // Hand-made scenes (each file's comment says what it exercises).
-TEST(Shadows, FourTrianglesOneOfThemTheLight) { check_all(load("four_triangles.json"), "four_triangles", 3000, 1); }
+TEST(Shadows, FourTrianglesOneOfThemTheLight) {
+  EXPECT_GT(check_all(load("four_triangles.json"), "four_triangles", 3000, 1), 10) << "side marks checked";
+}
 TEST(Shadows, JointUmbraOfTwoOccluders) {
   const Scene s = load("joint_umbra_generic.json");
   check_all(s, "joint_umbra_generic", 3000, 2);

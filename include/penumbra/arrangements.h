@@ -38,6 +38,7 @@ struct Curve_info {
   bool linear = true;
   std::array<Rational, 6> conic;
   int trace = -1;            // index of the trace it came from in the inserting call, -1 otherwise
+  int lit_side = 0;          // Trace::lit_side of that trace
 };
 
 struct Arrangement_stats {

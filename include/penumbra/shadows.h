@@ -34,7 +34,9 @@ struct Shadow_options {
   std::optional<Window> window;  // default: default_window()
   double tolerance = 0;          // polyline tolerance in plane units; 0: 1/2000 of the window's diagonal
   int light = -1;                // a position in Scene::light_indices(), -1 for every light
-  bool keep_arrangement_curves = false;  // keep the unfiltered (a) and (b) edges as polylines (figures)
+  // Keep the unfiltered (a) and (b) edges as polylines, and compute the side marks of every
+  // trace (Trace::lit_side: two exact local views per trace, which costs seconds on large scenes).
+  bool keep_arrangement_curves = false;
   // Self-check: the labels of verify_grid^2 points of the window (a jittered grid) located in
   // each layer's map must equal the classifier's (0: off). A mismatch means a boundary is missing,
   // which general position excludes; compute_shadows then throws Inconsistent_shadows.
@@ -55,6 +57,7 @@ struct Shadow_region {
 
 struct Shadow_boundary_curve {
   bool conic = false;
+  int lit_side = 0;  // Trace::lit_side of its trace (+1: more light where the polynomial is > 0)
   std::array<Rational, 6> coefficients;  // r, s, t, u, v, w of the supporting curve
   std::array<Exact_coordinate, 2> source, target;
   Polyline_2 polyline;
@@ -73,7 +76,13 @@ struct Shadow_layer {
   // Per light only: arrangements (a) and (b); the map of the layer (kept edges) for every layer.
   Arrangement_counts a, b, map;
   std::size_t arcs_a = 0, arcs_b = 0;                         // skeleton arcs behind the traces
-  std::vector<Polyline_2> curves_a, curves_b;                 // unfiltered edges (keep_arrangement_curves)
+  // Unfiltered edges (keep_arrangement_curves), with their side marks.
+  struct Marked_curve {
+    Polyline_2 polyline;
+    std::array<double, 6> conic{};
+    int lit_side = 0;
+  };
+  std::vector<Marked_curve> curves_a, curves_b;
 };
 
 struct Shadow_result {

@@ -52,6 +52,11 @@ struct Trace {
   Rational t0, t1;                // the parameter interval, t0 < t1
   // Germ type of the arc (1, 2 or 3) read from the plane towards the light.
   int type = 0;
+  // Side mark (the paper's shading): +1 when the light is locally more visible on the side where
+  // the conic polynomial is positive, -1 where it is negative, 0 not determined (set by
+  // compute_shadows from the exact local view at the trace of one of the arcs' sample lines;
+  // undetermined when something blocks that ray before its contacts).
+  int lit_side = 0;
 };
 
 // The point P(t), or nothing when W(t) = 0 (the line of parameter t is parallel to the plane).
