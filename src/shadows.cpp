@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -77,11 +79,10 @@ std::vector<Shadow_layer::Marked_curve> edge_polylines(const Plane_arrangement& 
 // Side marks from the exact local view (the germ made visible): at the trace q0 of an arc's
 // sample line, from q0 +- delta grad F(q0), the part of the light near the ray's direction is
 // compared (View_classifier::local_visibility); the side that sees more of it is the lit side.
-void mark_sides(const Scene& scene, const Skeleton& sk, const View_classifier& vc, int li, std::vector<Trace>& traces,
-                const Rational& delta) {
+void mark_sides(const Skeleton& sk, const View_classifier& vc, int li, std::vector<Trace>& traces, const Rational& delta) {
   using L = View_classifier::Local;
   const Rational r(1, 1000);
-  for (Trace& tr : traces) {
+  const auto mark = [&](Trace& tr) {
     for (int ai : tr.arcs) {
       const Skeleton_arc& a = sk.arcs[ai];
       if (a.up < 0) continue;
@@ -99,10 +100,18 @@ void mark_sides(const Scene& scene, const Skeleton& sk, const View_classifier& v
       const L minus = vc.local_visibility(li, q0.x() - delta * gx, q0.y() - delta * gy, D, r);
       if (plus == minus) continue;
       tr.lit_side = static_cast<int>(plus) > static_cast<int>(minus) ? 1 : -1;
-      break;
+      return;
     }
-    (void)scene;
-  }
+  };
+  // The classifier is thread-safe and each trace is written by one thread: all cores.
+  std::atomic<std::size_t> next{0};
+  const auto work = [&]() {
+    for (std::size_t i = next++; i < traces.size(); i = next++) mark(traces[i]);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
 }
 
 void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
@@ -243,8 +252,8 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
 
     if (opt.keep_arrangement_curves) {
       const Rational delta = simplest_rational(Rational(diag) / Rational(2000000000), Rational(diag) / Rational(1000000000));
-      mark_sides(scene, sk, vc, li, ta, delta);
-      mark_sides(scene, sk, vc, li, tb, delta);
+      mark_sides(sk, vc, li, ta, delta);
+      mark_sides(sk, vc, li, tb, delta);
       lap("side_marks");
     }
     Plane_arrangement arr_a(w), arr_b(w);

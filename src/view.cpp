@@ -533,7 +533,17 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
   P = hull(P);
   std::vector<std::vector<P2<Rational>>> fronts;
   bool occluded = false;
-  for (const Impl::Pair& pr : L.pairs) {
+  // Occluders whose not-fully-lit region excludes (x, y) hide nothing of the light, so nothing of
+  // this part of it either (the classifier's own filter).
+  std::vector<const Impl::Pair*> near;
+  {
+    const Interval ix = to_interval(x), iy = to_interval(y);
+    CGAL::Protect_FPU_rounding<true> guard;
+    for (const Impl::Pair& pr : L.pairs)
+      if (region_status(pr, x, y, ix, iy) != Region_status::outside) near.push_back(&pr);
+  }
+  for (const Impl::Pair* prp : near) {
+    const Impl::Pair& pr = *prp;
     if (sgn(sep_value(pr, x, y)) >= 0) continue;  // not in front of the light
     std::vector<P2<Rational>> Q = projection(*impl_, scene_, pr.object, x, y);
     if (overlap(P, Q) != Overlap::interior) continue;
