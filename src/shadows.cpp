@@ -216,6 +216,9 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   res.skeleton_nodes = sk.nodes.size();
   const double tol = res.tolerance;
   auto t0 = std::chrono::steady_clock::now();
+  const auto say = [&](const std::string& what) {
+    if (opt.progress) opt.progress(what);
+  };
   const auto lap = [&](const std::string& what) {
     const auto t1 = std::chrono::steady_clock::now();
     bool found = false;
@@ -251,15 +254,18 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     lap("traces");
 
     if (opt.keep_arrangement_curves) {
+      say("light " + layer.light + ": side marks of " + std::to_string(ta.size() + tb.size()) + " traces");
       const Rational delta = simplest_rational(Rational(diag) / Rational(2000000000), Rational(diag) / Rational(1000000000));
       mark_sides(sk, vc, li, ta, delta);
       mark_sides(sk, vc, li, tb, delta);
       lap("side_marks");
     }
     Plane_arrangement arr_a(w), arr_b(w);
+    say("light " + layer.light + ": arrangement (a) of " + std::to_string(ta.size()) + " traces");
     arr_a.insert_traces(ta);
     layer.a = counts(arr_a, ta.size());
     lap("arrangement_a");
+    say("light " + layer.light + ": labelling the faces of (a)");
     arr_a.label_faces([&](const Rational& x, const Rational& y) {
       return vc.classify_light(li, x, y) == Label::umbra ? kUmbra : kPenumbra;
     });
@@ -268,6 +274,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     layer.a.kept_edges = non_window_edges(arr_a);
     lap("filter_a");
 
+    say("light " + layer.light + ": arrangement (b) of " + std::to_string(tb.size()) + " traces");
     arr_b.insert_traces(tb);
     layer.b = counts(arr_b, tb.size());
     lap("arrangement_b");
@@ -280,6 +287,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     layer.b.kept_edges = non_window_edges(arr_b);
     lap("filter_b");
 
+    say("light " + layer.light + ": its map");
     Plane_arrangement map(w);
     map.insert_edges_of(arr_a);
     map.insert_edges_of(arr_b);
@@ -300,6 +308,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   // The combined map.
   Shadow_layer all;
   all.light = "*";
+  say("the combined map");
   Plane_arrangement combined(w);
   for (const Plane_arrangement& m : maps) combined.insert_edges_of(m);
   all.map = counts(combined, 0);

@@ -23,6 +23,7 @@
 #include "penumbra/view.h"
 #include "penumbra/window.h"
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,8 @@ struct Shadow_options {
   // each layer's map must equal the classifier's (0: off). A mismatch means a boundary is missing,
   // which general position excludes; compute_shadows then throws Inconsistent_shadows.
   int verify_grid = 40;
+  // Called with a short description at the start of each phase (the CLI shows it on a terminal).
+  std::function<void(const std::string&)> progress;
 };
 
 // The exact map disagrees with the classifier somewhere (a degenerate input the skeleton does not

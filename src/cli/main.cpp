@@ -1,6 +1,7 @@
 // penumbra: the command-line tool. Parses arguments and calls the library; nothing else.
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
+#include "penumbra/progress.h"
 #include "penumbra/raster.h"
 #include "penumbra/scene.h"
 #include "penumbra/shadows.h"
@@ -8,6 +9,7 @@
 #include "penumbra/view.h"
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
 
 using namespace penumbra;
 
@@ -320,6 +323,17 @@ Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, co
   Skeleton_options sko;
   sko.threads = threads;
   so.keep_arrangement_curves = files.curves;
+  // On a terminal, say what is being computed (long runs take minutes).
+  const bool tty = stderr_is_terminal();
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto say = [&](const std::string& what) {
+    if (!tty) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::fprintf(stderr, "\r\033[K[%7.1f s] %s", s, what.c_str());
+    std::fflush(stderr);
+  };
+  so.progress = say;
+  say("skeleton of " + std::to_string(scene.objects.size()) + " objects");
   const auto t0 = std::chrono::steady_clock::now();
   const Skeleton sk = compute_skeleton(scene, sko);
   const double t_skel = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -345,6 +359,7 @@ Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, co
               << " degenerate configuration(s) (first: " << sk.degeneracies[0].kind << ": " << sk.degeneracies[0].description
               << "); the result passed the self-check on a 40 x 40 grid\n";
   res.timings.insert(res.timings.begin(), {"skeleton", t_skel});
+  if (tty) std::fprintf(stderr, "\r\033[K");
   const std::string json = shadows_to_json(res);
   const std::string layer = res.layers.back().light;
   const Drawing d = shadows_drawing(res, so.light >= 0 ? res.layers.front().light : layer, files.curves);
