@@ -162,8 +162,6 @@ struct Plane_arrangement::Impl {
       Curve_info ci;
       ci.window_side = true;
       ci.linear = true;
-      const Rational& ax = i % 2 == 0 ? w.x0 : w.x1;
-      (void)ax;
       curves.push_back(ci);
       std::vector<Base_xcv> out;
       seg(c[i], c[(i + 1) % 4], std::back_inserter(out));
@@ -288,10 +286,9 @@ struct Plane_arrangement::Impl {
         xs.push_back(Base_xcv(Point(Alg(a.first), *cv, ap), Point(Alg(b.first), *cv, aq), *cv, an, ap, aq));
       } else {
         const auto [px, py] = point_at(tm);
-        // Does x grow with t on this piece? sign of X'W - XW' inside it.
-        const Rational inside = critical_end == 1 ? tb - (tb - ta) / 1024 : ta + (tb - ta) / 1024;
-        (void)inside;
-        const int s = CGAL::sign(D(critical_end == 1 ? (ta + tb) / 2 : (ta + tb) / 2));
+        // Does x grow with t on this piece? The sign of X'W - XW' at the rational end, which is
+        // its sign all along the piece (its next root is the critical end).
+        const int s = CGAL::sign(D(tm));
         if (s == 0) throw std::logic_error("arrangement: vertical tangent inside an x-monotone piece");
         // The rational end is the left (min) end iff moving from it towards the critical end
         // increases x.
@@ -381,7 +378,6 @@ struct Plane_arrangement::Impl {
   // constructor re-derives the points' positions on the curve, which costs much more).
   Base_xcv rational_segment(std::pair<Rational, Rational> a, std::pair<Rational, Rational> b) {
     if (b < a) std::swap(a, b);
-    const Z one = 1;
     if (a.first == b.first) {
       auto cp = base_traits().construct_point_2_object();
       auto seg = base_traits().construct_x_monotone_segment_2_object();
@@ -394,7 +390,6 @@ struct Plane_arrangement::Impl {
                               b.first * a.second - a.first * b.second};
     const Curve_2 cv = base_traits().construct_curve_2_object()(conic_polynomial(c));
     const Point p(Alg(a.first), cv, 0), q(Alg(b.first), cv, 0);
-    (void)one;
     return Base_xcv(p, q, cv, 0, 0, 0);
   }
 

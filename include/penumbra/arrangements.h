@@ -13,8 +13,9 @@
 // (CGAL 5.5.1's Arr_conic_traits_2 is not used: it builds wrong data for rotated hyperbolic arcs
 // and crashes on line pairs). Every input point of a curve piece is rational or a vertical tangency
 // point of its conic; parameters in Q(sqrt d) are rounded outward, which can only add edges that
-// the labelling removes. Face sample points are rational, checked exactly (CGAL::locate) to lie in
-// their face. Doubles appear only in polylines (drawing) and in choosing candidate sample points.
+// the labelling removes. Face sample points are rational and checked exactly to lie in their face
+// (trapezoidal-map point location; labels_at uses CGAL's batched locate). Doubles appear only in
+// polylines (drawing) and in choosing candidate sample points.
 //
 // Not thread-safe: CGAL's curve kernel has a global cache. Use one arrangement at a time per
 // process (parallelise around it, per scene or per process).
