@@ -230,8 +230,23 @@ def visibility(mi, dr, blockers, P, Nrm, area, flat, qx, qy, batch_rays=1 << 21)
     return frac, irr
 
 
+def write_ply(fn, V, F):
+    with open(fn, "w") as f:
+        f.write(f"ply\nformat ascii 1.0\nelement vertex {len(V)}\nproperty float x\n"
+                f"property float y\nproperty float z\nelement face {len(F)}\n"
+                f"property list uchar int vertex_indices\nend_header\n")
+        for v in V:
+            f.write(f"{float(v[0])!r} {float(v[1])!r} {float(v[2])!r}\n")
+        for t in F:
+            f.write(f"3 {t[0]} {t[1]} {t[2]}\n")
+
+
 def path_render(mi, objects, window, W, H, spp, out):
-    """Conventional render: orthographic camera above the scene looking down at the window."""
+    """Conventional render: orthographic camera above the scene looking down at the window.
+
+    Uses the scalar_rgb variant (the LLVM JIT of this machine's drjit failed to compile the path
+    integrator in llvm_ad_rgb)."""
+    mi.set_variant("scalar_rgb")
     x0, y0, x1, y1 = window
     d = {"type": "scene", "integrator": {"type": "path", "max_depth": 3}}
     ztop = max(o["V"][:, 2].max() for o in objects) + 1.0
@@ -240,7 +255,7 @@ def path_render(mi, objects, window, W, H, spp, out):
         "type": "orthographic",
         "to_world": mi.ScalarTransform4f().look_at(origin=[cx, cy, ztop], target=[cx, cy, 0],
                                                     up=[0, 1, 0])
-        @ mi.ScalarTransform4f().scale([(x1 - x0) / 2, (y1 - y0) / 2, 1]),
+        @ mi.ScalarTransform4f().scale([(x1 - x0) / 2, (x1 - x0) / 2, 1]),
         "film": {"type": "hdrfilm", "width": W, "height": H, "rfilter": {"type": "box"}},
         "sampler": {"type": "independent", "sample_count": spp},
     }
@@ -249,17 +264,15 @@ def path_render(mi, objects, window, W, H, spp, out):
         "to_world": mi.ScalarTransform4f().translate([cx, cy, 0])
         @ mi.ScalarTransform4f().scale([(x1 - x0) / 2 * 1.01, (y1 - y0) / 2 * 1.01, 1])}
     for k, o in enumerate(objects):
-        m = mitsuba_mesh(mi, o)
         fn = os.path.join(out, f"mesh_{k}.ply")
-        m.write_ply(fn)
+        write_ply(fn, o["V"], o["F"])
         e = {"type": "ply", "filename": fn, "face_normals": True}
         if o["light"]:
             e["emitter"] = {"type": "area", "radiance": {"type": "rgb", "value": [1, 1, 1]}}
             e["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0, 0, 0]}}
             if o["flat"]:  # area emitters emit on the front side only: add the flipped copy
-                o2 = dict(o, F=o["F"][:, [0, 2, 1]].copy(), name=o["name"] + "_back")
                 fn2 = os.path.join(out, f"mesh_{k}_back.ply")
-                mitsuba_mesh(mi, o2).write_ply(fn2)
+                write_ply(fn2, o["V"], o["F"][:, [0, 2, 1]])
                 d[f"obj{k}b"] = dict(e, filename=fn2)
         else:
             e["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.05, 0.05, 0.05]}}
@@ -358,6 +371,9 @@ def main(argv=None):
     ap.add_argument("--render-spp", type=int, default=0,
                     help="also path-trace the plane seen from above with M samples per pixel")
     ap.add_argument("--boundary-pixels", type=float, default=2.0)
+    ap.add_argument("--refine", type=int, default=64,
+                    help="re-cast pixels disagreeing away from boundaries with REFINE x spp "
+                    "samples (1: no refinement)")
     args = ap.parse_args(argv)
 
     import mitsuba as mi
@@ -395,7 +411,7 @@ def main(argv=None):
 
     lights = [o for o in objects if o["light"]]
     layer_names = [o["name"] for o in lights]
-    fracs, irrs = {}, {}
+    fracs, irrs, blockers = {}, {}, {}
     import time
     t0 = time.time()
     for k, L in enumerate(lights):
@@ -404,11 +420,11 @@ def main(argv=None):
             sd = {"type": "scene"}
             for j, o in enumerate(others):
                 sd[f"o{j}"] = mitsuba_mesh(mi, o)
-            blockers = mi.load_dict(sd)
+            blockers[k] = mi.load_dict(sd)
         else:
-            blockers = None
+            blockers[k] = None
         P, Nrm, area = light_samples(L, args.spp, seed=1234 + k)
-        fracs[L["name"]], irrs[L["name"]] = visibility(mi, dr, blockers, P, Nrm, area,
+        fracs[L["name"]], irrs[L["name"]] = visibility(mi, dr, blockers[k], P, Nrm, area,
                                                        L["flat"], qx, qy)
     print(f"ray casting: {len(lights) * W * H * args.spp} shadow rays (at most), "
           f"{time.time() - t0:.1f} s")
@@ -420,20 +436,46 @@ def main(argv=None):
         c[f >= 1] = 2
         return c
 
-    mcls = {n: mi_class(fracs[n]) for n in layer_names}
-    allf = np.stack([fracs[n] for n in layer_names])
-    comb = np.ones(W * H, dtype=np.int64)
-    comb[(allf <= 0).all(axis=0)] = 0
-    comb[(allf >= 1).all(axis=0)] = 2
-    mcls["*"] = comb
+    def classes():
+        mc = {n: mi_class(fracs[n]) for n in layer_names}
+        allf = np.stack([fracs[n] for n in layer_names])
+        comb = np.ones(W * H, dtype=np.int64)
+        comb[(allf <= 0).all(axis=0)] = 0
+        comb[(allf >= 1).all(axis=0)] = 2
+        mc["*"] = comb
+        return mc, allf
 
     cap = args.boundary_pixels * max(px, py)
+    exact, nears = {}, {}
+    for layer in layer_names + ["*"]:
+        exact[layer] = classify_exact(result, layer, qx, qy)
+        dist = boundary_distance(result, layer, qx, qy, 10 * cap)
+        nears[layer] = (dist <= cap) | (exact[layer] < 0)
+    mcls, allf = classes()
+    bad = np.zeros(W * H, dtype=bool)
+    refined = np.zeros(W * H, dtype=bool)
+    for layer in layer_names + ["*"]:
+        bad |= (mcls[layer] != exact[layer]) & ~nears[layer]
+    if args.refine > 1 and bad.any():
+        # Second pass on the pixels that disagree away from boundaries: many more light samples
+        # (a fresh Sobol set), to tell sampling misses from real disagreements.
+        sel = np.nonzero(bad)[0]
+        refined[sel] = True
+        n2 = args.spp * args.refine
+        t1 = time.time()
+        for k, L in enumerate(lights):
+            P, Nrm, area = light_samples(L, n2, seed=99991 + k)
+            f2, i2 = visibility(mi, dr, blockers[k], P, Nrm, area, L["flat"], qx[sel], qy[sel])
+            fracs[L["name"]][sel] = f2
+            irrs[L["name"]][sel] = i2
+        print(f"refinement: {len(sel)} pixels disagreeing away from boundaries re-cast with "
+              f"{n2} light samples per light ({time.time() - t1:.1f} s)")
+        mcls, allf = classes()
     total_bad = 0
     summary = {}
     for layer in layer_names + ["*"]:
-        ex = classify_exact(result, layer, qx, qy)
-        dist = boundary_distance(result, layer, qx, qy, 10 * cap)
-        near = (dist <= cap) | (ex < 0)
+        ex = exact[layer]
+        near = nears[layer]
         m = mcls[layer]
         dis = m != ex
         far_bad = dis & ~near
@@ -445,6 +487,10 @@ def main(argv=None):
                   f"a boundary); Mitsuba {name}: {int((m == k).sum())}; "
                   f"disagree {int((sel & dis).sum())} (near boundary {int((sel & dis & near).sum())},"
                   f" away {int((sel & far_bad).sum())})")
+        pen = ex == 1
+        print(f"  exact penumbra seen by Mitsuba as umbra: {int((pen & (m == 0)).sum())} "
+              f"(away from boundaries {int((pen & (m == 0) & ~near).sum())}), as full: "
+              f"{int((pen & (m == 2)).sum())} (away {int((pen & (m == 2) & ~near).sum())})")
         if (ex < 0).any():
             print(f"  {int((ex < 0).sum())} pixel centres on no exact polygon")
         if layer in fracs:
@@ -464,30 +510,39 @@ def main(argv=None):
     irr = sum(irrs[n] for n in layer_names).reshape(H, W)
     irr_img = (np.clip(irr / max(irr.max(), 1e-300), 0, 1) * 255 + 0.5).astype(np.uint8)
     Image.fromarray(irr_img).save(os.path.join(args.out, "mitsuba_irradiance.png"))
+    Image.fromarray(class_image(mcls["*"], H, W)).save(os.path.join(args.out,
+                                                                   "mitsuba_classes.png"))
     reg = class_image(ex, H, W)
     Image.fromarray(reg).save(os.path.join(args.out, "penumbra_regions.png"))
     diff = (class_image(ex, H, W).astype(np.float64) * 0.35 + 0.65 * 255 * 0.5).astype(np.uint8)
     diff = diff.reshape(-1, 3)
     diff[dis & near] = (255, 170, 60)  # near a boundary: orange
+    diff[refined & ~dis] = (60, 120, 255)  # agreeing after the refinement pass: blue
     diff[dis & ~near] = (255, 0, 0)  # away from boundaries: red
     diff = diff.reshape(H, W, 3)
     gap = 6
-    sbs = np.full((H + 16, 3 * W + 2 * gap, 3), 255, dtype=np.uint8)
+    top = 28
+    sbs = np.full((H + top, 3 * W + 2 * gap, 3), 255, dtype=np.uint8)
     for k, panel in enumerate([vis_img, reg, diff]):
-        sbs[16:, k * (W + gap):k * (W + gap) + W] = panel
+        sbs[top:, k * (W + gap):k * (W + gap) + W] = panel
     im = Image.fromarray(sbs)
     from PIL import ImageDraw
     draw = ImageDraw.Draw(im)
-    draw.text((2, 2), f"Mitsuba visible fraction ({args.spp} spp)", fill=(0, 0, 0))
+    draw.text((2, 2), "Mitsuba ray-traced", fill=(0, 0, 0))
+    draw.text((2, 14), f"visible fraction, {args.spp} spp", fill=(0, 0, 0))
     draw.text((W + gap + 2, 2), "penumbra exact regions", fill=(0, 0, 0))
-    draw.text((2 * (W + gap) + 2, 2), f"disagree: red {int((dis & ~near).sum())}, "
-              f"orange(near) {int((dis & near).sum())}", fill=(0, 0, 0))
+    draw.text((W + gap + 2, 14), "(layer *)", fill=(0, 0, 0))
+    draw.text((2 * (W + gap) + 2, 2), f"disagree: red {int((dis & ~near).sum())} (far), "
+              f"orange {int((dis & near).sum())}", fill=(0, 0, 0))
+    draw.text((2 * (W + gap) + 2, 14), f"(<= {args.boundary_pixels:g} px); blue {int((refined & ~dis).sum())}"
+              f" refined ok", fill=(0, 0, 0))
     im.save(os.path.join(args.out, "side_by_side.png"))
-    written = ["mitsuba_visibility.png", "mitsuba_irradiance.png", "penumbra_regions.png",
+    written = ["mitsuba_visibility.png", "mitsuba_irradiance.png", "mitsuba_classes.png",
+               "penumbra_regions.png",
                "side_by_side.png"]
     if args.render_spp > 0:
         a = path_render(mi, objects, (x0, y0, x1, y1), W, H, args.render_spp, args.out)
-        a = a / max(np.percentile(a, 99.5), 1e-300)
+        a = a / max(np.percentile(a, 97), 1e-300)  # the lights themselves saturate
         g = (np.clip(a, 0, 1) ** (1 / 2.2) * 255 + 0.5).astype(np.uint8)
         Image.fromarray(g).save(os.path.join(args.out, "mitsuba_render.png"))
         written.append("mitsuba_render.png")
