@@ -27,13 +27,14 @@ import csv
 import math
 import os
 import sys
-import tempfile
 from collections import OrderedDict
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from figure_io import save_png  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import FixedLocator, NullLocator, FuncFormatter  # noqa: E402
 
@@ -305,29 +306,10 @@ def new_figure(name, title, subtitle, nrows=1, ncols=1, **kw):
     return fig, axes
 
 
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def save(fig, path):
     """Write the figure through a temporary file in the same directory and a rename."""
     fig.tight_layout(rect=(0, 0, 1, 0.925))
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".png", dir=d)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=DPI, format="png")
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    finally:
-        plt.close(fig)
-    return path
+    return save_png(fig, path, DPI)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -21,12 +21,13 @@ import json
 import os
 import re
 import sys
-import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from figure_io import save_png  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import PathPatch, Patch, Rectangle  # noqa: E402
 from matplotlib.path import Path  # noqa: E402
@@ -251,12 +252,6 @@ def png_size(window):
     return int(round(w * DPI)), int(round(h * DPI))
 
 
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def draw(result, layer, out, curves_only=False, title_name="result.json"):
     """Draw one layer into out (PNG, through a temporary file and a rename)."""
     check_layer(result, layer, title_name)
@@ -302,20 +297,7 @@ def draw(result, layer, out, curves_only=False, title_name="result.json"):
               borderaxespad=0)
     fig.subplots_adjust(left=MARGIN_LEFT / fw, right=1 - MARGIN_RIGHT / fw,
                         bottom=MARGIN_BOTTOM / fh, top=1 - MARGIN_TOP / fh)
-    d = os.path.dirname(os.path.abspath(out))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".png", dir=d)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=DPI, format="png")
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
-        os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    finally:
-        plt.close(fig)
-    return out
+    return save_png(fig, out, DPI)
 
 
 def report(result, layer, title_name="result.json"):

@@ -45,14 +45,7 @@ const Base_traits& base_traits() {
 
 // Integer polynomial in t proportional to p (exactly zero when p is).
 Poly1 integer_poly(const Poly_t& p) {
-  Z l = 1;
-  for (const Rational& c : p.c)
-    if (c != 0) l = l / CGAL::gcd(l, c.denominator()) * c.denominator();
-  std::vector<Z> coeffs;
-  for (const Rational& c : p.c) {
-    const Rational v = c * Rational(l);
-    coeffs.push_back(v.numerator());
-  }
+  std::vector<Z> coeffs = scaled_to_integers(p.c.data(), p.c.size());
   while (!coeffs.empty() && coeffs.back() == 0) coeffs.pop_back();
   if (coeffs.empty()) return Poly1(0);
   return Poly1(coeffs.begin(), coeffs.end());
@@ -82,12 +75,7 @@ Poly_t x_derivative_numerator(const Poly_t& X, const Poly_t& W) {
 }
 
 Poly2 conic_polynomial(const std::array<Rational, 6>& c) {
-  // Integer coefficients (the conic is primitive already; scale anyway).
-  Z l = 1;
-  for (const Rational& q : c)
-    if (q != 0) l = l / CGAL::gcd(l, q.denominator()) * q.denominator();
-  std::array<Z, 6> n;
-  for (int i = 0; i < 6; ++i) n[i] = (c[i] * Rational(l)).numerator();
+  const std::vector<Z> n = scaled_to_integers(c.data(), c.size());
   const Poly2 x = PT2::Shift()(Poly2(1), 1, 0), y = PT2::Shift()(Poly2(1), 1, 1);
   return Poly2(n[0]) * x * x + Poly2(n[1]) * y * y + Poly2(n[2]) * x * y + Poly2(n[3]) * x + Poly2(n[4]) * y + Poly2(n[5]);
 }

@@ -113,6 +113,15 @@ Interval to_interval(const Rational& r) {
 
 int sign_of(const Rational& r) { return static_cast<int>(CGAL::sign(r)); }
 
+std::vector<CGAL::Gmpz> scaled_to_integers(const Rational* c, std::size_t n) {
+  CGAL::Gmpz l = 1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (c[i] != 0) l = l / CGAL::gcd(l, c[i].denominator()) * c[i].denominator();
+  std::vector<CGAL::Gmpz> out;
+  for (std::size_t i = 0; i < n; ++i) out.push_back((c[i] * Rational(l)).numerator());
+  return out;
+}
+
 Rational simplest_rational(const Rational& lo, const Rational& hi) {
   if (hi < lo) throw std::invalid_argument("simplest_rational: empty interval");
   if (lo <= 0 && 0 <= hi) return Rational(0);

@@ -61,8 +61,6 @@ Arrangement_counts counts(const Plane_arrangement& arr, std::size_t traces) {
   return c;
 }
 
-std::size_t non_window_edges(const Plane_arrangement& arr) { return arr.edge_count(); }
-
 std::vector<Shadow_layer::Marked_curve> edge_polylines(const Plane_arrangement& arr, double tol) {
   std::vector<Shadow_layer::Marked_curve> out;
   for (const Boundary_edge& e : arr.edges(tol, false)) {
@@ -251,7 +249,6 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
       std::fprintf(stderr, "(a) traces: linear type1 %zu type3 %zu; conic type1 %zu type3 %zu\n", n[0][1], n[0][3], n[1][1], n[1][3]);
     }
     for (const Trace& t : tb) layer.arcs_b += t.arcs.size();
-    lap("traces");
 
     if (opt.keep_arrangement_curves) {
       say("light " + layer.light + ": side marks of " + std::to_string(ta.size() + tb.size()) + " traces");
@@ -271,7 +268,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     });
     if (opt.keep_arrangement_curves) layer.curves_a = edge_polylines(arr_a, tol);
     arr_a.remove_unlabelled_edges();
-    layer.a.kept_edges = non_window_edges(arr_a);
+    layer.a.kept_edges = arr_a.edge_count();
     lap("filter_a");
 
     say("light " + layer.light + ": arrangement (b) of " + std::to_string(tb.size()) + " traces");
@@ -284,7 +281,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     });
     if (opt.keep_arrangement_curves) layer.curves_b = edge_polylines(arr_b, tol);
     arr_b.remove_unlabelled_edges();
-    layer.b.kept_edges = non_window_edges(arr_b);
+    layer.b.kept_edges = arr_b.edge_count();
     lap("filter_b");
 
     say("light " + layer.light + ": its map");
@@ -294,7 +291,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     layer.map = counts(map, 0);
     map.label_faces([&](const Rational& x, const Rational& y) { return checked(vc.classify_light(li, x, y), x, y, "the light's map"); });
     map.remove_unlabelled_edges();
-    layer.map.kept_edges = non_window_edges(map);
+    layer.map.kept_edges = map.edge_count();
     lap("map");
     verify(map, w, opt.verify_grid, layer.light, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
     lap("verify");
@@ -321,7 +318,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     return checked(vc.classify(x, y).combined, x, y, "the combined map");
   });
   combined.remove_unlabelled_edges();
-  all.map.kept_edges = non_window_edges(combined);
+  all.map.kept_edges = combined.edge_count();
   lap("combined");
   verify(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) {
     return single ? vc.classify_light(opt.light >= 0 ? opt.light : 0, x, y) : vc.classify(x, y).combined;

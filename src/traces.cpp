@@ -80,16 +80,9 @@ Poly_t det_linear(const V3& a, const V3& b, const V3& p0, const V3& d) { return 
 
 // Makes the coefficient vector primitive with integer entries and a positive leading entry.
 void make_primitive(std::array<Rational, 6>& c) {
-  CGAL::Gmpz l = 1;
-  for (const Rational& x : c)
-    if (x != 0) l = l / CGAL::gcd(l, x.denominator()) * x.denominator();
+  const std::vector<CGAL::Gmpz> n = scaled_to_integers(c.data(), c.size());
   CGAL::Gmpz g = 0;
-  std::array<CGAL::Gmpz, 6> n;
-  for (int i = 0; i < 6; ++i) {
-    const Rational y = c[i] * Rational(l);
-    n[i] = y.numerator();
-    g = g == 0 ? CGAL::abs(n[i]) : n[i] == 0 ? g : CGAL::gcd(g, n[i]);
-  }
+  for (int i = 0; i < 6; ++i) g = g == 0 ? CGAL::abs(n[i]) : n[i] == 0 ? g : CGAL::gcd(g, n[i]);
   if (g == 0) return;
   int sign = 0;
   for (int i = 0; i < 6 && sign == 0; ++i) sign = CGAL::sign(n[i]);

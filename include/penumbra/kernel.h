@@ -15,6 +15,7 @@
 #include <CGAL/Simple_cartesian.h>
 
 #include <string>
+#include <vector>
 
 namespace penumbra {
 
@@ -34,6 +35,10 @@ using Interval = CGAL::Interval_nt<false>;
 Rational parse_rational(const std::string& text);
 
 // Exact text of a rational: "n" when it is an integer, otherwise "n/d" in lowest terms.
+// The integers c_i * L, L the least common multiple of the denominators of c_0 .. c_{n-1}: the
+// same coefficients (of a polynomial, an equation) up to a positive factor, as integers.
+std::vector<CGAL::Gmpz> scaled_to_integers(const Rational* c, std::size_t n);
+
 // The rational with the smallest denominator (then numerator) in the closed interval [lo, hi]
 // (lo <= hi): short numbers for points whose exact position only has to lie in a range.
 Rational simplest_rational(const Rational& lo, const Rational& hi);
