@@ -47,6 +47,7 @@ add_library(penumbra_lib
   src/germs.cpp
   src/regions.cpp
   src/traces.cpp
+  src/reach.cpp
   src/arrangements.cpp
   src/shadows.cpp
   src/drawing.cpp

@@ -64,7 +64,8 @@ SHADOWS_PHASES = ["traces", "arrangement_a", "filter_a", "arrangement_b", "filte
                   "verify", "combined", "output"]
 
 # Fields that identify a series besides k: rows differing in one of them are never joined.
-SHADOWS_GROUP_FIELDS = ["machine", "cores", "build", "commit", "family", "seed", "lights", "threads"]
+SHADOWS_GROUP_FIELDS = ["machine", "cores", "build", "commit", "family", "seed", "lights", "threads",
+                        "skeleton_scope"]
 SKELETON_GROUP_FIELDS = ["machine", "cores", "build", "commit", "algorithm", "family", "seed",
                          "threads", "classical"]
 
@@ -235,7 +236,7 @@ def series(rows, group_fields):
                if len({g[i] for g in groups}) > 1]
     out = []
     for gi, (g, grows) in enumerate(groups.items()):
-        suffix = ", ".join("%s" % g[i] if group_fields[i] in ("commit", "machine", "build",
+        suffix = ", ".join("%s" % g[i] if group_fields[i] in ("commit", "machine", "build", "skeleton_scope",
                                                               "classical", "algorithm", "family")
                            else "%s=%s" % (group_fields[i], g[i]) for i in varying if g[i])
         for k in sorted({r["k"] for r in grows}):

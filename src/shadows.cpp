@@ -212,6 +212,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   res.tolerance = opt.tolerance > 0 ? opt.tolerance : diag / 2000;
   res.skeleton_arcs = sk.arcs.size();
   res.skeleton_nodes = sk.nodes.size();
+  res.skeleton_full = sk.scope == Skeleton_scope::full;
   const double tol = res.tolerance;
   auto t0 = std::chrono::steady_clock::now();
   const auto say = [&](const std::string& what) {
@@ -403,7 +404,7 @@ std::string shadows_to_json(const Shadow_result& r) {
       // gain3 = (e - f) / e: edges of the arrangement vs edges kept after the filter.
       s["gain3_a"] = L.a.edges ? double(L.a.edges - L.a.kept_edges) / double(L.a.edges) : 0.0;
       s["gain3_b"] = L.b.edges ? double(L.b.edges - L.b.kept_edges) / double(L.b.edges) : 0.0;
-      if (r.skeleton_arcs) {
+      if (r.skeleton_arcs && r.skeleton_full) {
         s["gain2_a"] = double(r.skeleton_arcs - L.arcs_a) / double(r.skeleton_arcs);
         s["gain2_b"] = double(r.skeleton_arcs - L.arcs_b) / double(r.skeleton_arcs);
       }
@@ -416,7 +417,8 @@ std::string shadows_to_json(const Shadow_result& r) {
   j["boundaries"] = boundaries;
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [name, s] : r.timings) timings[name] = s;
-  j["stats"] = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs}, {"layers", layers}, {"seconds", timings}};
+  j["stats"] = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs},
+                {"skeleton_scope", r.skeleton_full ? "full" : "shadows"}, {"layers", layers}, {"seconds", timings}};
   return j.dump(1) + "\n";
 }
 

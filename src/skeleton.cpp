@@ -1,5 +1,6 @@
 #include "penumbra/skeleton.h"
 
+#include "reach.h"
 #include "skeleton_geometry.h"
 
 #include <CGAL/FPU.h>
@@ -8,6 +9,8 @@
 #include <atomic>
 #include <memory>
 #include <thread>
+#include <unordered_map>
+#include <cstdint>
 #include <tuple>
 #include <chrono>
 #include <cstdio>
@@ -151,12 +154,80 @@ inline V3<Interval> to_iv(const V3<Root>& a) {
   return {Interval(a[0].to_interval()), Interval(a[1].to_interval()), Interval(a[2].to_interval())};
 }
 
+// Skeleton_scope::shadows: what the builders need to leave out what step 2 cannot use.
+struct Shadow_scope {
+  std::vector<char> light;                      // per object
+  std::vector<detail::Light_box> boxes;         // per light
+  std::vector<std::vector<detail::Box3>> edge_boxes;  // per object, per edge
+  std::vector<char> objects_may_reach;          // [far * k + near]: boxes_may_reach for some light
+
+  Shadow_scope(const Scene& scene) {
+    const int k = static_cast<int>(scene.objects.size());
+    std::vector<detail::Box3> object_box;
+    for (const auto& o : scene.objects) {
+      light.push_back(o.light ? 1 : 0);
+      object_box.push_back(detail::bounding_box(o.shape.vertices));
+      edge_boxes.emplace_back();
+      for (const Edge& e : o.shape.edges) edge_boxes.back().push_back(detail::bounding_box({o.shape.vertices[e.v0], o.shape.vertices[e.v1]}));
+    }
+    boxes = detail::light_boxes(scene);
+    objects_may_reach.assign(static_cast<std::size_t>(k) * k, 0);
+    for (int f = 0; f < k; ++f)
+      for (int n = 0; n < k; ++n)
+        for (const auto& b : boxes)
+          if (f != n && detail::boxes_may_reach(object_box[f], object_box[n], b)) objects_may_reach[f * k + n] = 1;
+  }
+};
+
 struct Builder {
   const Scene& scene;
   const std::vector<Object_geometry>& g;
   const std::vector<Sphere>& spheres;
   bool product = false;  // the product algorithm: culling, and eeee nodes found on demand
+  const Shadow_scope* shadows = nullptr;  // set: compute only what the shadow steps can use
+  std::set<std::array<int, 6>> declined;  // shadows scope: triples (sorted) left unwalked
   Skeleton out;
+
+  // Shadows scope: whether the family of lines tangent to these three edges can carry an arc
+  // that step 2 uses. Arcs with a light feature always can; an arc of three occluders only as a
+  // type 3 window, and then only if a half-line past its farthest contact may reach a light.
+  bool triple_wanted(int A, int e1, int B, int e2, int C, int e3) const {
+    if (!shadows || shadows->light[A] || shadows->light[B] || shadows->light[C]) return true;
+    const std::pair<int, int> f[3] = {{A, e1}, {B, e2}, {C, e3}};
+    for (int far = 0; far < 3; ++far)
+      for (int near = 0; near < 3; ++near)
+        if (far != near && pair_may_reach(f[far], f[near])) return true;
+    return false;
+  }
+  // Whether a half-line from a point of edge `far` away from a point of edge `near` may reach a
+  // light's box (cached per builder: the same pairs come back for many triples).
+  mutable std::unordered_map<std::uint64_t, bool> reach_cache;
+  bool pair_may_reach(std::pair<int, int> far, std::pair<int, int> near) const {
+    const std::uint64_t key = (std::uint64_t(far.first) << 48) | (std::uint64_t(far.second) << 32) |
+                              (std::uint64_t(near.first) << 16) | std::uint64_t(near.second);
+    if (!shadows->objects_may_reach[far.first * scene.objects.size() + near.first]) return false;
+    const auto it = reach_cache.find(key);
+    if (it != reach_cache.end()) return it->second;
+    const auto& [f0, df] = g[far.first].edges[far.second];
+    const auto& [n0, dn] = g[near.first].edges[near.second];
+    const detail::Box3& fb = shadows->edge_boxes[far.first][far.second];
+    const detail::Box3& nb = shadows->edge_boxes[near.first][near.second];
+    bool may = false;
+    for (const detail::Light_box& b : shadows->boxes)
+      if (!may) may = detail::boxes_may_reach(fb, nb, b) && detail::half_lines_may_reach(f0, df, n0, dn, b.lo, b.hi);
+    reach_cache.emplace(key, may);
+    return may;
+  }
+  // Shadows scope, vee node (vertex v of A, edges e1 of B, e2 of C): needed by an ev arc with a
+  // light or as the end of a wanted eee family (an edge of A at v with e1 and e2).
+  bool vee_wanted(int A, int v, int B, int e1, int C, int e2) const {
+    if (!shadows || shadows->light[A] || shadows->light[B] || shadows->light[C]) return true;
+    const Polytope& P = scene.objects[A].shape;
+    for (int e = 0; e < static_cast<int>(P.edges.size()); ++e)
+      if ((P.edges[e].v0 == v || P.edges[e].v1 == v) && triple_wanted(A, e, B, e1, C, e2)) return true;
+    return false;
+  }
+  bool pair_wanted(int A, int B) const { return !shadows || shadows->light[A] || shadows->light[B]; }
 
   Builder(const Scene& s, const std::vector<Object_geometry>& geo, const std::vector<Sphere>& sph)
       : scene(s), g(geo), spheres(sph) {}
@@ -1082,6 +1153,10 @@ struct Builder {
   void eee_triple(int A, int e1, int B, int e2, int C, int e3) {
     // 1. Quick admissibility tests (all contacts inside their edges somewhere).
     if (!triple_maybe(A, e1, B, e2, C, e3)) return;
+    if (!triple_wanted(A, e1, B, e2, C, e3)) {
+      decline(A, e1, B, e2, C, e3);
+      return;
+    }
     const Family F = make_family(A, e1, B, e2, C, e3);
     if (!triple_admissible(F)) return;
     const std::vector<Feature> fs{{A, false, e1}, {B, false, e2}, {C, false, e3}};
@@ -1142,6 +1217,11 @@ struct Builder {
           add_quadratic_roots(qa, qb, qc, c, cuts, fs);
         }
       }
+    }
+    // Shadows scope: a family of three occluders is used only through type 3 (window) arcs.
+    if (shadows && !shadows->light[A] && !shadows->light[B] && !shadows->light[C] && !may_be_window(F, cuts, fs)) {
+      decline(A, e1, B, e2, C, e3);
+      return;
     }
     // Meets with every other edge: q(t) = 0 as for eeee nodes.
     for (int X = 0; X < static_cast<int>(scene.objects.size()); ++X) {
@@ -1254,6 +1334,40 @@ struct Builder {
       cur.t[1] = groups.back()[0].t;
       pieces.push_back(cur);
     }
+  }
+
+  void decline(int A, int e1, int B, int e2, int C, int e3) {
+    std::array<std::pair<int, int>, 3> t{{{A, e1}, {B, e2}, {C, e3}}};
+    std::sort(t.begin(), t.end());
+    declined.insert({t[0].first, t[0].second, t[1].first, t[1].second, t[2].first, t[2].second});
+  }
+
+  // Whether the family may have a stretch of valid lines with a W germ. `cuts` holds the zeros of
+  // the contact conditions (end vertices, poles) and of the tangency conditions (joints): between
+  // two consecutive ones, "all contacts inside their edges and tangent" holds everywhere or
+  // nowhere, and where it holds the germ is constant (D_XY cannot vanish for skew edge lines), so
+  // one rational line per stretch decides, exactly. A germ the predicates reject counts as "may".
+  bool may_be_window(const Family& F, std::vector<Cut> cuts, const std::vector<Feature>& fs) {
+    std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.t < b.t; });
+    for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+      if (!(cuts[i].t < cuts[i + 1].t)) continue;
+      const Rational t = between(cuts[i].t, cuts[i + 1].t);
+      if (t <= 0 || t >= 1) continue;
+      V3<Rational> P, d;
+      Rational s, r;
+      if (!family_line(F, t, P, d, s, r)) return true;
+      if (s <= 0 || s >= 1 || r <= 0 || r >= 1) continue;
+      bool tangent = true;
+      for (int j = 0; j < 3; ++j) tangent = tangent && detail::edge_tangency(scene, g, F.obj[j], F.edge[j], d) < 0;
+      if (!tangent) continue;
+      try {
+        const Oriented_line ray{Point_3(P[0], P[1], P[2]), Vector_3(d[0], d[1], d[2])};
+        if (eee_germ(scene, ray, fs[0], fs[1], fs[2]) == Germ::eee_W) return true;
+      } catch (const std::invalid_argument&) {
+        return true;
+      }
+    }
+    return false;
   }
 
   void add_quadratic_roots(const Rational& qa, const Rational& qb, const Rational& qc, const Cut& proto,
@@ -1743,7 +1857,7 @@ struct Builder {
       if (B != A) sil[B] = silhouette(B, pv, ipv);
     if (arcs) {
       for (int B = 0; B < k; ++B) {
-        if (B == A) continue;
+        if (B == A || !pair_wanted(A, B)) continue;
         for (int e : sil[B]) {
           const auto& [e0, u] = g[B].iedges[e];
           V3<Interval> n;
@@ -1757,6 +1871,7 @@ struct Builder {
       return;
     }
     for (int B = A + 1; B < k; ++B) {
+      if (!pair_wanted(A, B)) continue;
       std::set<int> verts;
       for (int e : sil[B]) {
         verts.insert(scene.objects[B].shape.edges[e].v0);
@@ -1770,7 +1885,7 @@ struct Builder {
         if (C == A || sil[C].empty() || !cones_overlap_maybe(ipv, B, C)) continue;
         for (int e1 : sil[B])
           for (int e2 : sil[C])
-            if (vee_maybe(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
+            if (vee_maybe(A, v, B, e1, C, e2) && vee_wanted(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
       }
     }
   }
@@ -1840,6 +1955,7 @@ struct Builder {
       workers.back()->product = true;
       workers.back()->shared_index = &own_index;
       workers.back()->registry = &reg;
+      workers.back()->shadows = shadows;
     }
     while (!round.empty()) {
       std::vector<std::vector<std::array<std::pair<int, int>, 3>>> next(nthreads);
@@ -1868,6 +1984,7 @@ struct Builder {
       enqueue_all(all);
     }
     for (auto& w : workers) {
+      declined.insert(w->declined.begin(), w->declined.end());
       for (auto& p : w->pieces) pieces.push_back(std::move(p));
       for (auto& d : w->out.degeneracies) out.degeneracies.push_back(std::move(d));
     }
@@ -1895,6 +2012,17 @@ struct Builder {
     chain_pieces();
   }
 
+  // Shadows scope: whether the family continuing piece i through its joint on `side` was left
+  // unwalked (the arc then ends at the joint: the rest of it is of no use to step 2).
+  bool continuation_declined(int i, int side) const {
+    const auto [slot, other] = pieces[i].joint_next[side];
+    if (!shadows || slot < 0) return false;
+    std::array<std::pair<int, int>, 3> t;
+    for (int j = 0; j < 3; ++j) t[j] = {pieces[i].F.obj[j], j == slot ? other : pieces[i].F.edge[j]};
+    std::sort(t.begin(), t.end());
+    return declined.count({t[0].first, t[0].second, t[1].first, t[1].second, t[2].first, t[2].second}) > 0;
+  }
+
   // Link the pieces through their joints into arcs.
   void chain_pieces() {
     std::map<std::string, std::vector<std::pair<int, int>>> by_joint;  // key -> (piece, side)
@@ -1902,7 +2030,8 @@ struct Builder {
       for (int side = 0; side < 2; ++side)
         if (!pieces[i].joint[side].empty()) by_joint[pieces[i].joint[side]].push_back({i, side});
     for (const auto& [key, v] : by_joint)
-      if (v.size() != 2) out.degeneracies.push_back({"eee-joint-unmatched", key + ": a joint of a tritangent family is not matched exactly once"});
+      if (v.size() != 2 && !(v.size() == 1 && continuation_declined(v[0].first, v[0].second)))
+        out.degeneracies.push_back({"eee-joint-unmatched", key + ": a joint of a tritangent family is not matched exactly once"});
     std::vector<bool> used(pieces.size(), false);
     auto other_end = [&](int piece, int side) -> std::pair<int, int> {
       const auto it = by_joint.find(pieces[piece].joint[side]);
@@ -2383,12 +2512,18 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   nthreads = std::max(1, std::min(nthreads, static_cast<int>(verts.size())));
   Builder main(scene, geo, spheres);
   main.product = true;
+  std::unique_ptr<Shadow_scope> scope;
+  if (opt.scope == Skeleton_scope::shadows) {
+    scope.reset(new Shadow_scope(scene));
+    main.shadows = scope.get();
+  }
   // Phase 1: vv and vee nodes, per vertex.
   auto per_vertex = [&](bool arcs) {
     std::vector<std::unique_ptr<Builder>> local;
     for (int t = 0; t < nthreads; ++t) {
       local.emplace_back(new Builder(scene, geo, spheres));
       local.back()->product = true;
+      local.back()->shadows = main.shadows;
       if (arcs) local.back()->shared_index = &main.own_index;
     }
     std::atomic<std::size_t> next{0};
@@ -2430,6 +2565,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
     sk.classical = classical_counts(scene, geo, spheres, sk, nthreads);
     lap("classical", t0, timings);
   }
+  sk.scope = opt.scope;
   sk.timings = std::move(timings);
   return sk;
 }

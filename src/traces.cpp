@@ -1,6 +1,7 @@
 #include "penumbra/traces.h"
 
 #include "penumbra/germs.h"
+#include "reach.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -139,79 +140,6 @@ std::string family_name(const Scene& scene, const std::vector<Feature>& fam) {
 }
 
 
-// Can a half-line {f + s (f - n) : s >= 0} with f on the segment [f0, f0 + df] and n on
-// [n0, n0 + dn] reach the box [lo, hi]? Substituting a = (1 + s) alpha, b = s beta makes the
-// question a linear program in (s, a, b); Fourier-Motzkin elimination in interval arithmetic
-// proves infeasibility ("false") or gives up ("true"): a conservative, exact-safe filter (rows
-// whose coefficient has an uncertain sign are dropped, which only relaxes the system).
-bool half_lines_may_reach(const V3& f0, const V3& df, const V3& n0, const V3& dn, const V3& lo, const V3& hi) {
-  CGAL::Protect_FPU_rounding<true> guard;
-  struct Row {
-    Interval a[3];
-    bool zero[3];
-    Interval c;  // a . x <= c
-  };
-  std::vector<Row> rows;
-  const auto add = [&](std::array<double, 3> exact_coeffs, const Interval* iv, const Interval& c) {
-    Row r;
-    for (int i = 0; i < 3; ++i) {
-      r.zero[i] = iv == nullptr ? exact_coeffs[i] == 0 : false;
-      r.a[i] = iv == nullptr ? Interval(exact_coeffs[i]) : iv[i];
-    }
-    r.c = c;
-    rows.push_back(r);
-  };
-  add({-1, 0, 0}, nullptr, Interval(0));
-  add({0, -1, 0}, nullptr, Interval(0));
-  add({-1, 1, 0}, nullptr, Interval(1));
-  add({0, 0, -1}, nullptr, Interval(0));
-  add({-1, 0, 1}, nullptr, Interval(0));
-  for (int k = 0; k < 3; ++k) {
-    const Interval fk = to_interval(f0[k]), nk = to_interval(n0[k]), dfk = to_interval(df[k]), dnk = to_interval(dn[k]);
-    const Interval coef[3] = {fk - nk, dfk, -dnk};
-    const Interval neg[3] = {-(fk - nk), -dfk, dnk};
-    Row r1, r2;
-    for (int i = 0; i < 3; ++i) {
-      const bool z = (i == 0 ? f0[k] == n0[k] : i == 1 ? df[k] == 0 : dn[k] == 0);
-      r1.a[i] = coef[i];
-      r2.a[i] = neg[i];
-      r1.zero[i] = r2.zero[i] = z;
-    }
-    r1.c = to_interval(hi[k]) - fk;
-    r2.c = fk - to_interval(lo[k]);
-    rows.push_back(r1);
-    rows.push_back(r2);
-  }
-  for (int var = 2; var >= 0; --var) {
-    std::vector<Row> pos, neg, next;
-    for (const Row& r : rows) {
-      if (r.zero[var]) next.push_back(r);
-      else if (r.a[var].inf() > 0) pos.push_back(r);
-      else if (r.a[var].sup() < 0) neg.push_back(r);
-      // Sign unknown: drop the row. A relaxed system that is infeasible proves the original one
-      // infeasible, so the filter stays conservative.
-    }
-    for (const Row& p : pos)
-      for (const Row& q : neg) {
-        // p.a[var] x_var + ... <= p.c and q.a[var] x_var + ... <= q.c with q.a[var] < 0:
-        // multiply p by -q.a[var] > 0 and q by p.a[var] > 0 and add.
-        const Interval mp = -q.a[var], mq = p.a[var];
-        Row r;
-        for (int i = 0; i < 3; ++i) {
-          r.zero[i] = (i == var) || (p.zero[i] && q.zero[i]);
-          r.a[i] = i == var ? Interval(0) : mp * p.a[i] + mq * q.a[i];
-        }
-        r.c = mp * p.c + mq * q.c;
-        next.push_back(r);
-      }
-    rows.swap(next);
-    if (rows.size() > 4000) return true;
-  }
-  // Only constants remain: 0 <= c for each.
-  for (const Row& r : rows)
-    if (r.c.sup() < 0) return false;
-  return true;
-}
 
 }  // namespace
 
@@ -277,19 +205,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     return ta < tv && tv < tb && CGAL::sign(W(tv)) != sa;
   };
 
-  std::vector<std::pair<V3, V3>> light_box;
-  for (int l : lights) {
-    const auto& vs = scene.objects[l].shape.vertices;
-    V3 lo = v3(vs.at(0)), hi = lo;
-    for (const Point_3& q : vs) {
-      const V3 c = v3(q);
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = CGAL::min(lo[k], c[k]);
-        hi[k] = CGAL::max(hi[k], c[k]);
-      }
-    }
-    light_box.emplace_back(lo, hi);
-  }
+  const std::vector<detail::Light_box> light_box = detail::light_boxes(scene);
   struct Piece {
     std::vector<Feature> family;
     Poly_t X, Y, W;
@@ -392,7 +308,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
             }
             const auto [f0, df] = edge_of(*fe);
             const auto [n0, dn] = edge_of(*ne);
-            may = half_lines_may_reach(f0, df, n0, dn, light_box[li].first, light_box[li].second);
+            may = detail::half_lines_may_reach(f0, df, n0, dn, light_box[li].lo, light_box[li].hi);
           }
           if (may) wanted.emplace_back(Trace_arrangement::a, li);
         }

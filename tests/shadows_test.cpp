@@ -27,9 +27,12 @@ struct Computed {
   nlohmann::json json;
 };
 
-std::unique_ptr<Computed> compute(const Scene& s) {
+// By default with the skeleton `penumbra shadows` computes: only the arcs step 2 can use.
+std::unique_ptr<Computed> compute(const Scene& s, Skeleton_scope scope = Skeleton_scope::shadows) {
   auto c = std::make_unique<Computed>();
-  c->skeleton = compute_skeleton(s, Skeleton_options());
+  Skeleton_options so;
+  so.scope = scope;
+  c->skeleton = compute_skeleton(s, so);
   c->vc = std::make_unique<View_classifier>(s);
   Shadow_options o;
   o.verify_grid = 0;               // the tests below do their own, independent checking
@@ -303,7 +306,13 @@ void check_stats(const Computed& c, const std::string& what) {
     if (l.light == "*") continue;
     EXPECT_LE(l.a.kept_edges, l.a.edges) << what;
     EXPECT_LE(l.b.kept_edges, l.b.edges) << what;
+    // gain2 counts the arcs of the whole skeleton: reported only when the full one was computed.
+    const bool full = c.json["stats"]["skeleton_scope"] == "full";
+    EXPECT_EQ(full, c.skeleton.scope == Skeleton_scope::full) << what;
     for (const char* g : {"gain2_a", "gain2_b", "gain3_a", "gain3_b"}) {
+      const bool gain2 = g[4] == '2';
+      ASSERT_EQ(layers[L].contains(g), full || !gain2) << what << " " << g;
+      if (!layers[L].contains(g)) continue;
       const double v = layers[L][g];
       EXPECT_TRUE(v >= 0 && v <= 1) << what << " " << g << " = " << v;
     }
@@ -349,6 +358,29 @@ TEST(Shadows, OccluderReachingAboveTheLight) {
   check_all(load("high_occluder_generic.json"), "high_occluder_generic", 3000, 5);
 }
 TEST(Shadows, LightBetweenOccluders) { check_all(load("light_between.json"), "light_between", 2000, 6); }
+
+// The full skeleton and the shadows-scope one give the same exact maps (and the full one's
+// stats carry gain2).
+TEST(Shadows, FullAndShadowsScopeSkeletonsGiveTheSameMaps) {
+  Generator_options o;
+  o.family = Scene_family::cube;
+  o.k = 8;
+  o.p = 10;
+  o.seed = 77;
+  o.lights = 2;
+  const Scene s = generate_scene(o);
+  auto full = compute(s, Skeleton_scope::full), part = compute(s);
+  EXPECT_LT(part->skeleton.arcs.size(), full->skeleton.arcs.size());
+  check_stats(*full, "full skeleton");
+  ASSERT_EQ(full->result.maps.size(), part->result.maps.size());
+  std::mt19937 rng(78);
+  for (std::size_t L = 0; L < full->result.maps.size(); ++L) {
+    std::vector<std::pair<Rational, Rational>> pts;
+    for (int i = 0; i < 2000; ++i) pts.push_back(random_point(full->result.window, rng));
+    EXPECT_EQ(full->result.maps[L].labels_at(pts), part->result.maps[L].labels_at(pts)) << "layer " << L;
+    EXPECT_EQ(full->result.maps[L].edge_count(), part->result.maps[L].edge_count()) << "layer " << L;
+  }
+}
 
 // A scene outside general position (parallel edges of different objects) is not silently
 // answered: the self-check finds the missing boundary and says so.

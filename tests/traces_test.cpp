@@ -564,6 +564,100 @@ TEST(Traces, PerLightTracesPartitionTheTracesOfAllLights) {
   }
 }
 
+// The shadows-scope skeleton (Skeleton_scope::shadows) leaves out what step 2 cannot use; its
+// traces must be the full skeleton's: every trace it gives is a trace of the full skeleton
+// (same family, interval, curve, parametrisation, type), every full trace with a light feature
+// is there too, and a full trace it lacks can only be part of a type 3 arc of three occluders
+// (a piece past a joint whose lines cannot reach a light).
+std::string trace_content(const Trace& tr) {
+  std::ostringstream os;
+  os << static_cast<int>(tr.arrangement) << " L" << tr.light << " type " << tr.type << " [";
+  for (const Feature& f : tr.family) os << f.object << (f.is_vertex ? "v" : "e") << f.index << " ";
+  os << "] " << tr.t0 << " " << tr.t1 << " " << conic_str(tr.conic);
+  for (const Poly_t* p : {&tr.X, &tr.Y, &tr.W}) os << " (" << p->c[0] << "," << p->c[1] << "," << p->c[2] << ")";
+  return os.str();
+}
+
+// Whether the line of eee trace `tr` at parameter t (through the point t of the first edge and
+// the trace point) meets a light's bounding box outside the segment between its extreme contacts
+// with the family's three edge lines (exact slab test).
+bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t) {
+  const auto [a0, u0] = edge_of(s, tr.family[0]);
+  const V3 p = add(a0, V3{u0[0] * t, u0[1] * t, u0[2] * t});
+  const Rational w = tr.W(t);
+  const V3 q{tr.X(t) / w, tr.Y(t) / w, Rational(0)};
+  const V3 d = sub(q, p);
+  Rational cmin = 0, cmax = 0;
+  for (const Feature& f : tr.family) {
+    const auto [a, u] = edge_of(s, f);
+    const V3 du = cross(d, u);
+    const Rational lam = dot(cross(sub(a, p), u), du) / dot(du, du);
+    cmin = CGAL::min(cmin, lam);
+    cmax = CGAL::max(cmax, lam);
+  }
+  for (int l : s.light_indices()) {
+    const auto& vs = s.objects[l].shape.vertices;
+    V3 lo = v3(vs[0]), hi = lo;
+    for (const Point_3& x : vs)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = CGAL::min(lo[k], v3(x)[k]);
+        hi[k] = CGAL::max(hi[k], v3(x)[k]);
+      }
+    bool empty = false, bounded = false;
+    Rational lin = 0, lout = 0;
+    for (int k = 0; k < 3 && !empty; ++k) {
+      if (d[k] == 0) {
+        empty = p[k] < lo[k] || p[k] > hi[k];
+        continue;
+      }
+      Rational l0 = (lo[k] - p[k]) / d[k], l1 = (hi[k] - p[k]) / d[k];
+      if (l1 < l0) std::swap(l0, l1);
+      if (!bounded || l0 > lin) lin = l0;
+      if (!bounded || l1 < lout) lout = l1;
+      bounded = true;
+      empty = lout < lin;
+    }
+    if (!empty && (lin < cmin || lout > cmax)) return true;
+  }
+  return false;
+}
+
+TEST(Traces, ShadowsScopeSkeletonGivesTheFullSkeletonsTraces) {
+  std::size_t compared = 0, fewer_arcs = 0, missing_checked = 0;
+  for (const Case& c : cases()) {
+    Skeleton_options o;
+    o.scope = Skeleton_scope::shadows;
+    const Skeleton small = compute_skeleton(c.scene, o);
+    EXPECT_EQ(small.scope, Skeleton_scope::shadows);
+    // It meets no degeneracy the full computation does not meet (hand scenes may have some).
+    std::set<std::string> full_deg;
+    for (const Degeneracy& d : c.sk.degeneracies) full_deg.insert(d.kind + ": " + d.description);
+    for (const Degeneracy& d : small.degeneracies) EXPECT_TRUE(full_deg.count(d.kind + ": " + d.description)) << c.name << ": " << d.description;
+    EXPECT_LE(small.arcs.size(), c.sk.arcs.size()) << c.name;
+    fewer_arcs += small.arcs.size() < c.sk.arcs.size();
+    std::multiset<std::string> full, part;
+    for (const Trace& tr : c.traces) full.insert(trace_content(tr));
+    for (const Trace& tr : traces_on_plane(c.scene, small)) part.insert(trace_content(tr));
+    for (const std::string& k : part) EXPECT_TRUE(full.count(k)) << c.name << ": extra trace " << k;
+    for (const Trace& tr : c.traces) {
+      if (part.count(trace_content(tr))) continue;
+      bool light_feature = false;
+      for (const Feature& f : tr.family) light_feature = light_feature || c.scene.objects[f.object].light;
+      EXPECT_FALSE(light_feature) << c.name << ": missing trace " << trace_content(tr);
+      EXPECT_EQ(tr.type, 3) << c.name << ": missing trace " << trace_content(tr);
+      // And its lines cannot reach a light: at sampled parameters, the line of the family meets
+      // every light's bounding box (if at all) only between its extreme contacts.
+      for (const Rational& t : sample_params(tr)) {
+        ++missing_checked;
+        EXPECT_FALSE(line_reaches_a_light_box(c.scene, tr, t)) << c.name << ": missing trace " << trace_content(tr) << " at t = " << t;
+      }
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 20u);
+  EXPECT_GE(fewer_arcs, compared / 2);  // the scope leaves out something on most scenes
+}
+
 namespace {
 struct Q {
   Rational a, b, d;

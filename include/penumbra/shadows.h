@@ -93,6 +93,9 @@ struct Shadow_result {
   double tolerance = 0;
   std::vector<Shadow_layer> layers;  // the lights in scene order, then "*"
   std::size_t skeleton_arcs = 0, skeleton_nodes = 0;
+  // Whether the skeleton was the full one (Skeleton_scope::full): only then do its arc counts
+  // give the paper's gain2 (arcs of the skeleton vs arcs used by step 2).
+  bool skeleton_full = true;
   std::vector<std::pair<std::string, double>> timings;  // seconds per phase
   // The exact map of each layer (same order as `layers`): faces labelled with Label values
   // (umbra 0, penumbra 1, full 2), for exact point queries (Plane_arrangement::labels_at).

@@ -116,7 +116,19 @@ struct Classical_counts {
   std::size_t total() const { return vv + vee + eeee + fve + fee + ff; }
 };
 
+// What compute_skeleton computes.
+//   full     every node and arc (the skeleton of method.md section 4; what gain1 and gain2 count);
+//   shadows  the arcs step 2 can use, and the nodes that end them: arcs with a light feature,
+//            and type 3 (eee-W) arcs of three occluders whose lines may, past the farthest
+//            contact, reach a light's bounding box. Families of three occluders that are certainly
+//            neither (exact germ at one line per stretch; interval proof that no half-line reaches
+//            a light) are not walked: an arc that continues through a joint into such a family
+//            ends there (that part of it cannot bound a shadow). Every arc it returns is an arc of
+//            the full skeleton with the same features, germs and relevance; tests compare the two.
+enum class Skeleton_scope { full, shadows };
+
 struct Skeleton {
+  Skeleton_scope scope = Skeleton_scope::full;
   Classical_counts classical;  // filled when Skeleton_options::classical is set
   std::size_t vv_lines = 0;    // tangent free vv lines, including those no arc reaches
   std::vector<Skeleton_node> nodes;
@@ -137,6 +149,7 @@ Skeleton brute_force_skeleton(const Scene& scene);
 struct Skeleton_options {
   int threads = 0;         // 0: all hardware threads. The result does not depend on it.
   bool classical = false;  // also count the nodes of the classical skeleton (Skeleton::classical)
+  Skeleton_scope scope = Skeleton_scope::full;
 };
 
 // Product algorithm: vv by enumeration of silhouette vertices, vee from the silhouettes seen from

@@ -39,9 +39,10 @@ usage:
   penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json]
       the topological visibility skeleton: node and arc counts by kind, degeneracies
   penumbra shadows SCENE [--window X0 Y0 X1 Y1] [--tolerance T] [--light NAME] [--threads N]
-                   -o RESULT.json [--svg OUT.svg] [--png OUT.png] [--curves]
+                   -o RESULT.json [--svg OUT.svg] [--png OUT.png] [--curves] [--full-skeleton]
       the exact umbra, penumbra and full-light regions and their boundaries (docs/shadows.md);
-      --curves also draws the arrangements (a) and (b) in the pictures
+      --curves also draws the arrangements (a) and (b) in the pictures; --full-skeleton
+      computes the whole skeleton, not only the arcs step 2 can use (slower; stats get gain2)
   penumbra demo [--out DIR]
       exact shadows of the built-in scene (four triangles, one of them the light)
 
@@ -316,12 +317,14 @@ int cmd_skeleton(int argc, char** argv) {
 struct Shadow_files {
   std::string json, svg, png;
   bool curves = false;
+  bool full_skeleton = false;
 };
 
 // Skeleton, then shadows; writes the files only once everything is computed.
 Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, const Shadow_files& files) {
   Skeleton_options sko;
   sko.threads = threads;
+  sko.scope = files.full_skeleton ? Skeleton_scope::full : Skeleton_scope::shadows;
   so.keep_arrangement_curves = files.curves;
   // On a terminal, say what is being computed (long runs take minutes).
   const bool tty = stderr_is_terminal();
@@ -397,13 +400,14 @@ void print_shadow_summary(const Shadow_result& res, const Shadow_files& files) {
 int cmd_shadows(int argc, char** argv) {
   Args a = scan(argc, argv, 2,
                 {{"--window", {4, 4}}, {"--tolerance", {1, 1}}, {"--light", {1, 1}}, {"--threads", {1, 1}}, {"-o", {1, 1}},
-                 {"--svg", {1, 1}}, {"--png", {1, 1}}, {"--curves", {0, 0}}});
+                 {"--svg", {1, 1}}, {"--png", {1, 1}}, {"--curves", {0, 0}}, {"--full-skeleton", {0, 0}}});
   if (a.positional.size() != 1) throw Usage_error("shadows needs one SCENE");
   Shadow_files files;
   if (const std::string* o = opt1(a, "-o")) files.json = *o;
   if (const std::string* o = opt1(a, "--svg")) files.svg = *o;
   if (const std::string* o = opt1(a, "--png")) files.png = *o;
   files.curves = a.options.count("--curves") > 0;
+  files.full_skeleton = a.options.count("--full-skeleton") > 0;
   if (files.json.empty() && files.svg.empty() && files.png.empty())
     throw Usage_error("shadows needs an output: -o RESULT.json, --svg or --png");
   Shadow_options so;
