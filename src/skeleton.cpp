@@ -228,6 +228,17 @@ struct Builder {
     return false;
   }
   bool pair_wanted(int A, int B) const { return !shadows || shadows->light[A] || shadows->light[B]; }
+  // Shadows scope, objects only: whether some family on these three objects may be wanted (the
+  // bounding-box version of triple_wanted, exact).
+  bool objects_wanted(int A, int B, int C) const {
+    if (!shadows || shadows->light[A] || shadows->light[B] || shadows->light[C]) return true;
+    const std::size_t k = scene.objects.size();
+    const int o[3] = {A, B, C};
+    for (int far = 0; far < 3; ++far)
+      for (int near = 0; near < 3; ++near)
+        if (far != near && shadows->objects_may_reach[o[far] * k + o[near]]) return true;
+    return false;
+  }
 
   Builder(const Scene& s, const std::vector<Object_geometry>& geo, const std::vector<Sphere>& sph)
       : scene(s), g(geo), spheres(sph) {}
@@ -1853,8 +1864,13 @@ struct Builder {
     const V3<Interval>& ipv = g[A].ivertices[v];
     const int k = static_cast<int>(scene.objects.size());
     std::vector<std::vector<int>> sil(k);
-    for (int B = 0; B < k; ++B)
-      if (B != A) sil[B] = silhouette(B, pv, ipv);
+    for (int B = 0; B < k; ++B) {
+      if (B == A) continue;
+      // Shadows scope: B's silhouette is needed only with a light, or for a wanted triple.
+      bool needed = !shadows || pair_wanted(A, B);
+      for (int C = 0; C < k && !needed; ++C) needed = C != A && C != B && objects_wanted(A, B, C);
+      if (needed) sil[B] = silhouette(B, pv, ipv);
+    }
     if (arcs) {
       for (int B = 0; B < k; ++B) {
         if (B == A || !pair_wanted(A, B)) continue;
@@ -1882,7 +1898,7 @@ struct Builder {
     for (int B = 0; B < k; ++B) {
       if (B == A || sil[B].empty()) continue;
       for (int C = B + 1; C < k; ++C) {
-        if (C == A || sil[C].empty() || !cones_overlap_maybe(ipv, B, C)) continue;
+        if (C == A || sil[C].empty() || !objects_wanted(A, B, C) || !cones_overlap_maybe(ipv, B, C)) continue;
         for (int e1 : sil[B])
           for (int e2 : sil[C])
             if (vee_maybe(A, v, B, e1, C, e2) && vee_wanted(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
