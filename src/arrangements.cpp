@@ -2,7 +2,6 @@
 
 #include <CGAL/Arr_algebraic_segment_traits_2.h>
 #include <CGAL/Arr_batched_point_location.h>
-#include <CGAL/Arr_trapezoid_ric_point_location.h>
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
 #include <CGAL/Arrangement_2.h>
@@ -428,6 +427,27 @@ struct Plane_arrangement::Impl {
     return inside;
   }
 
+  // The face containing each query point (a default handle when the point is on an edge or a
+  // vertex), by one batched sweep; the results map back to the queries by exact comparison.
+  std::vector<Arr::Face_const_handle> locate_faces(const std::vector<Point>& qs) const {
+    using Result = CGAL::Arr_point_location_result<Arr>;
+    std::vector<std::pair<Point, Result::Type>> located;
+    CGAL::locate(arr, qs.begin(), qs.end(), std::back_inserter(located));
+    std::vector<std::size_t> order(qs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto cmp = base_traits().compare_xy_2_object();
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cmp(qs[a], qs[b]) == CGAL::SMALLER; });
+    std::sort(located.begin(), located.end(), [&](const auto& a, const auto& b) { return cmp(a.first, b.first) == CGAL::SMALLER; });
+    std::vector<Arr::Face_const_handle> out(qs.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      while (k < located.size() && cmp(located[k].first, qs[order[i]]) == CGAL::SMALLER) ++k;
+      if (k < located.size() && cmp(located[k].first, qs[order[i]]) == CGAL::EQUAL)
+        if (const Arr::Face_const_handle* f = boost::get<Arr::Face_const_handle>(&located[k].second)) out[order[i]] = *f;
+    }
+    return out;
+  }
+
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<Arr::Face_handle> inside = inside_faces();
@@ -470,11 +490,11 @@ struct Plane_arrangement::Impl {
       jobs.push_back(std::move(j));
     }
     auto cp = base_traits().construct_point_2_object();
-    // Trapezoidal-map point location, built once for every round (CGAL's landmarks strategy
-    // hangs on curved arrangements; this one and the batched sweep answer correctly).
+    // Each round's candidates are located together by CGAL's batched point location (a sweep;
+    // CGAL's landmarks strategy hangs on curved arrangements, and building a trapezoidal map
+    // costs more than the two or three sweeps needed here).
     const auto t_jobs = std::chrono::steady_clock::now();
-    const CGAL::Arr_trapezoid_ric_point_location<Arr> pl(arr);
-    const auto t_pl = std::chrono::steady_clock::now();
+    const auto t_pl = t_jobs;
     double t_cand = 0, t_loc = 0;
     int rounds = 0;
     for (int round = 0; round < 24; ++round) {
@@ -510,15 +530,12 @@ struct Plane_arrangement::Impl {
       ++rounds;
       const auto tq = std::chrono::steady_clock::now();
       t_cand += std::chrono::duration<double>(tq - t_cand_start).count();
+      const std::vector<Arr::Face_const_handle> found = locate_faces(queries);
       for (std::size_t qi = 0; qi < queries.size(); ++qi) {
         Job& j = jobs[owner[qi].first];
-        if (j.done) continue;
-        const auto r = pl.locate(queries[qi]);
-        if (const Arr::Face_const_handle* f = boost::get<Arr::Face_const_handle>(&r)) {
-          if (*f == Arr::Face_const_handle(j.f)) {
-            j.done = true;
-            j.point = owner[qi].second;
-          }
+        if (!j.done && found[qi] == Arr::Face_const_handle(j.f)) {
+          j.done = true;
+          j.point = owner[qi].second;
         }
       }
       t_loc += std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count();
@@ -601,12 +618,12 @@ struct Plane_arrangement::Impl {
       const double disc = std::max(0.0, B * B - 4 * s * C);
       return (-B + br * std::sqrt(disc)) / (2 * s);
     };
-    {
-      // Decide the branch from an exact point of the arc.
-      const Rational xm = rational_between(pl.x(), pr.x());
-      const Point on = base_traits().construct_point_2_object()(Alg(xm), static_cast<const Base_xcv&>(h->curve()));
-      const double ym = on.xy().to_double().second, xmd = CGAL::to_double(xm);
-      branch = std::abs(y_at(xmd, 1) - ym) <= std::abs(y_at(xmd, -1) - ym) ? 1 : -1;
+    // The branch from the arc's exact arc number: inside its x-range the conic has two real
+    // points over each x (s != 0; the discriminant vanishes only at vertical tangents, which are
+    // edge ends), and arc number 0 is the lower one, the root with -sign(s) sqrt(disc).
+    if (s != 0) {
+      const int arcno = h->curve().arcno();
+      branch = (arcno == 0) == (s > 0) ? -1 : 1;
     }
     Polyline_2 out{a};
     std::function<void(std::array<double, 2>, std::array<double, 2>, int)> rec = [&](std::array<double, 2> p,
@@ -681,25 +698,10 @@ std::vector<int> Plane_arrangement::labels_at(const std::vector<std::pair<Ration
   auto cp = base_traits().construct_point_2_object();
   std::vector<Point> qs;
   for (const auto& [x, y] : points) qs.push_back(cp(x, y));
-  using Result = CGAL::Arr_point_location_result<Arr>;
-  std::vector<std::pair<Point, Result::Type>> located;
-  CGAL::locate(impl_->arr, qs.begin(), qs.end(), std::back_inserter(located));
-  // Results come back sorted; map them to the inputs by exact comparison after sorting both.
-  std::vector<std::size_t> order(qs.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  auto cmp = base_traits().compare_xy_2_object();
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cmp(qs[a], qs[b]) == CGAL::SMALLER; });
-  std::sort(located.begin(), located.end(), [&](const auto& a, const auto& b) { return cmp(a.first, b.first) == CGAL::SMALLER; });
+  const std::vector<Arr::Face_const_handle> faces = impl_->locate_faces(qs);
   std::vector<int> out(qs.size(), -2);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    while (k < located.size() && cmp(located[k].first, qs[order[i]]) == CGAL::SMALLER) ++k;
-    if (k < located.size() && cmp(located[k].first, qs[order[i]]) == CGAL::EQUAL) {
-      if (const Arr::Face_const_handle* f = boost::get<Arr::Face_const_handle>(&located[k].second))
-        out[order[i]] = (*f)->data() >= 0 ? (*f)->data() : -1;
-      else out[order[i]] = -2;
-    }
-  }
+  for (std::size_t i = 0; i < qs.size(); ++i)
+    if (faces[i] != Arr::Face_const_handle()) out[i] = faces[i]->data() >= 0 ? faces[i]->data() : -1;
   // A query outside the window lies in an unlabelled face: report -1.
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!impl_->window.contains(points[i].first, points[i].second)) out[i] = -1;

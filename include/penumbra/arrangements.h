@@ -14,7 +14,7 @@
 // and crashes on line pairs). Every input point of a curve piece is rational or a vertical tangency
 // point of its conic; parameters in Q(sqrt d) are rounded outward, which can only add edges that
 // the labelling removes. Face sample points are rational and checked exactly to lie in their face
-// (trapezoidal-map point location; labels_at uses CGAL's batched locate). Doubles appear only in
+// (CGAL's batched point location, as for labels_at). Doubles appear only in
 // polylines (drawing) and in choosing candidate sample points.
 //
 // Not thread-safe: CGAL's curve kernel has a global cache. Use one arrangement at a time per
