@@ -97,13 +97,13 @@ int main(int argc, char** argv) {
   }
   if (header)
     std::printf(
-        "machine,cores,build,commit,family,k,p,seed,lights,threads,skeleton_scope,skeleton_s,traces_s,arrangement_a_s,filter_a_s,"
+        "machine,cores,build,commit,family,k,p,seed,lights,threads,skeleton_scope,skeleton_s,traces_s,trim_s,arrangement_a_s,filter_a_s,"
         "arrangement_b_s,filter_b_s,map_s,verify_s,combined_s,output_s,shadows_s,total_s,raster_px,raster_s,peak_mb,"
         "skeleton_arcs,traces_a,edges_a,kept_a,traces_b,edges_b,kept_b,boundary_curves,gain3_a,gain3_b\n");
-  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%d,%d,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,%.0f,"
+  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%d,%d,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,%.0f,"
               "%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.4f,%.4f\n",
               bench::cpu_model().c_str(), std::thread::hardware_concurrency(), bench::build_type(), commit.c_str(),
-              family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), g.lights, threads, full_skeleton ? "full" : "shadows", t_skeleton, ph["traces"],
+              family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), g.lights, threads, full_skeleton ? "full" : "shadows", t_skeleton, ph["traces"], ph["trim"],
               ph["arrangement_a"], ph["filter_a"], ph["arrangement_b"], ph["filter_b"], ph["map"], ph["verify"],
               ph["combined"], ph["output"], t_shadows, t_skeleton + t_shadows, raster, t_raster, bench::peak_memory_mb(),
               sk.arcs.size(), ta, ea, ka, tb, eb, kb, curves, ea ? double(ea - ka) / double(ea) : 0.0,

@@ -60,7 +60,7 @@ SKELETON_PREFIX = ["machine", "cores", "build", "commit", "algorithm", "family",
 SKELETON_TIME_COLUMNS = ["skeleton_s", "total_s"]  # the first one present is the total time
 
 # The phases of compute_shadows, in pipeline order (columns NAME_s of the shadows CSV).
-SHADOWS_PHASES = ["traces", "arrangement_a", "filter_a", "arrangement_b", "filter_b", "map",
+SHADOWS_PHASES = ["traces", "trim", "arrangement_a", "filter_a", "arrangement_b", "filter_b", "map",
                   "verify", "combined", "output"]
 
 # Fields that identify a series besides k: rows differing in one of them are never joined.

@@ -250,6 +250,12 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
       std::fprintf(stderr, "(a) traces: linear type1 %zu type3 %zu; conic type1 %zu type3 %zu\n", n[0][1], n[0][3], n[1][1], n[1][3]);
     }
     for (const Trace& t : tb) layer.arcs_b += t.arcs.size();
+    // What the light's vertices, as point lights, prove cannot be on a boundary goes first.
+    layer.traces_before_trim_a = ta.size();
+    layer.traces_before_trim_b = tb.size();
+    ta = trim_by_light_vertices(scene, ta);
+    tb = trim_by_light_vertices(scene, tb);
+    lap("trim");
 
     if (opt.keep_arrangement_curves) {
       say("light " + layer.light + ": side marks of " + std::to_string(ta.size() + tb.size()) + " traces");
@@ -399,6 +405,8 @@ std::string shadows_to_json(const Shadow_result& r) {
     if (L.light != "*") {
       s["arcs_a"] = L.arcs_a;
       s["arcs_b"] = L.arcs_b;
+      s["traces_before_trim_a"] = L.traces_before_trim_a;
+      s["traces_before_trim_b"] = L.traces_before_trim_b;
       s["arrangement_a"] = counts_json(L.a);
       s["arrangement_b"] = counts_json(L.b);
       // gain3 = (e - f) / e: edges of the arrangement vs edges kept after the filter.

@@ -3,10 +3,14 @@
 #include "penumbra/germs.h"
 #include "reach.h"
 
+#include <CGAL/FPU.h>
+#include <CGAL/convex_hull_2.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -397,6 +401,151 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       }
       out.push_back(std::move(tr));
       i = j;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// ---- trimming by the light's vertices -------------------------------------------------------
+
+// A convex polygon of the plane as half-planes a x + b y + c <= 0 (inside), in intervals, with
+// its interval bounding box.
+struct Interval_polygon {
+  std::vector<std::array<Interval, 3>> sides;
+  Interval x, y;
+};
+
+// The hard shadows of one point of the light: the shadow on the plane of every occluder seen from
+// that point (the central projection of its vertices, then their hull).
+struct Point_light_shadows {
+  std::vector<Interval_polygon> polygons;
+  bool complete = true;  // every occluder lies below the point, so `polygons` is all its shadow
+};
+
+Interval_polygon shadow_polygon(const Polytope& X, const Point_3& l) {
+  std::vector<Point_2> pts;
+  for (const Point_3& v : X.vertices) {
+    const Rational s = l.z() / (l.z() - v.z());  // l + s (v - l) lies on z = 0
+    pts.emplace_back(l.x() + s * (v.x() - l.x()), l.y() + s * (v.y() - l.y()));
+  }
+  std::vector<Point_2> hull;
+  CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));  // counter-clockwise
+  Interval_polygon out;
+  Rational x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Point_2& a = hull[i];
+    const Point_2& b = hull[(i + 1) % hull.size()];
+    // Inside (left of a -> b): (b - a) x (q - a) >= 0, i.e. a x + b y + c <= 0 with
+    const Rational A = b.y() - a.y(), B = a.x() - b.x(), C = -(A * a.x() + B * a.y());
+    if (hull.size() >= 3) out.sides.push_back({to_interval(A), to_interval(B), to_interval(C)});
+    x0 = CGAL::min(x0, a.x());
+    x1 = CGAL::max(x1, a.x());
+    y0 = CGAL::min(y0, a.y());
+    y1 = CGAL::max(y1, a.y());
+  }
+  out.x = Interval(to_interval(x0).inf(), to_interval(x1).sup());
+  out.y = Interval(to_interval(y0).inf(), to_interval(y1).sup());
+  return out;
+}
+
+// Certainly disjoint from the closed polygon / certainly inside its interior (false: unknown).
+bool box_outside(const Interval_polygon& P, const Interval& x, const Interval& y) {
+  if (x.sup() < P.x.inf() || x.inf() > P.x.sup() || y.sup() < P.y.inf() || y.inf() > P.y.sup()) return true;
+  for (const auto& s : P.sides)
+    if ((s[0] * x + s[1] * y + s[2]).inf() > 0) return true;
+  return false;
+}
+bool box_inside(const Interval_polygon& P, const Interval& x, const Interval& y) {
+  if (P.sides.empty()) return false;
+  for (const auto& s : P.sides)
+    if (!((s[0] * x + s[1] * y + s[2]).sup() < 0)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces) {
+  const std::vector<int> lights = scene.light_indices();
+  // Per light: its extreme vertices (smallest and largest x, y, z) as point lights.
+  std::vector<std::vector<Point_light_shadows>> shadows(lights.size());
+  for (std::size_t li = 0; li < lights.size(); ++li) {
+    const Polytope& L = scene.objects[lights[li]].shape;
+    std::vector<int> chosen;
+    for (int k = 0; k < 3; ++k)
+      for (int sgn : {-1, 1}) {
+        int best = 0;
+        for (int i = 1; i < static_cast<int>(L.vertices.size()); ++i)
+          if (sgn * CGAL::compare(L.vertices[i][k], L.vertices[best][k]) > 0) best = i;
+        if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
+      }
+    for (int vi : chosen) {
+      const Point_3& l = L.vertices[vi];
+      Point_light_shadows sh;
+      for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o) {
+        if (o == lights[li]) continue;
+        const Polytope& X = scene.objects[o].shape;
+        bool below = true, above = true;
+        for (const Point_3& v : X.vertices) {
+          below = below && v.z() < l.z();
+          above = above && v.z() > l.z();
+        }
+        if (below) sh.polygons.push_back(shadow_polygon(X, l));
+        else if (!above) sh.complete = false;  // straddles the point's height: unbounded shadow
+      }
+      shadows[li].push_back(std::move(sh));
+    }
+  }
+  CGAL::Protect_FPU_rounding<true> guard;
+  // Whether no point of the trace over [a, b] can be on a boundary of its arrangement (proved in
+  // interval arithmetic; false when unsure).
+  const auto droppable = [&](const Trace& tr, const Rational& a, const Rational& b) {
+    const Interval t(to_interval(a).inf(), to_interval(b).sup());
+    const auto ev = [&](const Poly_t& p) { return to_interval(p.c[0]) + t * (to_interval(p.c[1]) + t * to_interval(p.c[2])); };
+    const Interval w = ev(tr.W);
+    if (w.inf() <= 0 && w.sup() >= 0) return false;
+    const Interval x = ev(tr.X) / w, y = ev(tr.Y) / w;
+    for (const Point_light_shadows& sh : shadows[tr.light]) {
+      if (tr.arrangement == Trace_arrangement::a) {
+        // Umbra boundary: in the closure of the umbra, where no point of the light is seen. A
+        // point that sees this vertex past every occluder sees the light (the first point of
+        // the light on that segment), and so does everything near it.
+        if (!sh.complete) continue;
+        bool sees = true;
+        for (const auto& P : sh.polygons) sees = sees && box_outside(P, x, y);
+        if (sees) return true;
+      } else {
+        // Penumbra/full-light boundary: in the closure of the fully lit region. A point strictly
+        // inside an occluder's shadow from this vertex does not see the vertex, nor does
+        // anything near it.
+        for (const auto& P : sh.polygons)
+          if (box_inside(P, x, y)) return true;
+      }
+    }
+    return false;
+  };
+  std::vector<Trace> out;
+  for (const Trace& tr : traces) {
+    // Bisection down to 1/64 of the interval: the parts proved droppable go.
+    std::vector<std::pair<Rational, Rational>> keep;
+    std::function<void(const Rational&, const Rational&, int)> visit = [&](const Rational& a, const Rational& b, int depth) {
+      if (droppable(tr, a, b)) return;
+      if (depth < 6) {
+        const Rational m = (a + b) / 2;
+        visit(a, m, depth + 1);
+        visit(m, b, depth + 1);
+        return;
+      }
+      if (!keep.empty() && keep.back().second == a) keep.back().second = b;
+      else keep.emplace_back(a, b);
+    };
+    visit(tr.t0, tr.t1, 0);
+    for (const auto& [a, b] : keep) {
+      Trace t = tr;
+      t.t0 = a;
+      t.t1 = b;
+      out.push_back(std::move(t));
     }
   }
   return out;

@@ -658,6 +658,83 @@ TEST(Traces, ShadowsScopeSkeletonGivesTheFullSkeletonsTraces) {
   EXPECT_GE(fewer_arcs, compared / 2);  // the scope leaves out something on most scenes
 }
 
+// trim_by_light_vertices drops only what cannot be a boundary point, checked here with an
+// independent exact test at sampled parameters: a dropped point of an (a) trace sees some vertex of
+// its light past every occluder (so it is lit, with all points near it: not on the umbra
+// boundary); a dropped point of a (b) trace has some vertex of its light hidden by an occluder
+// (not fully lit). Kept pieces lie inside their trace's interval, on the same curve.
+bool segment_meets_solid(const Polytope& P, const V3& a, const V3& b) {
+  Rational lo = 0, hi = 1;
+  for (const Face& f : P.faces) {
+    const V3 n{f.plane.a(), f.plane.b(), f.plane.c()};
+    const Rational fa = dot(n, a) + f.plane.d(), fb = dot(n, b) + f.plane.d(), slope = fb - fa;
+    if (slope == 0) {
+      if (fa > 0) return false;
+      continue;
+    }
+    const Rational t = -fa / slope;
+    if (slope > 0) hi = CGAL::min(hi, t);
+    else lo = CGAL::max(lo, t);
+    if (hi < lo) return false;
+  }
+  return true;
+}
+
+TEST(Traces, TrimmingByLightVerticesDropsOnlyWhatCannotBeABoundary) {
+  std::size_t dropped_checked = 0, kept_pieces = 0, traces_seen = 0;
+  for (const Case& c : cases()) {
+    const Scene& s = c.scene;
+    bool flat = false;
+    for (const auto& o : s.objects) flat = flat || (!o.light && o.shape.flat);
+    if (flat) continue;  // the independent test below handles solids only
+    const std::vector<Trace> trimmed = trim_by_light_vertices(s, c.traces);
+    std::map<std::string, std::vector<const Trace*>> by_curve;
+    for (const Trace& t : trimmed) {
+      std::ostringstream k;
+      k << static_cast<int>(t.arrangement) << " " << t.light << " " << conic_str(t.conic);
+      for (const Feature& f : t.family) k << " " << f.object << "." << f.index;
+      by_curve[k.str()].push_back(&t);
+    }
+    for (const Trace& tr : c.traces) {
+      ++traces_seen;
+      std::ostringstream k;
+      k << static_cast<int>(tr.arrangement) << " " << tr.light << " " << conic_str(tr.conic);
+      for (const Feature& f : tr.family) k << " " << f.object << "." << f.index;
+      const auto& pieces = by_curve[k.str()];
+      for (const Trace* p : pieces) {
+        ++kept_pieces;
+        EXPECT_TRUE(p->t0 < p->t1) << c.name;
+        EXPECT_EQ(p->X.c, tr.X.c);
+        EXPECT_EQ(p->W.c, tr.W.c);
+      }
+      const int L = s.light_indices()[tr.light];
+      for (int i = 1; i < 10; ++i) {
+        const Rational t = tr.t0 + (tr.t1 - tr.t0) * Rational(i, 10) + (tr.t1 - tr.t0) * Rational(1, 977);
+        if (t >= tr.t1 || tr.W(t) == 0) continue;
+        bool covered = false;
+        for (const Trace* p : pieces) covered = covered || (p->t0 <= t && t <= p->t1);
+        if (covered) continue;
+        ++dropped_checked;
+        const V3 q{tr.X(t) / tr.W(t), tr.Y(t) / tr.W(t), Rational(0)};
+        // The statement to check: (a) some vertex visible, (b) some vertex hidden.
+        const bool want_visible = tr.arrangement == Trace_arrangement::a;
+        bool some_visible = false, some_hidden = false;
+        for (const Point_3& lv : s.objects[L].shape.vertices) {
+          if (want_visible ? some_visible : some_hidden) break;
+          bool hidden = false;
+          for (int o = 0; o < static_cast<int>(s.objects.size()) && !hidden; ++o)
+            if (o != L) hidden = segment_meets_solid(s.objects[o].shape, q, v3(lv));
+          (hidden ? some_hidden : some_visible) = true;
+        }
+        if (want_visible) EXPECT_TRUE(some_visible) << c.name << ": dropped umbra candidate at t = " << t;
+        else EXPECT_TRUE(some_hidden) << c.name << ": dropped full-light candidate at t = " << t;
+      }
+    }
+  }
+  EXPECT_GT(dropped_checked, 100u);  // trimming does drop things on these scenes
+  EXPECT_GT(kept_pieces, traces_seen / 4);
+}
+
 namespace {
 struct Q {
   Rational a, b, d;

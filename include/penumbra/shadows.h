@@ -79,6 +79,9 @@ struct Shadow_layer {
   // Per light only: arrangements (a) and (b); the map of the layer (kept edges) for every layer.
   Arrangement_counts a, b, map;
   std::size_t arcs_a = 0, arcs_b = 0;                         // skeleton arcs behind the traces
+  // Traces selected for (a) and (b) before trim_by_light_vertices (Arrangement_counts::traces:
+  // the pieces left after it, which the arrangements are built from).
+  std::size_t traces_before_trim_a = 0, traces_before_trim_b = 0;
   // Unfiltered edges (keep_arrangement_curves), with their side marks.
   struct Marked_curve {
     Polyline_2 polyline;

@@ -79,6 +79,19 @@ Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const 
 // represent (which general position excludes).
 std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light = -1);
 
+// Leaves out the parts of traces that certainly cannot be on a boundary of their arrangement,
+// read from a few points of each light (its extreme vertices in x, y and z) taken as point
+// lights, whose hard shadows on the plane are exact convex polygons:
+//   (a) an umbra boundary lies in the closure of the umbra, so where the trace sees such a point
+//       past every occluder (outside all of its shadow polygons) it is dropped;
+//   (b) a penumbra/full-light boundary lies in the closure of the fully lit region, so where the
+//       trace is strictly inside one of the shadow polygons it is dropped.
+// Exact: a part is dropped only on a proof in interval arithmetic over a parameter interval (a
+// box of its points against the polygons' sides); parameter intervals are halved down to 1/64 of
+// the trace's, at rational points. What is kept is a superset of the boundary, as the labelling
+// needs. A trace may become several traces with the same curve, or none.
+std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces);
+
 // Rational bounds lo <= a + b sqrt(d) <= hi with hi - lo <= 2^-60 (1 + |a| + |b| sqrt(d)).
 std::pair<Rational, Rational> enclose(const Quadratic_number& q);
 
