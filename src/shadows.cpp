@@ -327,12 +327,20 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   combined.remove_unlabelled_edges();
   all.map.kept_edges = combined.edge_count();
   lap("combined");
-  verify(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) {
-    return single ? vc.classify_light(opt.light >= 0 ? opt.light : 0, x, y) : vc.classify(x, y).combined;
-  });
-  lap("verify");
-  fill_layer(all, combined, tol);
-  lap("output");
+  if (single) {
+    // One light: the combined map has the light's map's edges and labels, checked and drawn
+    // already; its regions and boundaries are the light's.
+    const Shadow_layer& only = res.layers.back();
+    all.regions = only.regions;
+    all.umbra_penumbra = only.umbra_penumbra;
+    all.penumbra_full = only.penumbra_full;
+    all.umbra_full = only.umbra_full;
+  } else {
+    verify(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) { return vc.classify(x, y).combined; });
+    lap("verify");
+    fill_layer(all, combined, tol);
+    lap("output");
+  }
   res.layers.push_back(std::move(all));
   res.maps = std::move(maps);
   res.maps.push_back(std::move(combined));

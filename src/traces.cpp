@@ -1,6 +1,7 @@
 #include "penumbra/traces.h"
 
 #include "penumbra/germs.h"
+#include "parallel.h"
 #include "reach.h"
 
 #include <CGAL/FPU.h>
@@ -342,8 +343,12 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     }
   }
 
-  std::vector<Trace> out;
-  for (auto& [key, e] : families) {
+  // Each family's trace on its own (exact; the families are independent, so they are finished
+  // on all cores, in a fixed order of the results).
+  std::vector<Entry*> entries;
+  for (auto& kv : families) entries.push_back(&kv.second);
+  std::vector<std::vector<Trace>> done(entries.size());
+  const auto finish = [&](Entry& e, std::vector<Trace>& out) {
     Trace base = e.proto;
     // Divide out a common factor of X, Y, W.
     const Poly_t g = gcd(gcd(base.X, base.Y), base.W);
@@ -402,7 +407,11 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       out.push_back(std::move(tr));
       i = j;
     }
-  }
+    };
+  detail::parallel_for(entries.size(), [&](std::size_t i) { finish(*entries[i], done[i]); });
+  std::vector<Trace> out;
+  for (auto& d : done)
+    for (Trace& t : d) out.push_back(std::move(t));
   return out;
 }
 
@@ -468,21 +477,26 @@ bool box_inside(const Interval_polygon& P, const Interval& x, const Interval& y)
 
 std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces) {
   const std::vector<int> lights = scene.light_indices();
-  // Per light: its extreme vertices (smallest and largest x, y, z) as point lights.
+  // Per light: its extreme vertices in 14 directions (the axes and the diagonals) as point lights.
   std::vector<std::vector<Point_light_shadows>> shadows(lights.size());
   for (std::size_t li = 0; li < lights.size(); ++li) {
     const Polytope& L = scene.objects[lights[li]].shape;
     std::vector<int> chosen;
-    for (int k = 0; k < 3; ++k)
-      for (int sgn : {-1, 1}) {
-        int best = 0;
-        for (int i = 1; i < static_cast<int>(L.vertices.size()); ++i)
-          if (sgn * CGAL::compare(L.vertices[i][k], L.vertices[best][k]) > 0) best = i;
-        if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
-      }
-    for (int vi : chosen) {
-      const Point_3& l = L.vertices[vi];
-      Point_light_shadows sh;
+    std::vector<std::array<int, 3>> dirs{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (int a : {-1, 1})
+      for (int b : {-1, 1})
+        for (int c : {-1, 1}) dirs.push_back({a, b, c});
+    for (const auto& dv : dirs) {
+      int best = 0;
+      const auto score = [&](int i) { return dv[0] * L.vertices[i].x() + dv[1] * L.vertices[i].y() + dv[2] * L.vertices[i].z(); };
+      for (int i = 1; i < static_cast<int>(L.vertices.size()); ++i)
+        if (score(i) > score(best)) best = i;
+      if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
+    }
+    shadows[li].resize(chosen.size());
+    detail::parallel_for(chosen.size(), [&](std::size_t c) {
+      const Point_3& l = L.vertices[chosen[c]];
+      Point_light_shadows& sh = shadows[li][c];
       for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o) {
         if (o == lights[li]) continue;
         const Polytope& X = scene.objects[o].shape;
@@ -494,10 +508,8 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
         if (below) sh.polygons.push_back(shadow_polygon(X, l));
         else if (!above) sh.complete = false;  // straddles the point's height: unbounded shadow
       }
-      shadows[li].push_back(std::move(sh));
-    }
+    });
   }
-  CGAL::Protect_FPU_rounding<true> guard;
   // Whether no point of the trace over [a, b] can be on a boundary of its arrangement (proved in
   // interval arithmetic; false when unsure).
   const auto droppable = [&](const Trace& tr, const Rational& a, const Rational& b) {
@@ -525,10 +537,13 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
     }
     return false;
   };
-  std::vector<Trace> out;
-  for (const Trace& tr : traces) {
+  // Each trace on its own, on all cores (intervals and rationals only).
+  std::vector<std::vector<std::pair<Rational, Rational>>> kept(traces.size());
+  detail::parallel_for(traces.size(), [&](std::size_t i) {
+    CGAL::Protect_FPU_rounding<true> guard;
+    const Trace& tr = traces[i];
     // Bisection down to 1/64 of the interval: the parts proved droppable go.
-    std::vector<std::pair<Rational, Rational>> keep;
+    std::vector<std::pair<Rational, Rational>>& keep = kept[i];
     std::function<void(const Rational&, const Rational&, int)> visit = [&](const Rational& a, const Rational& b, int depth) {
       if (droppable(tr, a, b)) return;
       if (depth < 6) {
@@ -541,13 +556,15 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
       else keep.emplace_back(a, b);
     };
     visit(tr.t0, tr.t1, 0);
-    for (const auto& [a, b] : keep) {
-      Trace t = tr;
+  });
+  std::vector<Trace> out;
+  for (std::size_t i = 0; i < traces.size(); ++i)
+    for (const auto& [a, b] : kept[i]) {
+      Trace t = traces[i];
       t.t0 = a;
       t.t1 = b;
       out.push_back(std::move(t));
     }
-  }
   return out;
 }
 

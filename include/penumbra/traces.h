@@ -80,7 +80,8 @@ Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const 
 std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light = -1);
 
 // Leaves out the parts of traces that certainly cannot be on a boundary of their arrangement,
-// read from a few points of each light (its extreme vertices in x, y and z) taken as point
+// read from a few points of each light (its extreme vertices in the directions of the axes and
+// of the diagonals, (+-1, +-1, +-1)) taken as point
 // lights, whose hard shadows on the plane are exact convex polygons:
 //   (a) an umbra boundary lies in the closure of the umbra, so where the trace sees such a point
 //       past every occluder (outside all of its shadow polygons) it is dropped;
