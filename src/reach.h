@@ -36,8 +36,18 @@ std::vector<Light_box> light_boxes(const Scene& scene);
 // segment question below (edges lie in their boxes), "false" here is "false" there.
 bool boxes_may_reach(const Box3& far, const Box3& near, const Box3& target);
 
+// The same on interval enclosures of boxes ("true" also when intervals cannot decide).
+struct Interval_box {
+  std::array<Interval, 3> lo, hi;
+};
+Interval_box to_interval_box(const Box3& b);
+bool boxes_may_reach(const Interval_box& far, const Interval_box& near, const Interval_box& target);
+
 // Whether some half-line from a point f of [f0, f0 + df] directed away from a point n of
 // [n0, n0 + dn] may meet the box [lo, hi] (false: certainly not).
 bool half_lines_may_reach(const Q3& f0, const Q3& df, const Q3& n0, const Q3& dn, const Q3& lo, const Q3& hi);
+// The same on interval enclosures of the data (what the rational version calls).
+using I3 = std::array<Interval, 3>;
+bool half_lines_may_reach(const I3& f0, const I3& df, const I3& n0, const I3& dn, const I3& lo, const I3& hi);
 
 }  // namespace penumbra::detail

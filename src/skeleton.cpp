@@ -158,7 +158,9 @@ inline V3<Interval> to_iv(const V3<Root>& a) {
 struct Shadow_scope {
   std::vector<char> light;                      // per object
   std::vector<detail::Light_box> boxes;         // per light
-  std::vector<std::vector<detail::Box3>> edge_boxes;  // per object, per edge
+  std::vector<std::pair<detail::I3, detail::I3>> iboxes;  // the same as intervals
+  std::vector<std::vector<detail::Interval_box>> edge_boxes;  // per object, per edge
+  std::vector<detail::Interval_box> light_iboxes;
   std::vector<char> objects_may_reach;          // [far * k + near]: boxes_may_reach for some light
 
   Shadow_scope(const Scene& scene) {
@@ -168,9 +170,19 @@ struct Shadow_scope {
       light.push_back(o.light ? 1 : 0);
       object_box.push_back(detail::bounding_box(o.shape.vertices));
       edge_boxes.emplace_back();
-      for (const Edge& e : o.shape.edges) edge_boxes.back().push_back(detail::bounding_box({o.shape.vertices[e.v0], o.shape.vertices[e.v1]}));
+      for (const Edge& e : o.shape.edges)
+        edge_boxes.back().push_back(detail::to_interval_box(detail::bounding_box({o.shape.vertices[e.v0], o.shape.vertices[e.v1]})));
     }
     boxes = detail::light_boxes(scene);
+    for (const auto& b : boxes) {
+      light_iboxes.push_back(detail::to_interval_box(b));
+      std::pair<detail::I3, detail::I3> ib;
+      for (int i = 0; i < 3; ++i) {
+        ib.first[i] = to_interval(b.lo[i]);
+        ib.second[i] = to_interval(b.hi[i]);
+      }
+      iboxes.push_back(ib);
+    }
     objects_may_reach.assign(static_cast<std::size_t>(k) * k, 0);
     for (int f = 0; f < k; ++f)
       for (int n = 0; n < k; ++n)
@@ -208,13 +220,14 @@ struct Builder {
     if (!shadows->objects_may_reach[far.first * scene.objects.size() + near.first]) return false;
     const auto it = reach_cache.find(key);
     if (it != reach_cache.end()) return it->second;
-    const auto& [f0, df] = g[far.first].edges[far.second];
-    const auto& [n0, dn] = g[near.first].edges[near.second];
-    const detail::Box3& fb = shadows->edge_boxes[far.first][far.second];
-    const detail::Box3& nb = shadows->edge_boxes[near.first][near.second];
+    const auto& [f0, df] = g[far.first].iedges[far.second];
+    const auto& [n0, dn] = g[near.first].iedges[near.second];
+    const detail::Interval_box& fb = shadows->edge_boxes[far.first][far.second];
+    const detail::Interval_box& nb = shadows->edge_boxes[near.first][near.second];
     bool may = false;
-    for (const detail::Light_box& b : shadows->boxes)
-      if (!may) may = detail::boxes_may_reach(fb, nb, b) && detail::half_lines_may_reach(f0, df, n0, dn, b.lo, b.hi);
+    for (std::size_t l = 0; l < shadows->boxes.size() && !may; ++l)
+      may = detail::boxes_may_reach(fb, nb, shadows->light_iboxes[l]) &&
+            detail::half_lines_may_reach(f0, df, n0, dn, shadows->iboxes[l].first, shadows->iboxes[l].second);
     reach_cache.emplace(key, may);
     return may;
   }
