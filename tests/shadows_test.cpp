@@ -319,6 +319,17 @@ void check_stats(const Computed& c, const std::string& what) {
   }
 }
 
+// A generated scene of the paper's families.
+Scene generated(Scene_family family, int k, int p, std::uint64_t seed, int lights) {
+  Generator_options o;
+  o.family = family;
+  o.k = k;
+  o.p = p;
+  o.seed = seed;
+  o.lights = lights;
+  return generate_scene(o);
+}
+
 // Returns how many side marks were checked against the classifier.
 int check_all(const Scene& s, const std::string& what, int points, std::uint32_t seed) {
   std::mt19937 rng(seed);
@@ -362,13 +373,7 @@ TEST(Shadows, LightBetweenOccluders) { check_all(load("light_between.json"), "li
 // The full skeleton and the shadows-scope one give the same exact maps (and the full one's
 // stats carry gain2).
 TEST(Shadows, FullAndShadowsScopeSkeletonsGiveTheSameMaps) {
-  Generator_options o;
-  o.family = Scene_family::cube;
-  o.k = 8;
-  o.p = 10;
-  o.seed = 77;
-  o.lights = 2;
-  const Scene s = generate_scene(o);
+  const Scene s = generated(Scene_family::cube, 8, 10, 77, 2);
   auto full = compute(s, Skeleton_scope::full), part = compute(s);
   EXPECT_LT(part->skeleton.arcs.size(), full->skeleton.arcs.size());
   check_stats(*full, "full skeleton");
@@ -413,13 +418,7 @@ TEST_P(Shadows_random, AgreeWithTheClassifier) {
   const auto [family, lights] = GetParam();
   const int configs[][3] = {{4, 8, 11}, {7, 12, 12}, {10, 16, 13}};
   for (const auto& cfg : configs) {
-    Generator_options o;
-    o.family = family;
-    o.k = cfg[0];
-    o.p = cfg[1];
-    o.seed = static_cast<std::uint64_t>(cfg[2] + 100 * lights);
-    o.lights = lights;
-    const Scene s = generate_scene(o);
+    const Scene s = generated(family, cfg[0], cfg[1], static_cast<std::uint64_t>(cfg[2] + 100 * lights), lights);
     check_all(s, s.source, 800, static_cast<std::uint32_t>(cfg[2]));
   }
 }
@@ -431,13 +430,7 @@ INSTANTIATE_TEST_SUITE_P(Families, Shadows_random,
 // One light of two (--light): its layer and "*" (which then equals it) only, and the labels are
 // that light's, not the combined ones.
 TEST(Shadows, OneLightOfTwo) {
-  Generator_options g;
-  g.family = Scene_family::cone;
-  g.k = 6;
-  g.p = 8;
-  g.seed = 21;
-  g.lights = 2;
-  const Scene s = generate_scene(g);
+  const Scene s = generated(Scene_family::cone, 6, 8, 21, 2);
   const Skeleton sk = compute_skeleton(s, Skeleton_options());
   View_classifier vc(s);
   Shadow_options o;
