@@ -137,7 +137,7 @@ void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
   }
 }
 
-// Locates a jittered grid of the window in `map` and compares with `truth`.
+// Locates a grid of the window in `map` (one point per cell, see below) and compares with `truth`.
 void verify(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
             const std::function<Label(const Rational&, const Rational&)>& truth) {
   if (n <= 0) return;
@@ -145,9 +145,11 @@ void verify(const Plane_arrangement& map, const Window& w, int n, const std::str
   const Rational dx = (w.x1 - w.x0) / n, dy = (w.y1 - w.y0) / n;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
-      // Offsets with large prime denominators keep the points off the scene's rational lines.
-      const Rational fx = Rational(1, 2) + Rational((i * 7919 + j * 104729) % 997, 2 * 997 + 1) - Rational(1, 4);
-      const Rational fy = Rational(1, 2) + Rational((j * 7907 + i * 104723) % 991, 2 * 991 + 1) - Rational(1, 4);
+      // Offsets with large prime denominators keep the points off the scene's rational lines;
+      // each column shares its x and each row its y, so that the point location reuses its
+      // analyses of the query lines against the curves (half the cost of a jittered grid).
+      const Rational fx = Rational(1, 2) + Rational((i * 7919) % 997, 2 * 997 + 1) - Rational(1, 4);
+      const Rational fy = Rational(1, 2) + Rational((j * 7907) % 991, 2 * 991 + 1) - Rational(1, 4);
       pts.emplace_back(w.x0 + (i + fx) * dx, w.y0 + (j + fy) * dy);
     }
   const std::vector<int> got = map.labels_at(pts);

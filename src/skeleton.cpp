@@ -158,12 +158,11 @@ inline V3<Interval> to_iv(const V3<Root>& a) {
 struct Shadow_scope {
   std::vector<char> light;                      // per object
   std::vector<detail::Light_box> boxes;         // per light
-  std::vector<std::pair<detail::I3, detail::I3>> iboxes;  // the same as intervals
   std::vector<std::vector<detail::Interval_box>> edge_boxes;  // per object, per edge
-  std::vector<detail::Interval_box> light_iboxes;
+  std::vector<detail::Interval_box> light_iboxes;  // `boxes` as intervals
   std::vector<char> objects_may_reach;          // [far * k + near]: boxes_may_reach for some light
 
-  Shadow_scope(const Scene& scene) {
+  explicit Shadow_scope(const Scene& scene) {
     const int k = static_cast<int>(scene.objects.size());
     std::vector<detail::Box3> object_box;
     for (const auto& o : scene.objects) {
@@ -176,12 +175,6 @@ struct Shadow_scope {
     boxes = detail::light_boxes(scene);
     for (const auto& b : boxes) {
       light_iboxes.push_back(detail::to_interval_box(b));
-      std::pair<detail::I3, detail::I3> ib;
-      for (int i = 0; i < 3; ++i) {
-        ib.first[i] = to_interval(b.lo[i]);
-        ib.second[i] = to_interval(b.hi[i]);
-      }
-      iboxes.push_back(ib);
     }
     objects_may_reach.assign(static_cast<std::size_t>(k) * k, 0);
     for (int f = 0; f < k; ++f)
@@ -215,11 +208,15 @@ struct Builder {
   // light's box (cached per builder: the same pairs come back for many triples).
   mutable std::unordered_map<std::uint64_t, bool> reach_cache;
   bool pair_may_reach(std::pair<int, int> far, std::pair<int, int> near) const {
+    if (!shadows->objects_may_reach[far.first * scene.objects.size() + near.first]) return false;
+    // The key packs four indices of 16 bits; larger ones (never in practice) are not cached.
+    const bool cacheable = far.first < 65536 && far.second < 65536 && near.first < 65536 && near.second < 65536;
     const std::uint64_t key = (std::uint64_t(far.first) << 48) | (std::uint64_t(far.second) << 32) |
                               (std::uint64_t(near.first) << 16) | std::uint64_t(near.second);
-    if (!shadows->objects_may_reach[far.first * scene.objects.size() + near.first]) return false;
-    const auto it = reach_cache.find(key);
-    if (it != reach_cache.end()) return it->second;
+    if (cacheable) {
+      const auto it = reach_cache.find(key);
+      if (it != reach_cache.end()) return it->second;
+    }
     const auto& [f0, df] = g[far.first].iedges[far.second];
     const auto& [n0, dn] = g[near.first].iedges[near.second];
     const detail::Interval_box& fb = shadows->edge_boxes[far.first][far.second];
@@ -227,8 +224,8 @@ struct Builder {
     bool may = false;
     for (std::size_t l = 0; l < shadows->boxes.size() && !may; ++l)
       may = detail::boxes_may_reach(fb, nb, shadows->light_iboxes[l]) &&
-            detail::half_lines_may_reach(f0, df, n0, dn, shadows->iboxes[l].first, shadows->iboxes[l].second);
-    reach_cache.emplace(key, may);
+            detail::half_lines_may_reach(f0, df, n0, dn, shadows->light_iboxes[l].lo, shadows->light_iboxes[l].hi);
+    if (cacheable) reach_cache.emplace(key, may);
     return may;
   }
   // Shadows scope, vee node (vertex v of A, edges e1 of B, e2 of C): needed by an ev arc with a

@@ -38,7 +38,7 @@ struct Shadow_options {
   // Keep the unfiltered (a) and (b) edges as polylines, and compute the side marks of every
   // trace (Trace::lit_side: two exact local views per trace, which costs seconds on large scenes).
   bool keep_arrangement_curves = false;
-  // Self-check: the labels of verify_grid^2 points of the window (a jittered grid) located in
+  // Self-check: the labels of verify_grid^2 points of the window (one per cell of a grid) located in
   // each layer's map must equal the classifier's (0: off). A mismatch means a boundary is missing,
   // which general position excludes; compute_shadows then throws Inconsistent_shadows.
   int verify_grid = 40;
