@@ -162,17 +162,22 @@ struct Shadow_scope {
   std::vector<detail::Interval_box> light_iboxes;  // `boxes` as intervals
   std::vector<char> objects_may_reach;          // [far * k + near]: boxes_may_reach for some light
 
-  explicit Shadow_scope(const Scene& scene) {
+  // only_light: a position in Scene::light_indices() (the other lights are then occluders like
+  // any object), or -1 for every light.
+  Shadow_scope(const Scene& scene, int only_light) {
     const int k = static_cast<int>(scene.objects.size());
+    const std::vector<int> lights = scene.light_indices();
     std::vector<detail::Box3> object_box;
-    for (const auto& o : scene.objects) {
-      light.push_back(o.light ? 1 : 0);
+    for (int i = 0; i < k; ++i) {
+      const Scene_object& o = scene.objects[i];
+      light.push_back(o.light && (only_light < 0 || lights.at(only_light) == i) ? 1 : 0);
       object_box.push_back(detail::bounding_box(o.shape.vertices));
       edge_boxes.emplace_back();
       for (const Edge& e : o.shape.edges)
         edge_boxes.back().push_back(detail::to_interval_box(detail::bounding_box({o.shape.vertices[e.v0], o.shape.vertices[e.v1]})));
     }
     boxes = detail::light_boxes(scene);
+    if (only_light >= 0) boxes = {boxes.at(only_light)};
     for (const auto& b : boxes) {
       light_iboxes.push_back(detail::to_interval_box(b));
     }
@@ -2540,7 +2545,9 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   main.product = true;
   std::unique_ptr<Shadow_scope> scope;
   if (opt.scope == Skeleton_scope::shadows) {
-    scope.reset(new Shadow_scope(scene));
+    if (opt.light >= static_cast<int>(scene.light_indices().size()))
+      throw std::invalid_argument("compute_skeleton: no light number " + std::to_string(opt.light));
+    scope.reset(new Shadow_scope(scene, opt.light));
     main.shadows = scope.get();
   }
   // Phase 1: vv and vee nodes, per vertex.

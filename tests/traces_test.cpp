@@ -581,7 +581,7 @@ std::string trace_content(const Trace& tr) {
 // Whether the line of eee trace `tr` at parameter t (through the point t of the first edge and
 // the trace point) meets a light's bounding box outside the segment between its extreme contacts
 // with the family's three edge lines (exact slab test).
-bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t) {
+bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t, int only_light = -1) {
   const auto [a0, u0] = edge_of(s, tr.family[0]);
   const V3 p = add(a0, V3{u0[0] * t, u0[1] * t, u0[2] * t});
   const Rational w = tr.W(t);
@@ -595,8 +595,10 @@ bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t
     cmin = CGAL::min(cmin, lam);
     cmax = CGAL::max(cmax, lam);
   }
-  for (int l : s.light_indices()) {
-    const auto& vs = s.objects[l].shape.vertices;
+  const std::vector<int> lights = s.light_indices();
+  for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
+    if (only_light >= 0 && li != only_light) continue;
+    const auto& vs = s.objects[lights[li]].shape.vertices;
     V3 lo = v3(vs[0]), hi = lo;
     for (const Point_3& x : vs)
       for (int k = 0; k < 3; ++k) {
@@ -622,8 +624,34 @@ bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t
   return false;
 }
 
+// Compares the traces of light `light` (-1: every light) from the full skeleton (`full`) and
+// from a shadows-scope one.
+void compare_scoped(const Case& c, const std::vector<Trace>& full_traces, const Skeleton& small, int light,
+                    std::size_t& missing_checked) {
+  const std::string what = c.name + (light >= 0 ? " light " + std::to_string(light) : "");
+  std::multiset<std::string> full, part;
+  for (const Trace& tr : full_traces) full.insert(trace_content(tr));
+  for (const Trace& tr : traces_on_plane(c.scene, small, light)) part.insert(trace_content(tr));
+  for (const std::string& k : part) EXPECT_TRUE(full.count(k)) << what << ": extra trace " << k;
+  const std::vector<int> lights = c.scene.light_indices();
+  for (const Trace& tr : full_traces) {
+    if (part.count(trace_content(tr))) continue;
+    bool light_feature = false;  // a feature of a light the scope is for
+    for (const Feature& f : tr.family)
+      light_feature = light_feature || (c.scene.objects[f.object].light && (light < 0 || lights[light] == f.object));
+    EXPECT_FALSE(light_feature) << what << ": missing trace " << trace_content(tr);
+    EXPECT_EQ(tr.type, 3) << what << ": missing trace " << trace_content(tr);
+    // And its lines cannot reach the light: at sampled parameters, the line of the family meets
+    // the light's bounding box (if at all) only between its extreme contacts.
+    for (const Rational& t : sample_params(tr)) {
+      ++missing_checked;
+      EXPECT_FALSE(line_reaches_a_light_box(c.scene, tr, t, light)) << what << ": missing trace " << trace_content(tr) << " at t = " << t;
+    }
+  }
+}
+
 TEST(Traces, ShadowsScopeSkeletonGivesTheFullSkeletonsTraces) {
-  std::size_t compared = 0, fewer_arcs = 0, missing_checked = 0;
+  std::size_t compared = 0, fewer_arcs = 0, missing_checked = 0, per_light = 0;
   for (const Case& c : cases()) {
     Skeleton_options o;
     o.scope = Skeleton_scope::shadows;
@@ -635,26 +663,21 @@ TEST(Traces, ShadowsScopeSkeletonGivesTheFullSkeletonsTraces) {
     for (const Degeneracy& d : small.degeneracies) EXPECT_TRUE(full_deg.count(d.kind + ": " + d.description)) << c.name << ": " << d.description;
     EXPECT_LE(small.arcs.size(), c.sk.arcs.size()) << c.name;
     fewer_arcs += small.arcs.size() < c.sk.arcs.size();
-    std::multiset<std::string> full, part;
-    for (const Trace& tr : c.traces) full.insert(trace_content(tr));
-    for (const Trace& tr : traces_on_plane(c.scene, small)) part.insert(trace_content(tr));
-    for (const std::string& k : part) EXPECT_TRUE(full.count(k)) << c.name << ": extra trace " << k;
-    for (const Trace& tr : c.traces) {
-      if (part.count(trace_content(tr))) continue;
-      bool light_feature = false;
-      for (const Feature& f : tr.family) light_feature = light_feature || c.scene.objects[f.object].light;
-      EXPECT_FALSE(light_feature) << c.name << ": missing trace " << trace_content(tr);
-      EXPECT_EQ(tr.type, 3) << c.name << ": missing trace " << trace_content(tr);
-      // And its lines cannot reach a light: at sampled parameters, the line of the family meets
-      // every light's bounding box (if at all) only between its extreme contacts.
-      for (const Rational& t : sample_params(tr)) {
-        ++missing_checked;
-        EXPECT_FALSE(line_reaches_a_light_box(c.scene, tr, t)) << c.name << ": missing trace " << trace_content(tr) << " at t = " << t;
-      }
+    compare_scoped(c, c.traces, small, -1, missing_checked);
+    // With several lights, the scope of one light (`penumbra shadows --light`): its traces.
+    const int nl = static_cast<int>(c.scene.light_indices().size());
+    for (int l = 0; nl > 1 && l < nl; ++l) {
+      o.light = l;
+      const Skeleton one = compute_skeleton(c.scene, o);
+      EXPECT_LE(one.arcs.size(), small.arcs.size()) << c.name;
+      compare_scoped(c, traces_on_plane(c.scene, c.sk, l), one, l, missing_checked);
+      ++per_light;
     }
+    o.light = -1;
     ++compared;
   }
   EXPECT_GE(compared, 20u);
+  EXPECT_GE(per_light, 10u);
   EXPECT_GE(fewer_arcs, compared / 2);  // the scope leaves out something on most scenes
 }
 

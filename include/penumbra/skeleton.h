@@ -150,6 +150,9 @@ struct Skeleton_options {
   int threads = 0;         // 0: all hardware threads. The result does not depend on it.
   bool classical = false;  // also count the nodes of the classical skeleton (Skeleton::classical)
   Skeleton_scope scope = Skeleton_scope::full;
+  // Shadows scope only: the arcs for this light alone (a position in Scene::light_indices(); the
+  // other lights count as occluders), or -1 for every light.
+  int light = -1;
 };
 
 // Product algorithm: vv by enumeration of silhouette vertices, vee from the silhouettes seen from

@@ -325,6 +325,7 @@ Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, co
   Skeleton_options sko;
   sko.threads = threads;
   sko.scope = files.full_skeleton ? Skeleton_scope::full : Skeleton_scope::shadows;
+  sko.light = so.light;  // --light: the skeleton of that light's shadows only
   so.keep_arrangement_curves = files.curves;
   // On a terminal, say what is being computed (long runs take minutes).
   const bool tty = stderr_is_terminal();
