@@ -191,8 +191,9 @@ Vertex_contact vertex_contact(const char* fn, const Scene& scene, const Oriented
 
 }  // namespace
 
-Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
-  const char* fn = "ev_germ";
+namespace {
+// ev germs along the ray and against it (both from one computation of the contacts and sides).
+std::array<Germ, 2> ev_germs_of(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
   check_direction(fn, ray);
   const Polytope& V = shape_of(fn, scene, v, true);
   const Polytope& E = shape_of(fn, scene, e, false);
@@ -234,13 +235,29 @@ Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, con
   const int sE = side_of(E, e, "edge", [&](int i) { return i == edge.v0 || i == edge.v1; });
 
   const bool same_side = sV == sE;
+  const auto germ = [&](bool v_in_front) {
+    if (same_side) return v_in_front ? Germ::ev1 : Germ::ev2;
+    return v_in_front ? Germ::ev3 : Germ::ev4;
+  };
+  // Against the ray, the depth order of the two contacts is reversed; nothing else changes.
   const bool v_in_front = cv.t < ce.t;
-  if (same_side) return v_in_front ? Germ::ev1 : Germ::ev2;
-  return v_in_front ? Germ::ev3 : Germ::ev4;
+  return {germ(v_in_front), germ(!v_in_front)};
+}
+}  // namespace
+
+Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
+  return ev_germs_of("ev_germ", scene, ray, v, e)[0];
 }
 
-Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c) {
-  const char* fn = "eee_germ";
+std::array<Germ, 2> ev_germs(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
+  return ev_germs_of("ev_germs", scene, ray, v, e);
+}
+
+
+
+namespace {
+std::array<Edge_contact, 3> eee_contacts(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& a,
+                                         const Feature& b, const Feature& c) {
   check_direction(fn, ray);
   const std::array<Feature, 3> f = {a, b, c};
   for (const Feature& x : f) shape_of(fn, scene, x, false);
@@ -249,11 +266,13 @@ Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, co
       if (f[i].object == f[j].object)
         fail(fn, describe(scene, f[i]) + " and " + describe(scene, f[j]) +
                      " are on the same object (three distinct objects required)");
-  std::array<Edge_contact, 3> k = {edge_contact(fn, scene, ray, a), edge_contact(fn, scene, ray, b),
-                                   edge_contact(fn, scene, ray, c)};
+  return {edge_contact(fn, scene, ray, a), edge_contact(fn, scene, ray, b), edge_contact(fn, scene, ray, c)};
+}
+
+// The germ looking along d, from the contacts (positions t along d, normals towards the objects).
+Germ eee_decide(const char* fn, std::array<Edge_contact, 3> k, const Vector_3& d) {
   std::sort(k.begin(), k.end(), [](const Edge_contact& x, const Edge_contact& y) { return x.t < y.t; });
   if (k[0].t == k[1].t || k[1].t == k[2].t) fail(fn, "degenerate: two contacts coincide");
-  const Vector_3& d = ray.direction;
   const Vector_3 &nA = k[0].n, &nB = k[1].n, &nC = k[2].n;
   const int dAB = sgn(det3(d, nA, nB));
   const int dBC = sgn(det3(d, nB, nC));
@@ -268,6 +287,20 @@ Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, co
   if (alA == alB) return Germ::eee_V;   // C odd: sign D_AB = -sign D_BC = -sign D_CA
   if (alB == alC) return Germ::eee_F1;  // A odd: sign D_BC = -sign D_AB = -sign D_CA
   return Germ::eee_F2;                  // B odd: sign D_CA = -sign D_AB = -sign D_BC
+}
+}  // namespace
+
+Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c) {
+  return eee_decide("eee_germ", eee_contacts("eee_germ", scene, ray, a, b, c), ray.direction);
+}
+
+std::array<Germ, 2> eee_germs(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c) {
+  const std::array<Edge_contact, 3> k = eee_contacts("eee_germs", scene, ray, a, b, c);
+  // Against the ray: the same contacts and normals (oriented towards their objects), positions
+  // negated, direction reversed.
+  std::array<Edge_contact, 3> r = k;
+  for (Edge_contact& x : r) x.t = -x.t;
+  return {eee_decide("eee_germs", k, ray.direction), eee_decide("eee_germs", r, -ray.direction)};
 }
 
 }  // namespace penumbra

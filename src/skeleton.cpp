@@ -2191,14 +2191,15 @@ void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, c
                   std::vector<Degeneracy>& degeneracies) {
   {
     const Oriented_line fwd = a.sample;
-    const Oriented_line back{a.sample.point, -a.sample.direction};
     try {
       if (a.kind == Arc_kind::ev) {
-        a.germ[0] = ev_germ(scene, fwd, a.features[0], a.features[1]);
-        a.germ[1] = ev_germ(scene, back, a.features[0], a.features[1]);
+        const auto g = ev_germs(scene, fwd, a.features[0], a.features[1]);
+        a.germ[0] = g[0];
+        a.germ[1] = g[1];
       } else {
-        a.germ[0] = eee_germ(scene, fwd, a.features[0], a.features[1], a.features[2]);
-        a.germ[1] = eee_germ(scene, back, a.features[0], a.features[1], a.features[2]);
+        const auto g = eee_germs(scene, fwd, a.features[0], a.features[1], a.features[2]);
+        a.germ[0] = g[0];
+        a.germ[1] = g[1];
       }
       a.germ_known = true;
     } catch (const std::invalid_argument& e) {

@@ -9,7 +9,9 @@
 //    small square around the direction) and (b) of the change of the picture when the origin moves
 //    across the event surface (a grid of directions over a window at the scale of the change).
 //    Nothing of src/germs.cpp is used there: only the scene's vertices and face planes.
+#include "penumbra/generate.h"
 #include "penumbra/germs.h"
+#include "penumbra/skeleton.h"
 #include "penumbra/io.h"
 #include "penumbra/polytope.h"
 #include "test_support.h"
@@ -712,6 +714,38 @@ TEST(Germs, ReversalRules) {
   // type-2 and type-3 germs keep their type.
   EXPECT_EQ(germ_type(reversed_germ(Germ::ev3)), 2);
   EXPECT_EQ(germ_type(reversed_germ(Germ::eee_W)), 3);
+}
+
+// ev_germs / eee_germs (one computation for both orientations) give what two calls of ev_germ /
+// eee_germ with opposite directions give, on the sample lines of every arc of random scenes.
+TEST(Germs, BothOrientationsAtOnceEqualTwoCalls) {
+  std::size_t ev = 0, eee = 0;
+  for (Scene_family fam : {Scene_family::cube, Scene_family::slices, Scene_family::cone}) {
+    Generator_options o;
+    o.family = fam;
+    o.k = 6;
+    o.p = 8;
+    o.seed = 31;
+    const Scene s = generate_scene(o);
+    const Skeleton sk = compute_skeleton(s);
+    for (const Skeleton_arc& a : sk.arcs) {
+      if (!a.germ_known) continue;
+      const Oriented_line fwd = a.sample, back{a.sample.point, -a.sample.direction};
+      if (a.kind == Arc_kind::ev) {
+        const auto g = ev_germs(s, fwd, a.features[0], a.features[1]);
+        EXPECT_EQ(g[0], ev_germ(s, fwd, a.features[0], a.features[1]));
+        EXPECT_EQ(g[1], ev_germ(s, back, a.features[0], a.features[1]));
+        ++ev;
+      } else {
+        const auto g = eee_germs(s, fwd, a.features[0], a.features[1], a.features[2]);
+        EXPECT_EQ(g[0], eee_germ(s, fwd, a.features[0], a.features[1], a.features[2]));
+        EXPECT_EQ(g[1], eee_germ(s, back, a.features[0], a.features[1], a.features[2]));
+        ++eee;
+      }
+    }
+  }
+  EXPECT_GT(ev, 100u);
+  EXPECT_GT(eee, 20u);
 }
 
 namespace {

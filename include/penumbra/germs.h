@@ -21,6 +21,7 @@
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 
+#include <array>
 #include <string>
 
 namespace penumbra {
@@ -58,5 +59,11 @@ Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, con
 // Germ of the tritangent ray meeting edges a, b, c (of three distinct objects), looking along
 // `ray.direction`; the depth order is read from the contacts' positions along the direction.
 Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c);
+
+// The germs looking along the ray and against it ({along, against}): the same as two calls of
+// ev_germ / eee_germ with opposite directions, for the cost of one (the contacts, the planes and
+// their sides do not depend on the orientation; only the depth order does).
+std::array<Germ, 2> ev_germs(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e);
+std::array<Germ, 2> eee_germs(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c);
 
 }  // namespace penumbra
