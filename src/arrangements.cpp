@@ -126,9 +126,16 @@ Exact_coordinate exact_coordinate(const Alg& a) {
   return e;
 }
 
+// Doubles near the point (within 2^-60 of each exact coordinate), for drawing: each coordinate
+// as an algebraic number of its own, approximated by CGAL's univariate root refinement (cheaper
+// than the bivariate refinement behind Xy_coordinate_2::to_double).
 std::array<double, 2> approx(const Point& p) {
-  const auto d = p.xy().to_double();
-  return {d.first, d.second};
+  const auto near = [](const Alg& a) {
+    if (a.is_rational()) return CGAL::to_double(a.rational());
+    const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, 60);
+    return CGAL::to_double((iv.first + iv.second) / 2);
+  };
+  return {near(p.x()), near(p.xy().y())};
 }
 
 }  // namespace
