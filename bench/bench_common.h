@@ -1,7 +1,12 @@
 // Shared by the benchmark binaries: machine description and peak memory.
 #pragma once
 
+#include "penumbra/generate.h"
+
+#include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <iostream>
 #include <string>
 
 namespace penumbra::bench {
@@ -34,6 +39,48 @@ inline const char* build_type() {
 #else
   return "debug";
 #endif
+}
+
+#ifndef PENUMBRA_GIT_COMMIT
+#define PENUMBRA_GIT_COMMIT "unknown"
+#endif
+
+// The options every benchmark binary takes: --family --k --p --seed [--lights] --threads
+// --no-header --commit. `extra(option, next)` handles the binary's own ones (next() reads the
+// option's value) and returns false for an unknown option. Returns false on a bad command line
+// (after printing `usage`); `g.family` is set from --family on success.
+struct Common_args {
+  Generator_options g;
+  std::string family = "cube", commit = PENUMBRA_GIT_COMMIT;
+  int threads = 2;
+  bool header = true;
+};
+inline bool parse_args(int argc, char** argv, const char* prog, bool lights_option, const std::string& usage,
+                       Common_args& c, const std::function<bool(const std::string&, const std::function<std::string()>&)>& extra) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const std::function<std::string()> next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << prog << ": " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--k") c.g.k = std::stoi(next());
+    else if (a == "--p") c.g.p = std::stoi(next());
+    else if (a == "--seed") c.g.seed = std::stoull(next());
+    else if (lights_option && a == "--lights") c.g.lights = std::stoi(next());
+    else if (a == "--family") c.family = next();
+    else if (a == "--threads") c.threads = std::stoi(next());
+    else if (a == "--commit") c.commit = next();
+    else if (a == "--no-header") c.header = false;
+    else if (!extra(a, next)) {
+      std::cerr << "usage: " << prog << " " << usage << "\n";
+      return false;
+    }
+  }
+  c.g.family = parse_family(c.family);
+  return true;
 }
 
 }  // namespace penumbra::bench

@@ -16,10 +16,6 @@
 #include <thread>
 #include <vector>
 
-#ifndef PENUMBRA_GIT_COMMIT
-#define PENUMBRA_GIT_COMMIT "unknown"
-#endif
-
 using namespace penumbra;
 
 namespace {
@@ -29,38 +25,21 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Generator_options g;
-  g.k = 30;
-  g.p = 32;
+  bench::Common_args args;
+  args.g.k = 30;
+  args.g.p = 32;
   long points = 1000000;
-  int threads = 2;
-  std::string family = "cube";
-  bool header = true;
-  std::string commit = PENUMBRA_GIT_COMMIT;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "classify_bench: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--k") g.k = std::stoi(next());
-    else if (a == "--p") g.p = std::stoi(next());
-    else if (a == "--seed") g.seed = std::stoull(next());
-    else if (a == "--family") family = next();
-    else if (a == "--points") points = std::stol(next());
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--no-header") header = false;
-    else if (a == "--commit") commit = next();
-    else {
-      std::cerr << "usage: classify_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] "
-                   "[--threads T] [--no-header] [--commit ID]\n";
-      return 2;
-    }
-  }
-  g.family = parse_family(family);
+  if (!bench::parse_args(argc, argv, "classify_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] [--threads T] [--no-header] [--commit ID]", args,
+                         [&](const std::string& a, const std::function<std::string()>& next) {
+                           if (a == "--points") points = std::stol(next());
+                           else return false;
+                           return true;
+                         }))
+    return 2;
+  Generator_options& g = args.g;
+  const int threads = args.threads;
+  const bool header = args.header;
+  const std::string &family = args.family, &commit = args.commit;
   auto t0 = std::chrono::steady_clock::now();
   const Generated_scene gs = generate_scene_with_centres(g);
   const double t_generate = seconds_since(t0);

@@ -15,45 +15,26 @@
 #include <thread>
 #include <string>
 
-#ifndef PENUMBRA_GIT_COMMIT
-#define PENUMBRA_GIT_COMMIT "unknown"
-#endif
-
 using namespace penumbra;
 
 int main(int argc, char** argv) {
-  Generator_options g;
-  g.k = 10;
-  g.p = 16;
-  int threads = 2, raster = 0;
-  bool header = true, full_skeleton = false;
-  std::string family = "cube", commit = PENUMBRA_GIT_COMMIT;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "shadows_bench: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--k") g.k = std::stoi(next());
-    else if (a == "--p") g.p = std::stoi(next());
-    else if (a == "--seed") g.seed = std::stoull(next());
-    else if (a == "--lights") g.lights = std::stoi(next());
-    else if (a == "--family") family = next();
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--raster") raster = std::stoi(next());
-    else if (a == "--commit") commit = next();
-    else if (a == "--no-header") header = false;
-    else if (a == "--full-skeleton") full_skeleton = true;
-    else {
-      std::cerr << "usage: shadows_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--lights L] "
-                   "[--threads T] [--raster N] [--full-skeleton] [--no-header] [--commit ID]\n";
-      return 2;
-    }
-  }
-  g.family = parse_family(family);
+  bench::Common_args args;
+  args.g.k = 10;
+  args.g.p = 16;
+  int raster = 0;
+  bool full_skeleton = false;
+  if (!bench::parse_args(argc, argv, "shadows_bench", true, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--lights L] [--threads T] [--raster N] [--full-skeleton] [--no-header] [--commit ID]", args,
+                         [&](const std::string& a, const std::function<std::string()>& next) {
+                           if (a == "--raster") raster = std::stoi(next());
+                           else if (a == "--full-skeleton") full_skeleton = true;
+                           else return false;
+                           return true;
+                         }))
+    return 2;
+  Generator_options& g = args.g;
+  const int threads = args.threads;
+  const bool header = args.header;
+  const std::string &family = args.family, &commit = args.commit;
   const Scene scene = generate_scene(g);
   Skeleton_options so;
   so.threads = threads;

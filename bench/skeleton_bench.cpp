@@ -10,44 +10,26 @@
 #include <string>
 #include <thread>
 
-#ifndef PENUMBRA_GIT_COMMIT
-#define PENUMBRA_GIT_COMMIT "unknown"
-#endif
-
 using namespace penumbra;
 
 int main(int argc, char** argv) {
-  Generator_options g;
-  g.k = 10;
-  g.p = 16;
-  int threads = 2;
-  bool header = true, brute = false, classical = false;
-  std::string family = "cube", commit = PENUMBRA_GIT_COMMIT;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "skeleton_bench: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--k") g.k = std::stoi(next());
-    else if (a == "--p") g.p = std::stoi(next());
-    else if (a == "--seed") g.seed = std::stoull(next());
-    else if (a == "--family") family = next();
-    else if (a == "--threads") threads = std::stoi(next());
-    else if (a == "--commit") commit = next();
-    else if (a == "--no-header") header = false;
-    else if (a == "--brute-force") brute = true;
-    else if (a == "--classical") classical = true;
-    else {
-      std::cerr << "usage: skeleton_bench [--family cube|slices|cone] [--k K] [--p P] [--seed S] [--threads T] "
-                   "[--brute-force] [--classical] [--no-header] [--commit ID]\n";
-      return 2;
-    }
-  }
-  g.family = parse_family(family);
+  bench::Common_args args;
+  args.g.k = 10;
+  args.g.p = 16;
+  bool brute = false, classical = false;
+  if (!bench::parse_args(argc, argv, "skeleton_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--threads T] [--brute-force] [--classical] [--no-header] [--commit ID]", args,
+                         [&](const std::string& a, const std::function<std::string()>& next) {
+                           (void)next;
+                           if (a == "--brute-force") brute = true;
+                           else if (a == "--classical") classical = true;
+                           else return false;
+                           return true;
+                         }))
+    return 2;
+  Generator_options& g = args.g;
+  const int threads = args.threads;
+  const bool header = args.header;
+  const std::string &family = args.family, &commit = args.commit;
   const auto t0 = std::chrono::steady_clock::now();
   const Scene scene = generate_scene(g);
   const double t_generate = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -2,6 +2,7 @@
 // disjointness, the layouts of the three families, the choice of lights, determinism and
 // option checking.
 #include "penumbra/generate.h"
+#include "test_support.h"
 
 #include "penumbra/io.h"
 #include "penumbra/separation.h"
@@ -32,13 +33,7 @@ const char* const GOLDEN_TINY =
     "v 300139631/107326050 1311710167/429304200 5796923/2146521\n";
 
 Generator_options options(Scene_family f, int k, int p, std::uint64_t seed, int lights = 1) {
-  Generator_options o;
-  o.family = f;
-  o.k = k;
-  o.p = p;
-  o.seed = seed;
-  o.lights = lights;
-  return o;
+  return penumbra::testing::generator_options(f, k, p, seed, lights);
 }
 
 std::string describe(const Generator_options& o) {

@@ -321,13 +321,7 @@ void check_stats(const Computed& c, const std::string& what) {
 
 // A generated scene of the paper's families.
 Scene generated(Scene_family family, int k, int p, std::uint64_t seed, int lights) {
-  Generator_options o;
-  o.family = family;
-  o.k = k;
-  o.p = p;
-  o.seed = seed;
-  o.lights = lights;
-  return generate_scene(o);
+  return generate_scene(penumbra::testing::generator_options(family, k, p, seed, lights));
 }
 
 // Returns how many side marks were checked against the classifier.

@@ -10,6 +10,16 @@
 
 namespace penumbra::testing {
 
+Generator_options generator_options(Scene_family family, int k, int p, std::uint64_t seed, int lights) {
+  Generator_options o;
+  o.family = family;
+  o.k = k;
+  o.p = p;
+  o.seed = seed;
+  o.lights = lights;
+  return o;
+}
+
 std::string data(const std::string& name) { return std::string(PENUMBRA_TEST_DATA) + "/" + name; }
 
 Scene load(const std::string& name) { return read_scene(data(name)); }

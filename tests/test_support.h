@@ -1,10 +1,12 @@
 // Test helpers: test data paths, an independent brute-force visibility oracle, running the CLI.
 #pragma once
 
+#include "penumbra/generate.h"
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 #include "penumbra/view.h"
 
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -13,6 +15,9 @@ namespace penumbra::testing {
 
 std::string data(const std::string& name);  // path of tests/data/NAME
 Scene load(const std::string& name);        // read_scene(data(name))
+
+// Options of a generated scene of the paper's families.
+Generator_options generator_options(Scene_family family, int k, int p, std::uint64_t seed, int lights = 1);
 
 // Brute force, independent of View_classifier: many exact points l of the light's faces that
 // face q, and for each an exact segment/polytope test of [q, l) against every other object.
