@@ -527,43 +527,65 @@ struct Builder {
         }
   }
 
-  void vee_candidate(int A, int v, int B, int e1, int C, int e2) {
-    const V3<Rational>& pv = g[A].vertices[v];
-    const auto& [a1, u1] = g[B].edges[e1];
-    const auto& [a2, u2] = g[C].edges[e2];
-    const V3<Rational> n1 = detail::cross(u1, detail::sub(a1, pv));
-    const V3<Rational> n2 = detail::cross(u2, detail::sub(a2, pv));
-    const V3<Rational> d = detail::cross(n1, n2);
-    const std::vector<Feature> fs{{A, true, v}, {B, false, e1}, {C, false, e2}};
-    if (detail::is_zero(d)) {
-      if (!detail::is_zero(n1) && !detail::is_zero(n2))
-        degenerate("vee-coplanar", fs, "the vertex and both edge lines are coplanar");
-      return;
-    }
+  // What a vee candidate is: 0 not a node, 1 a node, 2..4 degenerate (coplanar, through an edge's
+  // endpoint, in a face plane). Templated to run first in interval arithmetic.
+  enum Vee_status { vee_none = 0, vee_node, vee_coplanar, vee_at_end, vee_in_face };
+  template <class NT>
+  int vee_status(int A, int v, int B, int e1, int C, int e2, std::vector<int>& order) const {
+    const V3<NT>& pv = vert<NT>(A, v);
+    const auto& [a1, u1] = edge_of<NT>(B, e1);
+    const auto& [a2, u2] = edge_of<NT>(C, e2);
+    const V3<NT> n1 = detail::cross(u1, detail::sub(a1, pv));
+    const V3<NT> n2 = detail::cross(u2, detail::sub(a2, pv));
+    const V3<NT> d = detail::cross(n1, n2);
+    if (detail::is_zero(d)) return !detail::is_zero(n1) && !detail::is_zero(n2) ? vee_coplanar : vee_none;
     const auto s1 = detail::meet_parameter(pv, d, a1, u1);
     const auto s2 = detail::meet_parameter(pv, d, a2, u2);
-    if (!s1 || !s2) return;  // parallel to an edge: the line meets it at infinity
-    if (*s1 < 0 || *s1 > 1 || *s2 < 0 || *s2 > 1) return;
-    const V3<Rational> c1 = detail::add(a1, detail::scale(u1, *s1));
-    const V3<Rational> c2 = detail::add(a2, detail::scale(u2, *s2));
+    if (!s1 || !s2) return vee_none;  // parallel to an edge: the line meets it at infinity
+    if (*s1 < 0 || *s1 > 1 || *s2 < 0 || *s2 > 1) return vee_none;
     const int tv = detail::vertex_tangency(g, A, v, d);
-    if (tv > 0) return;
+    if (tv > 0) return vee_none;
     const bool at_end = *s1 == 0 || *s1 == 1 || *s2 == 0 || *s2 == 1;
     const int t1 = at_end ? -1 : detail::edge_tangency(scene, g, B, e1, d);
     const int t2 = at_end ? -1 : detail::edge_tangency(scene, g, C, e2, d);
-    if (t1 > 0 || t2 > 0) return;
-    std::vector<Contact_point<Rational>> c{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}};
+    if (t1 > 0 || t2 > 0) return vee_none;
+    const V3<NT> c1 = detail::add(a1, detail::scale(u1, *s1));
+    const V3<NT> c2 = detail::add(a2, detail::scale(u2, *s2));
+    if (!free_span(std::vector<Contact_point<NT>>{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}}, d, &order))
+      return vee_none;
+    if (at_end) return vee_at_end;
+    if (tv == 0 || t1 == 0 || t2 == 0) return vee_in_face;
+    return vee_node;
+  }
+
+  void vee_candidate(int A, int v, int B, int e1, int C, int e2) {
     std::vector<int> order;
-    if (!free_span(c, d, &order)) return;
-    if (at_end) {
+    const int st = filtered([&](auto nt) { return vee_status<decltype(nt)>(A, v, B, e1, C, e2, order); });
+    if (st == vee_none) return;
+    const std::vector<Feature> fs{{A, true, v}, {B, false, e1}, {C, false, e2}};
+    if (st == vee_coplanar) {
+      degenerate("vee-coplanar", fs, "the vertex and both edge lines are coplanar");
+      return;
+    }
+    if (st == vee_at_end) {
       degenerate("vee-through-second-vertex", fs, "a free line through a vertex and two edges passes through an edge's endpoint");
       return;
     }
-    if (tv == 0 || t1 == 0 || t2 == 0) {
+    if (st == vee_in_face) {
       degenerate("vee-in-face-plane", fs, "a free line through a vertex and two edges lies in a face plane");
       return;
     }
-    add_node(Node_kind::vee, fs, c, order, pv, d, 0);
+    // A node: its exact line and contacts.
+    const V3<Rational>& pv = g[A].vertices[v];
+    const auto& [a1, u1] = g[B].edges[e1];
+    const auto& [a2, u2] = g[C].edges[e2];
+    const V3<Rational> d = detail::cross(detail::cross(u1, detail::sub(a1, pv)), detail::cross(u2, detail::sub(a2, pv)));
+    const Rational s1 = *detail::meet_parameter(pv, d, a1, u1);
+    const Rational s2 = *detail::meet_parameter(pv, d, a2, u2);
+    const V3<Rational> c1 = detail::add(a1, detail::scale(u1, s1));
+    const V3<Rational> c2 = detail::add(a2, detail::scale(u2, s2));
+    add_node(Node_kind::vee, fs, std::vector<Contact_point<Rational>>{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}},
+             order, pv, d, 0);
   }
 
   // ---- eeee --------------------------------------------------------------------------------
@@ -1810,11 +1832,12 @@ struct Builder {
   // ---- the product algorithm ---------------------------------------------------------------
   // Sign of the face planes of object B at point p (interval filter, exact fallback).
   int face_side(int B, int f, const V3<Rational>& p, const V3<Interval>& ip) const {
-    const auto& [n, c] = g[B].halfspaces[f];
     try {
       CGAL::Protect_FPU_rounding<true> guard;
-      return detail::sgn(detail::dot(ip, to_iv(n)) + to_interval(c));
+      const auto& [in, ic] = g[B].ihalfspaces[f];
+      return detail::sgn(detail::dot(ip, in) + ic);
     } catch (const CGAL::Uncertain_conversion_exception&) {
+      const auto& [n, c] = g[B].halfspaces[f];
       return detail::sgn(detail::dot(p, n) + c);
     }
   }
@@ -1910,13 +1933,50 @@ struct Builder {
       }
       for (int b : verts) vv_pair(A, v, B, b);
     }
+    // The planes through v and each silhouette edge (interval normals), once per object.
+    std::vector<std::vector<V3<Interval>>> normals(k);
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      for (int B = 0; B < k; ++B)
+        for (int e : sil[B]) {
+          const auto& [e0, u] = g[B].iedges[e];
+          normals[B].push_back(detail::cross(u, detail::sub(e0, ipv)));
+        }
+    }
+    std::vector<signed char> sides_bc, sides_cb;
     for (int B = 0; B < k; ++B) {
       if (B == A || sil[B].empty()) continue;
       for (int C = B + 1; C < k; ++C) {
         if (C == A || sil[C].empty() || !objects_wanted(A, B, C) || !cones_overlap_maybe(ipv, B, C)) continue;
-        for (int e1 : sil[B])
-          for (int e2 : sil[C])
+        // A line through v, e1 and e2 lies in the plane of v and e1, so e2 must meet that plane
+        // (and e1 the plane of v and e2): a cheap certain rejection of most edge pairs.
+        plane_sides(ipv, normals[B], C, sil[C], sides_bc);
+        plane_sides(ipv, normals[C], B, sil[B], sides_cb);
+        for (std::size_t i = 0; i < sil[B].size(); ++i)
+          for (std::size_t j = 0; j < sil[C].size(); ++j) {
+            if (!sides_bc[i * sil[C].size() + j] || !sides_cb[j * sil[B].size() + i]) continue;
+            const int e1 = sil[B][i], e2 = sil[C][j];
             if (vee_maybe(A, v, B, e1, C, e2) && vee_wanted(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
+          }
+      }
+    }
+  }
+
+  // For each plane (through p, with the given interval normals) and each edge of `sil` (edges
+  // of object C): 0 when the edge certainly misses the plane (both ends strictly on one side),
+  // 1 otherwise. Row-major: planes x edges.
+  void plane_sides(const V3<Interval>& ip, const std::vector<V3<Interval>>& normals, int C, const std::vector<int>& sil,
+                   std::vector<signed char>& out) const {
+    const Polytope& P = scene.objects[C].shape;
+    out.assign(normals.size() * sil.size(), 1);
+    CGAL::Protect_FPU_rounding<true> guard;
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      const V3<Interval>& n = normals[i];
+      for (std::size_t j = 0; j < sil.size(); ++j) {
+        const Edge& e = P.edges[sil[j]];
+        const Interval h0 = detail::dot(n, detail::sub(g[C].ivertices[e.v0], ip));
+        const Interval h1 = detail::dot(n, detail::sub(g[C].ivertices[e.v1], ip));
+        if ((h0.inf() > 0 && h1.inf() > 0) || (h0.sup() < 0 && h1.sup() < 0)) out[i * sil.size() + j] = 0;
       }
     }
   }

@@ -459,6 +459,38 @@ Interval_polygon shadow_polygon(const Polytope& X, const Point_3& l) {
   return out;
 }
 
+// The shadow on z = 0 of an object X that reaches above and below the point light l: the plane
+// points x with the segment [x, l] meeting X, which is the section by z = 0 of the cone from l
+// over X (every point of X lies above z = 0, so the cone's points on z = 0 lie beyond X from l).
+// The cone is bounded by the planes through l and X's silhouette edges seen from l; each gives
+// a side. Unbounded, so its box is the whole plane. Empty optional when l lies in a face plane
+// of X (the silhouette is not determined by signs: the caller gives up on this point).
+std::optional<Interval_polygon> cone_shadow(const Polytope& X, const Point_3& l) {
+  std::vector<int> sees(X.faces.size());
+  for (std::size_t f = 0; f < X.faces.size(); ++f) {
+    sees[f] = static_cast<int>(X.faces[f].plane.oriented_side(l));
+    if (sees[f] == 0) return std::nullopt;
+  }
+  Interval_polygon out;
+  out.x = out.y = Interval::largest();
+  for (const Edge& e : X.edges) {
+    if (sees[e.face_left] == sees[e.face_right]) continue;
+    const Point_3& a = X.vertices[e.v0];
+    const Point_3& b = X.vertices[e.v1];
+    const Vector_3 n = CGAL::cross_product(a - l, b - l);
+    int side = 0;
+    for (const Point_3& w : X.vertices)
+      if ((side = CGAL::sign(n * (w - l))) != 0) break;
+    if (side == 0) return std::nullopt;
+    // X, and the cone, are where side n.(p - l) >= 0; on z = 0 the side (inside where
+    // A x + B y + C <= 0) is -side (n_x x + n_y y - n.l).
+    const Rational A = -side * n.x(), B = -side * n.y(), C = side * (n * (l - CGAL::ORIGIN));
+    out.sides.push_back({to_interval(A), to_interval(B), to_interval(C)});
+  }
+  if (out.sides.empty()) return std::nullopt;
+  return out;
+}
+
 // Certainly disjoint from the closed polygon / certainly inside its interior (false: unknown).
 bool box_outside(const Interval_polygon& P, const Interval& x, const Interval& y) {
   if (x.sup() < P.x.inf() || x.inf() > P.x.sup() || y.sup() < P.y.inf() || y.inf() > P.y.sup()) return true;
@@ -505,8 +537,12 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
           below = below && v.z() < l.z();
           above = above && v.z() > l.z();
         }
-        if (below) sh.polygons.push_back(shadow_polygon(X, l));
-        else if (!above) sh.complete = false;  // straddles the point's height: unbounded shadow
+        if (below) {
+          sh.polygons.push_back(shadow_polygon(X, l));
+        } else if (!above) {  // straddles the point's height: an unbounded shadow
+          if (auto cone = cone_shadow(X, l)) sh.polygons.push_back(std::move(*cone));
+          else sh.complete = false;
+        }
       }
     });
   }
