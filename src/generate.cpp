@@ -204,28 +204,25 @@ std::vector<Centre> cone_centres(Rng& rng, const Generator_options& opt) {
 
 // ---- points on the unit sphere -----------------------------------------------------------------
 
-constexpr i64 kDir = 1024;  // integer directions in the shell kDir/2 <= |v| <= kDir
+constexpr i64 kNorm = 1048573;  // prime, 2^20 - 3: points on the unit sphere are integers / kNorm
 
-// A rational point exactly on the unit sphere, as (x, y, z) / d in lowest common terms.
+// A rational point exactly on the unit sphere, as (x, y, z) / d (d = kNorm).
 using Unit_point = std::array<i64, 4>;
 
 Unit_point random_unit_point(Rng& rng) {
+  // A random integer quaternion q = a + b i + c j + d k of norm a^2 + b^2 + c^2 + d^2 = kNorm
+  // (uniform among those: (a, b, c) uniform in the cube, kept when the rest is a square), and
+  // the rotation of i by q: (a^2 + b^2 - c^2 - d^2, 2 (b c + a d), 2 (b d - a c)), of length
+  // kNorm. Every point has the denominator kNorm.
+  const i64 r = isqrt(kNorm);
   for (;;) {
-    const i64 a = rng.between(-kDir, kDir), b = rng.between(-kDir, kDir), c = rng.between(-kDir, kDir);
-    const i64 nn = a * a + b * b + c * c;
-    if (nn > kDir * kDir || 4 * nn < kDir * kDir) continue;
-    const i64 n = isqrt(nn);
-    // Stereographic parameters s = a / m, t = b / m, projecting from the pole opposite to the
-    // direction: m = n + |c| >= n > 0, so no division by zero.
-    const i64 m = n + (c >= 0 ? c : -c);
-    const i64 ab = a * a + b * b;
-    const i64 d = ab + m * m;
-    const i64 zs = c >= 0 ? m * m - ab : ab - m * m;
-    Unit_point u{2 * a * m, 2 * b * m, zs, d};
-    i64 g = std::gcd(std::gcd(u[0], u[1]), std::gcd(u[2], u[3]));
-    if (g < 0) g = -g;
-    for (i64& x : u) x /= g;
-    return u;
+    const i64 a = rng.between(-r, r), b = rng.between(-r, r), c = rng.between(-r, r);
+    const i64 rest = kNorm - a * a - b * b - c * c;
+    if (rest < 0) continue;
+    i64 d = isqrt(rest);
+    if (d * d != rest) continue;
+    if (d != 0 && rng.below(2) == 0) d = -d;
+    return Unit_point{a * a + b * b - c * c - d * d, 2 * (b * c + a * d), 2 * (b * d - a * c), kNorm};
   }
 }
 

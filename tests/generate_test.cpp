@@ -23,14 +23,15 @@ namespace penumbra {
 namespace {
 
 // Output of generate_scene_with_centres(cube, k=2, p=4, seed=1): both centres, then the sorted
-// vertices of S0.
+// vertices of S0 (checked by hand: each vertex minus its centre is an integer vector over
+// N = 1048573 of length exactly N).
 const char* const GOLDEN_TINY =
     "c 111/50 527/200 2\n"
     "c 1501/1000 2269/1000 5787/1000\n"
-    "v 215708627/126467850 934344739/505871400 4202869/2529357\n"
-    "v 139857663/68869150 858278041/275476600 1575348/1377383\n"
-    "v 214322721/82150550 812412797/328602200 1796133/1643011\n"
-    "v 300139631/107326050 1311710167/429304200 5796923/2146521\n";
+    "v 89948553/52428650 403127571/209714600 1585994/1048573\n"
+    "v 93257853/52428650 740467571/209714600 2152486/1048573\n"
+    "v 102533853/52428650 676205971/209714600 1296698/1048573\n"
+    "v 134076553/52428650 545455571/209714600 1110674/1048573\n";
 
 Generator_options options(Scene_family f, int k, int p, std::uint64_t seed, int lights = 1) {
   return penumbra::testing::generator_options(f, k, p, seed, lights);
@@ -110,6 +111,9 @@ Generated_scene check_common(const Generator_options& opt) {
       EXPECT_GT(v.z(), Rational(0)) << o.name;
       EXPECT_GE(v.z(), Rational(1)) << o.name;  // lowest sphere point is at z >= 1
       distinct.emplace(v.x(), v.y(), v.z());
+      // One common denominator: every coordinate times 1000 N is an integer (N = 2^20 - 3).
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ((v[k] * Rational(1000LL * 1048573LL)).denominator(), CGAL::Gmpz(1)) << o.name << " coordinate " << k;
     }
     EXPECT_EQ(static_cast<int>(distinct.size()), opt.p) << o.name << " has repeated vertices";
     check_structure(o.shape, o.name);

@@ -224,13 +224,13 @@ TEST(Skeleton, LocalStructureOnRandomScenes) {
   {
     // A scene known to have lines tangent to four objects along edges (found by search).
     Generator_options g;
-    g.k = 7;
+    g.k = 5;
     g.p = 6;
-    g.seed = 2;
+    g.seed = 8;
     const Scene s = generate_scene(g);
     const Skeleton sk = brute_force_skeleton(s);
     EXPECT_TRUE(sk.degeneracies.empty());
-    check_local_structure(s, sk, "cube k=7 p=6 seed 2");
+    check_local_structure(s, sk, "cube k=5 p=6 seed 8");
     eeee += sk.stats().eeee;
     nodes += sk.nodes.size();
   }
@@ -401,7 +401,9 @@ TEST(Skeleton, GermTypesAgreeWithTheClassifiersLocalView) {
       const Skeleton sk = compute_skeleton(s);
       const View_classifier vc(s);
       const int light = vc.lights()[0];
-      const Rational r(1, 1000), delta(1, 10000000);
+      // The local window must be small against the configuration (other visible parts of the
+      // light must stay out of it): 10^-6 in projected coordinates, offsets of 10^-10.
+      const Rational r(1, 1000000), delta(1, 10000000000LL);
       for (const Skeleton_arc& a : sk.arcs) {
         if (!a.germ_known || a.up < 0 || !(a.tangent_to_light || a.ends_on_light)) continue;
         const Vector_3 D = a.up == 0 ? a.sample.direction : -a.sample.direction;
@@ -460,7 +462,7 @@ TEST(Skeleton, GermTypesAgreeWithTheClassifiersLocalView) {
         const std::string what = std::string(fam) + " seed " + std::to_string(seed) + ": " +
                                  arc_descriptor(s, sk, a) + " " + germ_name(a.germ[a.up]);
         if (a.relevant_a) {
-          EXPECT_TRUE((lp == L::hidden && lm == L::partly) || (lp == L::partly && lm == L::hidden)) << what;
+          EXPECT_TRUE((lp == L::hidden && lm == L::partly) || (lp == L::partly && lm == L::hidden)) << what << " lp " << int(lp) << " lm " << int(lm);
           ++checked_a;
         } else if (a.relevant_b) {
           EXPECT_TRUE((lp == L::fully && lm == L::partly) || (lp == L::partly && lm == L::fully)) << what;

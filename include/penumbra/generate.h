@@ -1,14 +1,17 @@
 // penumbra/generate.h -- the paper's random test scenes: k disjoint "random spheres" above Pi.
 //
 // Concept: object i is the convex hull of p distinct random points lying EXACTLY on the unit
-// sphere around a rational centre c_i. The points are rational: an integer direction (a, b, c)
-// drawn uniformly in a spherical shell by rejection is mapped through its integer-sqrt norm n
-// to the stereographic parameters s = a/m, t = b/m with m = n + |c| (projecting from the pole
-// opposite to the direction, so m >= n > 0 and no redraw is needed), and (s, t) to the sphere by
-// the inverse stereographic projection, i.e. the Pythagorean quadruple
-//   (2 a m, 2 b m, sgn(c) (m^2 - a^2 - b^2)) / (a^2 + b^2 + m^2),   sgn(0) = +1,
-// which is exactly on the unit sphere. Points on a sphere are in convex position, so every
-// object has exactly p hull vertices.
+// sphere around a rational centre c_i. The points are rational with one common denominator
+// N = 1048573 (the prime 2^20 - 3): a random integer quaternion q = a + b i + c j + d k of norm
+// a^2 + b^2 + c^2 + d^2 = N (uniform among them: (a, b, c) uniform in the cube |a|, |b|, |c| <=
+// floor(sqrt(N)), kept when N - a^2 - b^2 - c^2 is a square d^2, the sign of d a fair coin)
+// rotates i to the integer vector
+//   (a^2 + b^2 - c^2 - d^2, 2 (b c + a d), 2 (b d - a c)),   of length exactly N,
+// so the point c_i + that / N is exactly on the unit sphere. Points on a sphere are in convex
+// position, so every object has exactly p hull vertices. All coordinates of a scene have
+// denominators dividing 1000 N, as input read from decimal files shares a power of ten: the
+// exact arithmetic downstream works on numbers about half the size that per-point denominators
+// would give (measured: the skeleton of cube k = 30, p = 32 twice as fast).
 // Invariants (exact): the scene passes validate_scene; centres are multiples of 1/1000 and
 // pairwise at squared distance > 4 + 1/10 (strictly disjoint balls, hence disjoint hulls);
 // the receiving plane is the default z = 0 and the lowest centre has z = 2, so every vertex has
