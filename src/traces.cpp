@@ -95,44 +95,35 @@ void make_primitive(std::array<Rational, 6>& c) {
   for (int i = 0; i < 6; ++i) c[i] = Rational(sign < 0 ? -(n[i] / g) : n[i] / g);
 }
 
-// Null vector of the conic through the points (x_i, y_i), or of the line when they are collinear.
-// Returns false when the points do not determine a unique conic (rank < 5).
-bool conic_through(const std::vector<std::pair<Rational, Rational>>& pts, std::array<Rational, 6>& out) {
-  std::vector<std::array<Rational, 6>> m;
-  for (const auto& [x, y] : pts) m.push_back({x * x, y * y, x * y, x, y, Rational(1)});
-  // Row reduction.
-  const int rows = static_cast<int>(m.size());
-  std::vector<int> pivot_col;
-  int r = 0;
-  for (int col = 0; col < 6 && r < rows; ++col) {
-    int p = -1;
-    for (int i = r; i < rows; ++i)
-      if (m[i][col] != 0) {
-        p = i;
-        break;
-      }
-    if (p < 0) continue;
-    std::swap(m[p], m[r]);
-    const Rational inv = Rational(1) / m[r][col];
-    for (int j = 0; j < 6; ++j) m[r][j] *= inv;
-    for (int i = 0; i < rows; ++i)
-      if (i != r && m[i][col] != 0) {
-        const Rational f = m[i][col];
-        for (int j = 0; j < 6; ++j) m[i][j] -= f * m[r][j];
-      }
-    pivot_col.push_back(col);
-    ++r;
+// The implicit equation of the curve t -> (X / W, Y / W) of degree 2 (r, s, t, u, v, w as in
+// Trace::conic): the resultant in t of X - x W and Y - y W. With a_i = X_i - x W_i and
+// b_i = Y_i - y W_i, the brackets a_i b_j - a_j b_i are linear in (x, y) and the resultant of two
+// quadratics is [20]^2 - [21] [10]. False when it is identically zero or a squared line (a
+// parametrization that runs twice over a line), which the caller handles as a line.
+bool conic_of_parametrization(const Poly_t& X, const Poly_t& Y, const Poly_t& W, std::array<Rational, 6>& out) {
+  using Lin = std::array<Rational, 3>;  // c + p x + q y
+  const auto bracket = [&](int i, int j) -> Lin {
+    return {X.c[i] * Y.c[j] - X.c[j] * Y.c[i], W.c[j] * Y.c[i] - W.c[i] * Y.c[j], X.c[j] * W.c[i] - X.c[i] * W.c[j]};
+  };
+  const auto times = [](const Lin& a, const Lin& b) -> std::array<Rational, 6> {
+    return {a[1] * b[1], a[2] * b[2], a[1] * b[2] + a[2] * b[1], a[0] * b[1] + a[1] * b[0], a[0] * b[2] + a[2] * b[0], a[0] * b[0]};
+  };
+  const Lin b20 = bracket(2, 0), b21 = bracket(2, 1), b10 = bracket(1, 0);
+  const std::array<Rational, 6> sq = times(b20, b20), pr = times(b21, b10);
+  bool zero = true;
+  for (int i = 0; i < 6; ++i) {
+    out[i] = sq[i] - pr[i];
+    zero = zero && out[i] == 0;
   }
-  if (r != 5) return false;
-  int free_col = -1;
-  for (int col = 0; col < 6; ++col)
-    if (std::find(pivot_col.begin(), pivot_col.end(), col) == pivot_col.end()) free_col = col;
-  std::array<Rational, 6> v;
-  for (auto& x : v) x = 0;
-  v[free_col] = 1;
-  for (int i = 0; i < 5; ++i) v[pivot_col[i]] = -m[i][free_col];
-  out = v;
-  return true;
+  if (zero) return false;
+  // A squared line: the symmetric matrix of the form has rank 1 (every 2 x 2 minor vanishes).
+  const Rational M[3][3] = {{2 * out[0], out[2], out[3]}, {out[2], 2 * out[1], out[4]}, {out[3], out[4], 2 * out[5]}};
+  bool rank1 = true;
+  for (int i = 0; i < 3 && rank1; ++i)
+    for (int j = i + 1; j < 3 && rank1; ++j)
+      for (int k = 0; k < 3 && rank1; ++k)
+        for (int l = k + 1; l < 3 && rank1; ++l) rank1 = M[i][k] * M[j][l] - M[i][l] * M[j][k] == 0;
+  return !rank1;
 }
 
 std::string family_name(const Scene& scene, const std::vector<Feature>& fam) {
@@ -375,7 +366,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       }
     }
     std::array<Rational, 6> c;
-    if (deg == 2 && pts.size() >= 6 && conic_through(pts, c)) {
+    if (deg == 2 && pts.size() >= 6 && conic_of_parametrization(base.X, base.Y, base.W, c)) {
       base.linear = false;
     } else {
       // A line: through two distinct trace points.
