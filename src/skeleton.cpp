@@ -1943,6 +1943,24 @@ struct Builder {
           normals[B].push_back(detail::cross(u, detail::sub(e0, ipv)));
         }
     }
+    // The distinct end vertices of each silhouette, and each silhouette edge's two ends among them.
+    std::vector<std::vector<int>> sil_verts(k);
+    std::vector<std::vector<std::pair<int, int>>> sil_ends(k);
+    for (int C = 0; C < k; ++C) {
+      const Polytope& P = scene.objects[C].shape;
+      std::vector<int> local(P.vertices.size(), -1);
+      const auto at = [&](int w) {
+        if (local[w] < 0) {
+          local[w] = static_cast<int>(sil_verts[C].size());
+          sil_verts[C].push_back(w);
+        }
+        return local[w];
+      };
+      for (int e : sil[C]) {
+        const int a = at(P.edges[e].v0);
+        sil_ends[C].emplace_back(a, at(P.edges[e].v1));
+      }
+    }
     std::vector<signed char> sides_bc, sides_cb;
     for (int B = 0; B < k; ++B) {
       if (B == A || sil[B].empty()) continue;
@@ -1950,8 +1968,8 @@ struct Builder {
         if (C == A || sil[C].empty() || !objects_wanted(A, B, C) || !cones_overlap_maybe(ipv, B, C)) continue;
         // A line through v, e1 and e2 lies in the plane of v and e1, so e2 must meet that plane
         // (and e1 the plane of v and e2): a cheap certain rejection of most edge pairs.
-        plane_sides(ipv, normals[B], C, sil[C], sides_bc);
-        plane_sides(ipv, normals[C], B, sil[B], sides_cb);
+        plane_sides(ipv, normals[B], C, sil_verts[C], sil_ends[C], sides_bc);
+        plane_sides(ipv, normals[C], B, sil_verts[B], sil_ends[B], sides_cb);
         for (std::size_t i = 0; i < sil[B].size(); ++i)
           for (std::size_t j = 0; j < sil[C].size(); ++j) {
             if (!sides_bc[i * sil[C].size() + j] || !sides_cb[j * sil[B].size() + i]) continue;
@@ -1962,21 +1980,27 @@ struct Builder {
     }
   }
 
-  // For each plane (through p, with the given interval normals) and each edge of `sil` (edges
-  // of object C): 0 when the edge certainly misses the plane (both ends strictly on one side),
-  // 1 otherwise. Row-major: planes x edges.
-  void plane_sides(const V3<Interval>& ip, const std::vector<V3<Interval>>& normals, int C, const std::vector<int>& sil,
-                   std::vector<signed char>& out) const {
-    const Polytope& P = scene.objects[C].shape;
-    out.assign(normals.size() * sil.size(), 1);
+  // For each plane (through p, with the given interval normals) and each silhouette edge of
+  // object C (given by its two ends among the vertices `verts`): 0 when the edge certainly misses
+  // the plane (both ends strictly on one side), 1 otherwise. Row-major: planes x edges.
+  void plane_sides(const V3<Interval>& ip, const std::vector<V3<Interval>>& normals, int C, const std::vector<int>& verts,
+                   const std::vector<std::pair<int, int>>& ends, std::vector<signed char>& out) const {
+    out.assign(normals.size() * ends.size(), 1);
+    thread_local std::vector<signed char> side;  // +1, -1, 0 unsure
+    side.resize(verts.size());
+    thread_local std::vector<V3<Interval>> rel;
+    rel.resize(verts.size());
     CGAL::Protect_FPU_rounding<true> guard;
+    for (std::size_t w = 0; w < verts.size(); ++w) rel[w] = detail::sub(g[C].ivertices[verts[w]], ip);
     for (std::size_t i = 0; i < normals.size(); ++i) {
       const V3<Interval>& n = normals[i];
-      for (std::size_t j = 0; j < sil.size(); ++j) {
-        const Edge& e = P.edges[sil[j]];
-        const Interval h0 = detail::dot(n, detail::sub(g[C].ivertices[e.v0], ip));
-        const Interval h1 = detail::dot(n, detail::sub(g[C].ivertices[e.v1], ip));
-        if ((h0.inf() > 0 && h1.inf() > 0) || (h0.sup() < 0 && h1.sup() < 0)) out[i * sil.size() + j] = 0;
+      for (std::size_t w = 0; w < verts.size(); ++w) {
+        const Interval h = detail::dot(n, rel[w]);
+        side[w] = h.inf() > 0 ? 1 : h.sup() < 0 ? -1 : 0;
+      }
+      for (std::size_t j = 0; j < ends.size(); ++j) {
+        const signed char a = side[ends[j].first], b = side[ends[j].second];
+        if (a != 0 && a == b) out[i * ends.size() + j] = 0;
       }
     }
   }

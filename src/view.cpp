@@ -1,6 +1,7 @@
 #include "penumbra/view.h"
 
 #include "penumbra/separation.h"
+#include "parallel.h"
 
 #include <CGAL/FPU.h>
 
@@ -463,10 +464,12 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
   for (int l : lights_) {
     Impl::Light L;
     L.object = l;
-    for (int o = 0; o < k; ++o) {
-      if (o == l) continue;
-      Impl::Pair p;
-      p.object = o;
+    for (int o = 0; o < k; ++o)
+      if (o != l) L.pairs.emplace_back().object = o;
+    // The pairs are independent (exact rationals and intervals only): on all cores.
+    detail::parallel_for(L.pairs.size(), [&](std::size_t i) {
+      Impl::Pair& p = L.pairs[i];
+      const int o = p.object;
       const Separation sep = separate(scene.objects[o].shape, scene.objects[l].shape);
       if (!sep.disjoint) throw std::invalid_argument("View_classifier: objects '" + scene.objects[o].name + "' and '" +
                                                      scene.objects[l].name + "' are not disjoint");
@@ -489,8 +492,7 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       for (const auto& [a, b, c] : hp)
         p.region.push_back({a, b, c, to_interval(a), to_interval(b), to_interval(c)});
       if (!p.never) bound_region(p, M);
-      L.pairs.push_back(std::move(p));
-    }
+    });
     impl_->lights.push_back(std::move(L));
   }
 }
