@@ -339,7 +339,8 @@ def plot_shadows_time(rows, path):
     ax.set_yscale("log")
     ax.set_ylabel("wall-clock time (s, log scale)")
     setup_p_axis(ax, [r["p"] for r in rows])
-    k_handles = [Line2D([], [], color=colours[k], linewidth=3, label=label)
+    k_handles = [Line2D([], [], color=colours[k], linewidth=3, label=label,
+                        marker=MARKERS[gi % len(MARKERS)] if len(groups) > 1 else None, markersize=6)
                  for label, gi, k, _ in ser]
     phase_handles = [Line2D([], [], color="0.2", linestyle=s, linewidth=1.6, label=lab)
                      for _, s, lab in phases]
@@ -504,10 +505,26 @@ def plot_skeleton_time(rows, path):
 # ---------------------------------------------------------------------------------------------
 
 
-def plot_all(paths, out):
+def keep_commits(rows, commits):
+    """Only the rows whose commit starts with one of the given prefixes (all rows when None).
+    Raises InputError when a prefix matches no row."""
+    if not commits:
+        return rows
+    kept = {}
+    for kind, rs in rows.items():
+        kept[kind] = [r for r in rs if any(str(r.get("commit", "")).startswith(c) for c in commits)]
+    for c in commits:
+        if not any(str(r.get("commit", "")).startswith(c) for rs in rows.values() for r in rs):
+            present = sorted({str(r.get("commit", "")) for rs in rows.values() for r in rs})
+            raise InputError("no rows of commit %s (the inputs have: %s)" % (c, ", ".join(present)))
+    return kept
+
+
+def plot_all(paths, out, commits=None):
     """Read the inputs and write every figure they allow into out; returns the paths written.
+    With commits (a list of prefixes), only the rows of those commits are drawn.
     Raises InputError on bad input."""
-    rows = read_inputs(paths)
+    rows = keep_commits(read_inputs(paths), commits)
     if not rows["shadows"] and not rows["skeleton"]:
         raise InputError("no shadows_bench or skeleton_bench table (with rows) in "
                          + ", ".join(paths))
@@ -532,9 +549,12 @@ def main(argv=None):
                     "bench/skeleton_bench), given as CSV files or Markdown files with CSV blocks.")
     ap.add_argument("inputs", nargs="+", metavar="CSV", help="CSV or Markdown (.md) files")
     ap.add_argument("--out", required=True, metavar="DIR", help="directory for the PNGs")
+    ap.add_argument("--commits", metavar="C1,C2", default=None,
+                    help="draw only the rows of these commits (comma-separated prefixes)")
     args = ap.parse_args(argv)
+    commits = [c.strip() for c in args.commits.split(",") if c.strip()] if args.commits else None
     try:
-        written = plot_all(args.inputs, args.out)
+        written = plot_all(args.inputs, args.out, commits)
     except InputError as e:
         print("plot_benchmarks.py: error: %s" % e, file=sys.stderr)
         return 2

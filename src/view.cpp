@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -50,6 +52,17 @@ struct P2 {
   NT x, y;
 };
 
+// Two vertices of one object with the same exact x and z (a line parallel to the y axis holds at
+// most two vertices of a convex object): their central projections from every point of the
+// plane have the same x, which interval arithmetic cannot decide, so every query would fall back
+// to rationals (input on a grid has such pairs). `twin[v]` is v's partner (or -1), `below[v]`
+// whether v has the smaller y; the projected y keeps the order of the vertex y (same z > 0), so
+// the hull orders the two exactly without arithmetic.
+struct Twins {
+  std::vector<int> twin;
+  std::vector<char> below;
+};
+
 template <class NT>
 NT orient(const P2<NT>& a, const P2<NT>& b, const P2<NT>& c) {
   return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -73,13 +86,9 @@ bool same(const P2<NT>& a, const P2<NT>& b) {
   return a.x == b.x && a.y == b.y;
 }
 
-// Strictly convex hull, counter-clockwise. 1 point, 2 points (a segment) or a polygon.
+// Monotone chain over points sorted lexicographically and distinct.
 template <class NT>
-std::vector<P2<NT>> hull(std::vector<P2<NT>> pts) {
-  std::sort(pts.begin(), pts.end(), [](const P2<NT>& a, const P2<NT>& b) { return lex_less(a, b); });
-  std::vector<P2<NT>> u;
-  for (const auto& p : pts)
-    if (u.empty() || !same(u.back(), p)) u.push_back(p);
+std::vector<P2<NT>> chain_hull(std::vector<P2<NT>> u) {
   if (u.size() <= 2) return u;
   std::vector<P2<NT>> h(2 * u.size());
   std::size_t k = 0;
@@ -93,6 +102,31 @@ std::vector<P2<NT>> hull(std::vector<P2<NT>> pts) {
   }
   h.resize(k - 1);
   return h;
+}
+
+// Strictly convex hull, counter-clockwise. 1 point, 2 points (a segment) or a polygon. With
+// `ids` (the vertex of each point) and `twins`, projected twins are ordered exactly.
+template <class NT>
+std::vector<P2<NT>> hull(std::vector<P2<NT>> pts, const std::vector<int>* ids = nullptr, const Twins* twins = nullptr) {
+  std::vector<std::size_t> order(pts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto twin_pair = [&](std::size_t i, std::size_t j) {
+    return ids && twins && twins->twin[(*ids)[i]] == (*ids)[j];
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    if (twin_pair(i, j)) return twins->below[(*ids)[i]] != 0;
+    return lex_less(pts[i], pts[j]);
+  });
+  std::vector<P2<NT>> u;
+  std::size_t last = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::size_t i = order[k];
+    if (u.empty() || twin_pair(last, i) || !same(u.back(), pts[i])) {
+      u.push_back(pts[i]);
+      last = i;
+    }
+  }
+  return chain_hull(std::move(u));
 }
 
 template <class NT>
@@ -257,6 +291,8 @@ struct View_classifier::Impl {
   };
   std::vector<Light> lights;
   std::vector<std::vector<std::array<Interval, 3>>> ivert;  // interval copies of the vertices
+  std::vector<Twins> twins;                                 // per object (see Twins)
+  mutable std::atomic<std::uint64_t> fallbacks{0};          // queries rerun in rationals
 };
 
 namespace {
@@ -362,9 +398,13 @@ std::vector<P2<NT>> projection(const Impl& impl, const Scene& scene, int obj, co
   const Polytope& P = scene.objects[obj].shape;
   std::vector<P2<NT>> pts;
   pts.reserve(P.vertices.size());
-  for (std::size_t i = 0; i < P.vertices.size(); ++i)
+  thread_local std::vector<int> ids;
+  ids.clear();
+  for (std::size_t i = 0; i < P.vertices.size(); ++i) {
     pts.push_back(project<NT>(P.vertices[i], impl.ivert[obj][i], qx, qy));
-  return hull(std::move(pts));
+    ids.push_back(static_cast<int>(i));
+  }
+  return hull(std::move(pts), &ids, &impl.twins[obj]);
 }
 
 template <class NT>
@@ -461,6 +501,24 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       for (int i = 0; i < 3; ++i) extent = std::max(extent, Rational(CGAL::abs(p[i])));
     }
   const Rational M = extent * Rational(1 << 20);
+  impl_->twins.resize(k);
+  for (int o = 0; o < k; ++o) {
+    const auto& V = scene.objects[o].shape.vertices;
+    Twins& t = impl_->twins[o];
+    t.twin.assign(V.size(), -1);
+    t.below.assign(V.size(), 0);
+    std::map<std::pair<Rational, Rational>, int> seen;
+    for (int v = 0; v < static_cast<int>(V.size()); ++v) {
+      const auto [it, fresh] = seen.emplace(std::make_pair(V[v].x(), V[v].z()), v);
+      if (fresh) continue;
+      // Two vertices of a convex object on one line parallel to y: never three.
+      const int w = it->second;
+      t.twin[v] = w;
+      t.twin[w] = v;
+      t.below[v] = V[v].y() < V[w].y();
+      t.below[w] = !t.below[v];
+    }
+  }
   for (int l : lights_) {
     Impl::Light L;
     L.object = l;
@@ -499,6 +557,8 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
 
 View_classifier::~View_classifier() = default;
 
+std::uint64_t View_classifier::exact_fallbacks() const { return impl_->fallbacks.load(std::memory_order_relaxed); }
+
 std::size_t View_classifier::region_half_planes() const {
   std::size_t n = 0;
   for (const auto& L : impl_->lights)
@@ -520,6 +580,7 @@ Label View_classifier::classify_light(int light, const Rational& x, const Ration
     return view_test<Interval>(*impl_, scene_, L, cands, ix, iy);
   } catch (const Uncertain&) {
   }
+  impl_->fallbacks.fetch_add(1, std::memory_order_relaxed);
   return view_test<Rational>(*impl_, scene_, L, cands, x, y);
 }
 

@@ -106,6 +106,24 @@ TEST(View, SolidBoxes) {
   EXPECT_EQ(at(vc, "50", "0"), Label::full);
 }
 
+// Two light vertices with the same x and z project with the same x from every plane point: the
+// interval filter orders such twins exactly, so no query needs the rational rerun (with a plain
+// interval sort, every query whose view contains the light did). The labels themselves are
+// checked against brute force in ViewBrute (same scene).
+TEST(View, TwinVerticesDoNotForceTheExactFallback) {
+  const Scene s = load("twin_vertices.json");
+  const View_classifier vc(s);
+  int near = 0;
+  for (int i = -20; i <= 20; ++i)
+    for (int j = -20; j <= 20; ++j) {
+      // Odd numerators over 16: off the integer boundaries of the boxes' shadows.
+      const Rational x(2 * i + 1, 16), y(2 * j + 1, 16);
+      if (vc.classify_light(0, x, y) != Label::full) ++near;
+    }
+  EXPECT_GT(near, 100);  // the queries did meet the occluder
+  EXPECT_EQ(vc.exact_fallbacks(), 0u);
+}
+
 TEST(View, CombineLabels) {
   using L = Label;
   EXPECT_EQ(combine_labels({L::umbra, L::umbra}), L::umbra);
@@ -146,7 +164,7 @@ TEST_P(ViewBrute, AgreesWithBruteForce) {
 INSTANTIATE_TEST_SUITE_P(Scenes, ViewBrute,
                          ::testing::Values("single_occluder.json", "joint_umbra.json", "triangle_light.json",
                                            "light_behind_light.json", "high_occluder.json", "four_triangles.json",
-                                           "boxes.json", "mesh_scene.json"));
+                                           "boxes.json", "mesh_scene.json", "twin_vertices.json"));
 
 // The classifier against brute force on random scenes of the three families, one and two lights.
 #include "penumbra/generate.h"

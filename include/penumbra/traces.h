@@ -82,7 +82,8 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton,
 // Leaves out the parts of traces that certainly cannot be on a boundary of their arrangement,
 // read from a few points of each light (its extreme vertices in the directions of the axes and
 // of the diagonals, (+-1, +-1, +-1)) taken as point
-// lights, whose hard shadows on the plane are exact convex polygons:
+// lights, whose hard shadows on the plane are exact convex regions (polygons, or unbounded cone
+// sections for occluders reaching above the point):
 //   (a) an umbra boundary lies in the closure of the umbra, so where the trace sees such a point
 //       past every occluder (outside all of its shadow polygons) it is dropped;
 //   (b) a penumbra/full-light boundary lies in the closure of the fully lit region, so where the

@@ -73,9 +73,12 @@ class View_classifier {
   const Scene& scene() const { return scene_; }
   const std::vector<int>& lights() const { return lights_; }
 
-  // Statistics of the last queries are not kept (the classifier is stateless); these count the
-  // precomputation: half-planes of all not-fully-lit regions.
+  // The precomputation: half-planes of all not-fully-lit regions.
   std::size_t region_half_planes() const;
+  // Queries (classify_light, and classify per light) that the interval filter could not decide
+  // and that ran again in rationals, since construction: a diagnosis of slow queries (the labels
+  // never depend on it). Thread-safe.
+  std::uint64_t exact_fallbacks() const;
 
   struct Impl;
 

@@ -153,6 +153,23 @@ class PlotBenchmarksTest(TempDirTest):
         self.assertIn("shadows table, 2 row(s)", r.stderr)
         self.assertIn("skeleton table, 2 row(s)", r.stderr)
 
+    def test_commit_filter(self):
+        # Two commits in one table: --commits keeps one of them; an unknown one is an error.
+        other = SHADOWS_CSV.replace("abc1234", "def5678").split("\n", 1)[1]
+        sh = self.write("shadows.csv", SHADOWS_CSV + other)
+        rows = plot_benchmarks.read_inputs([sh])
+        kept = plot_benchmarks.keep_commits(rows, ["def"])
+        self.assertEqual(len(rows["shadows"]), 4)
+        self.assertEqual([r["commit"] for r in kept["shadows"]], ["def5678", "def5678"])
+        out = os.path.join(self.dir, "figs")
+        r = run(PLOT, sh, "--out", out, "--commits", "abc1234")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run(PLOT, sh, "--out", os.path.join(self.dir, "none"), "--commits", "zzz")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no rows of commit zzz", r.stderr)
+        self.assertIn("abc1234, def5678", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "none")))
+
     def test_expected_pixel_sizes(self):
         # 150 dpi: e.g. the 8 x 5.5 in figures are 1200 x 825 pixels.
         self.assertEqual(plot_benchmarks.DPI, 150)
