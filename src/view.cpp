@@ -293,6 +293,7 @@ struct View_classifier::Impl {
   std::vector<std::vector<std::array<Interval, 3>>> ivert;  // interval copies of the vertices
   std::vector<Twins> twins;                                 // per object (see Twins)
   mutable std::atomic<std::uint64_t> fallbacks{0};          // queries rerun in rationals
+  std::vector<std::vector<std::vector<int>>> neighbours;    // per object and vertex: the vertices joined by an edge
 };
 
 namespace {
@@ -330,10 +331,33 @@ void try_plane(const Impl& impl, int light, int occ, int vobj, int vi, int eobj,
   const auto* ie1 = &impl.ivert[eobj][e1i];
   // Light on one closed side, occluder on the other.
   int light_side = 0, occ_side = 0;
+  // The plane's own points (v, e0, e1) are on it: no sign to compute.
+  const auto on_plane = [&](int obj, int w) {
+    return (obj == vobj && w == vi) || (obj == eobj && (w == e0i || w == e1i));
+  };
+  const auto side_of = [&](int obj, int w) {
+    return on_plane(obj, w) ? 0 : plane_side(v, e0, e1, scene.objects[obj].shape.vertices[w], iv, ie0, ie1, impl.ivert[obj][w]);
+  };
+  // A necessary condition first, on a few vertices: the plane supports vobj at v (its neighbours
+  // on one side) and eobj along the edge (the other vertices of the edge's two faces on one side).
+  {
+    int sv = 0, se = 0;
+    const auto agree = [](int& side, int s) {
+      if (s == 0) return true;
+      if (side == 0) side = s;
+      return s == side;
+    };
+    for (int w : impl.neighbours[vobj][vi])
+      if (!agree(sv, side_of(vobj, w))) return;
+    for (int w : {e0i, e1i})
+      for (int u : impl.neighbours[eobj][w])
+        if (!agree(se, side_of(eobj, u))) return;
+    if (sv != 0 && se != 0 && sv == se) return;
+  }
   auto scan = [&](int obj, int& side_out) -> bool {
     const Polytope& P = scene.objects[obj].shape;
     for (int w = 0; w < static_cast<int>(P.vertices.size()); ++w) {
-      const int s = plane_side(v, e0, e1, P.vertices[w], iv, ie0, ie1, impl.ivert[obj][w]);
+      const int s = side_of(obj, w);
       if (s == 0) continue;
       if (side_out == 0) side_out = s;
       else if (s != side_out) return false;
@@ -501,6 +525,15 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       for (int i = 0; i < 3; ++i) extent = std::max(extent, Rational(CGAL::abs(p[i])));
     }
   const Rational M = extent * Rational(1 << 20);
+  impl_->neighbours.resize(k);
+  for (int o = 0; o < k; ++o) {
+    const Polytope& P = scene.objects[o].shape;
+    impl_->neighbours[o].resize(P.vertices.size());
+    for (const Edge& e : P.edges) {
+      impl_->neighbours[o][e.v0].push_back(e.v1);
+      impl_->neighbours[o][e.v1].push_back(e.v0);
+    }
+  }
   impl_->twins.resize(k);
   for (int o = 0; o < k; ++o) {
     const auto& V = scene.objects[o].shape.vertices;
