@@ -126,17 +126,55 @@ Exact_coordinate exact_coordinate(const Alg& a) {
   return e;
 }
 
+// The y of a point with x-coordinate x on the line u x + v y + w = 0 (v != 0), as an algebraic
+// number directly: y = alpha x + beta is a root of p((y - beta) / alpha) for x's polynomial p,
+// and the affine image of x's isolating interval isolates it (the map is a bijection of the
+// roots). Exact, and far cheaper than CGAL's y of a point (a resultant and a fibre analysis).
+Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational& v, const Rational& w) {
+  const Rational alpha = -u / v, beta = -w / v;
+  Exact_coordinate e;
+  if (x.is_rational() || alpha == 0) {
+    const Rational y = alpha == 0 ? beta : alpha * x.rational() + beta;
+    const Rational c[2] = {-y, Rational(1)};
+    for (const CGAL::Gmpz& z : scaled_to_integers(c, 2)) e.polynomial.push_back(to_string(Rational(z)));
+    e.lo = e.hi = to_string(y);
+    e.approx = CGAL::to_double(y);
+    return e;
+  }
+  const Poly1& p = x.polynomial();
+  const int d = CGAL::degree(p);
+  // q(y) = sum_i p_i ((y - beta) / alpha)^i, coefficients constant term first.
+  std::vector<Rational> q(d + 1, Rational(0)), power{Rational(1)};  // power = ((y - beta) / alpha)^i
+  const Rational a0 = -beta / alpha, a1 = Rational(1) / alpha;    // (y - beta) / alpha = a0 + a1 y
+  for (int i = 0; i <= d; ++i) {
+    for (std::size_t k = 0; k < power.size(); ++k) q[k] += Rational(p[i]) * power[k];
+    std::vector<Rational> next(power.size() + 1, Rational(0));
+    for (std::size_t k = 0; k < power.size(); ++k) {
+      next[k] += power[k] * a0;
+      next[k + 1] += power[k] * a1;
+    }
+    power = std::move(next);
+  }
+  for (const CGAL::Gmpz& z : scaled_to_integers(q.data(), q.size())) e.polynomial.push_back(to_string(Rational(z)));
+  const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(x, 64);
+  Rational lo = alpha * iv.first + beta, hi = alpha * iv.second + beta;
+  if (hi < lo) std::swap(lo, hi);
+  e.lo = to_string(lo);
+  e.hi = to_string(hi);
+  e.approx = CGAL::to_double((lo + hi) / 2);
+  return e;
+}
+
 // Doubles near the point (within 2^-60 of each exact coordinate), for drawing: each coordinate
 // as an algebraic number of its own, approximated by CGAL's univariate root refinement (cheaper
 // than the bivariate refinement behind Xy_coordinate_2::to_double).
-std::array<double, 2> approx(const Point& p) {
-  const auto near = [](const Alg& a) {
-    if (a.is_rational()) return CGAL::to_double(a.rational());
-    const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, 60);
-    return CGAL::to_double((iv.first + iv.second) / 2);
-  };
-  return {near(p.x()), near(p.xy().y())};
+double approx_coordinate(const Alg& a) {
+  if (a.is_rational()) return CGAL::to_double(a.rational());
+  const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, 60);
+  return CGAL::to_double((iv.first + iv.second) / 2);
 }
+double approx_x(const Point& p) { return approx_coordinate(p.x()); }
+std::array<double, 2> approx(const Point& p) { return {approx_coordinate(p.x()), approx_coordinate(p.xy().y())}; }
 
 }  // namespace
 
@@ -183,6 +221,29 @@ struct Plane_arrangement::Impl {
     if (id < 0) return nullptr;
     const Curve_info& c = curves[id];
     return c.linear && c.conic[4] != 0 ? &c : nullptr;
+  }
+
+  // A non-vertical line (not a window side) through the vertex, from its incident edges.
+  const Curve_info* line_through(Arr::Vertex_const_handle v) const {
+    auto c = v->incident_halfedges();
+    const auto first = c;
+    do {
+      if (!c->curve().is_vertical())
+        if (const Curve_info* line = linear_curve(c)) return line;
+    } while (++c != first);
+    return nullptr;
+  }
+
+  // Doubles near the vertex for drawing: on a line that is not steep, y from the line's equation
+  // at x (CGAL's y of a point costs a resultant and a fibre analysis); else CGAL's refinement.
+  std::array<double, 2> approx_vertex(Arr::Vertex_const_handle v) const {
+    const Curve_info* line = line_through(v);
+    if (line && CGAL::abs(line->conic[3]) <= 1000 * CGAL::abs(line->conic[4])) {
+      const double x = approx_x(v->point());
+      const double u = CGAL::to_double(line->conic[3]), vv = CGAL::to_double(line->conic[4]), w = CGAL::to_double(line->conic[5]);
+      return {x, -(u * x + w) / vv};
+    }
+    return approx(v->point());
   }
 
   bool strictly_inside(const Rational& x, const Rational& y) const {
@@ -609,9 +670,9 @@ struct Plane_arrangement::Impl {
 
   // Polyline of the edge of halfedge h, from its left (xy-smaller) end to its right end.
   Polyline_2 polyline(Arr::Halfedge_const_handle h, double tol) const {
-    const Point& pl = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->source()->point() : h->target()->point();
-    const Point& pr = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->target()->point() : h->source()->point();
-    const auto a = approx(pl), b = approx(pr);
+    const auto vl = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->source() : h->target();
+    const auto vr = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->target() : h->source();
+    const auto a = approx_vertex(vl), b = approx_vertex(vr);
     const int id = first_curve(h);
     if (id < 0 || curves[id].linear || h->curve().is_vertical()) return {a, b};
     const auto& c = curves[id].conic;
@@ -767,8 +828,14 @@ std::vector<Boundary_edge> Plane_arrangement::edges(double tolerance, bool exact
     const Point& s = h->source()->point();
     const Point& t = h->target()->point();
     if (exact) {
-      b.source = {exact_coordinate(s.x()), exact_coordinate(s.xy().y())};
-      b.target = {exact_coordinate(t.x()), exact_coordinate(t.xy().y())};
+      // y from a non-vertical line through the vertex when there is one (any incident edge's).
+      const auto y_of = [&](Arr::Vertex_const_handle v) {
+        if (const Curve_info* line = impl_->line_through(v))
+          return exact_y_on_line(v->point().x(), line->conic[3], line->conic[4], line->conic[5]);
+        return exact_coordinate(v->point().xy().y());
+      };
+      b.source = {exact_coordinate(s.x()), y_of(h->source())};
+      b.target = {exact_coordinate(t.x()), y_of(h->target())};
     }
     b.polyline = impl_->polyline(h, tolerance);
     out.push_back(std::move(b));
