@@ -971,11 +971,51 @@ struct Builder {
   // ---- eee arcs ----------------------------------------------------------------------------
   // The family of transversals of three edge lines, parametrised by t on the first: the line
   // through P(t) = a1 + t u1 and its contacts a2 + s(t) u2, a3 + r(t) u3, with s and r Moebius.
+  // For the meets of a family with a fourth edge (ad, ud): the four linear forms in t
+  // det[u_i, a_i - P(t), w] = det[u_i, a_i - a_0, w] - t det[u_i, u_0, w] with w in
+  // {a1 - ad, ud, ad - a2, ud}, from products that depend on the family only:
+  // det[u, v, w] = (u x v) . w.
+  template <class NT>
+  struct Meet_products {
+    V3<NT> k1, k1u, k2, k2u;  // u1 x (a1 - a0), u1 x u0, u2 x (a2 - a0), u2 x u0
+    NT k1a1, k1ua1, k2a2, k2ua2;
+    void set(const V3<NT> a[3], const V3<NT> u[3]) {
+      k1 = detail::cross(u[1], detail::sub(a[1], a[0]));
+      k1u = detail::cross(u[1], u[0]);
+      k2 = detail::cross(u[2], detail::sub(a[2], a[0]));
+      k2u = detail::cross(u[2], u[0]);
+      k1a1 = detail::dot(k1, a[1]);
+      k1ua1 = detail::dot(k1u, a[1]);
+      k2a2 = detail::dot(k2, a[2]);
+      k2ua2 = detail::dot(k2u, a[2]);
+    }
+    // q(t) = qa t^2 + qb t + qc, whose roots are the meets, and sigma(t) = num(t) / den(t), the
+    // parameter on the fourth edge (pairs: constant, coefficient of t).
+    struct Lins {
+      std::pair<NT, NT> num, den;
+      NT qa, qb, qc;
+    };
+    Lins lins(const V3<NT>& ad, const V3<NT>& ud) const {
+      Lins L;
+      L.num = {k1a1 - detail::dot(k1, ad), detail::dot(k1u, ad) - k1ua1};
+      L.den = {detail::dot(k1, ud), -detail::dot(k1u, ud)};
+      const std::pair<NT, NT> f{detail::dot(k2, ad) - k2a2, k2ua2 - detail::dot(k2u, ad)};
+      const std::pair<NT, NT> h{detail::dot(k2, ud), -detail::dot(k2u, ud)};
+      L.qa = f.second * L.den.second + L.num.second * h.second;
+      L.qb = f.first * L.den.second + f.second * L.den.first + L.num.first * h.second + L.num.second * h.first;
+      L.qc = f.first * L.den.first + L.num.first * h.first;
+      return L;
+    }
+  };
+
   struct Family {
     int obj[3], edge[3];
     V3<Rational> a[3], u[3];
     // s(t) = (sn0 + sn1 t) / (sd0 + sd1 t), r(t) likewise
     Rational sn0, sn1, sd0, sd1, rn0, rn1, rd0, rd1;
+    Meet_products<Rational> meet;
+    Meet_products<Interval> imeet;
+    V3<Interval> ia[3], iu[3];
   };
 
   Family make_family(int A, int e1, int B, int e2, int C, int e3) {
@@ -999,6 +1039,15 @@ struct Builder {
     // s: contact on line 2 in the plane through P and line 3.
     lin(F.u[2], F.a[2], detail::sub(F.a[2], F.a[1]), F.sn0, F.sn1);
     lin(F.u[2], F.a[2], F.u[1], F.sd0, F.sd1);
+    F.meet.set(F.a, F.u);
+    for (int i = 0; i < 3; ++i) {
+      F.ia[i] = g[F.obj[i]].iedges[F.edge[i]].first;
+      F.iu[i] = g[F.obj[i]].iedges[F.edge[i]].second;
+    }
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      F.imeet.set(F.ia, F.iu);
+    }
     return F;
   }
 
@@ -1275,7 +1324,7 @@ struct Builder {
     for (int X = 0; X < static_cast<int>(scene.objects.size()); ++X) {
       if (X == A || X == B || X == C || !sphere_meets_family_maybe(X, F)) continue;
       for (int ex = 0; ex < static_cast<int>(g[X].edges.size()); ++ex)
-        if (quadruple_maybe({{{A, e1}, {B, e2}, {C, e3}, {X, ex}}})) meet_cuts(F, X, ex, cuts, fs);
+        if (meet_maybe(F, X, ex)) meet_cuts(F, X, ex, cuts, fs);
     }
     // Irrational cuts certainly outside every admissible stretch of t (where both Moebius contacts
     // lie in their edges) cannot bound a valid interval: drop them before the exact sort.
@@ -1448,26 +1497,21 @@ struct Builder {
   }
 
   // Interval version of meet_cuts' question: can a root t in [0, 1] of q have sigma(t) in [0, 1]?
-  bool meet_maybe(const Family& F, int X, int ex) const {
+  // Whether the family may meet edge ex of X at a t in [0, 1] with the meet inside the edge
+  // (interval filter; false is certain): first as quadruple_maybe does (subdivision of [0, 1]
+  // with the Moebius contacts and q), then on q's roots.
+  bool meet_maybe(const Family& F, int X, int ex) {
     try {
       CGAL::Protect_FPU_rounding<true> guard;
       const auto& [ad, ud] = g[X].iedges[ex];
-      const V3<Interval>& aa = g[F.obj[0]].iedges[F.edge[0]].first;
-      const V3<Interval>& ua = g[F.obj[0]].iedges[F.edge[0]].second;
-      const V3<Interval>& a1 = g[F.obj[1]].iedges[F.edge[1]].first;
-      const V3<Interval>& u1 = g[F.obj[1]].iedges[F.edge[1]].second;
-      const V3<Interval>& a2 = g[F.obj[2]].iedges[F.edge[2]].first;
-      const V3<Interval>& u2 = g[F.obj[2]].iedges[F.edge[2]].second;
-      auto lin = [&](const V3<Interval>& u, const V3<Interval>& ax, const V3<Interval>& w) {
-        return std::make_pair(detail::det3(u, detail::sub(ax, aa), w), -detail::det3(u, ua, w));
-      };
-      const auto num = lin(u1, a1, detail::sub(a1, ad));
-      const auto den = lin(u1, a1, ud);
-      const auto f = lin(u2, a2, detail::sub(ad, a2));
-      const auto h = lin(u2, a2, ud);
-      const Interval qa = f.second * den.second + num.second * h.second;
-      const Interval qb = f.first * den.second + f.second * den.first + num.first * h.second + num.second * h.first;
-      const Interval qc = f.first * den.first + num.first * h.first;
+      const auto L = F.imeet.lins(ad, ud);
+      const Interval quad[3] = {L.qa, L.qb, L.qc};
+      if (!family_maybe(F.ia, F.iu, quad)) return false;
+      const Interval& qa = L.qa;
+      const Interval& qb = L.qb;
+      const Interval& qc = L.qc;
+      const auto& num = L.num;
+      const auto& den = L.den;
       if (qa.inf() <= 0 && qa.sup() >= 0) return true;
       const Interval disc = qb * qb - 4 * qa * qc;
       if (disc.sup() < 0) return false;
@@ -1487,21 +1531,15 @@ struct Builder {
     }
   }
 
+  // The meets of the family with edge ex of X (call after meet_maybe).
   void meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs) {
-    if (!meet_maybe(F, X, ex)) return;
     const auto& [ad, ud] = g[X].edges[ex];
-    const V3<Rational>& aa = F.a[0];
-    const V3<Rational>& ua = F.u[0];
-    auto lin = [&](const V3<Rational>& u, const V3<Rational>& ax, const V3<Rational>& w) {
-      return std::make_pair(detail::det3(u, detail::sub(ax, aa), w), -detail::det3(u, ua, w));
-    };
-    const auto num = lin(F.u[1], F.a[1], detail::sub(F.a[1], ad));
-    const auto den = lin(F.u[1], F.a[1], ud);
-    const auto f = lin(F.u[2], F.a[2], detail::sub(ad, F.a[2]));
-    const auto h = lin(F.u[2], F.a[2], ud);
-    const Rational qa = f.second * den.second + num.second * h.second;
-    const Rational qb = f.first * den.second + f.second * den.first + num.first * h.second + num.second * h.first;
-    const Rational qc = f.first * den.first + num.first * h.first;
+    const auto L = F.meet.lins(ad, ud);
+    const auto& num = L.num;
+    const auto& den = L.den;
+    const Rational& qa = L.qa;
+    const Rational& qb = L.qb;
+    const Rational& qc = L.qc;
     std::vector<Cut> found;
     Cut proto;
     proto.kind = Cut_kind::meet;
