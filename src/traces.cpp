@@ -5,7 +5,6 @@
 #include "reach.h"
 
 #include <CGAL/FPU.h>
-#include <CGAL/convex_hull_2.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -424,61 +423,73 @@ struct Point_light_shadows {
   bool complete = true;  // every occluder lies below the point, so `polygons` is all its shadow
 };
 
-Interval_polygon shadow_polygon(const Polytope& X, const Point_3& l) {
-  std::vector<Point_2> pts;
-  for (const Point_3& v : X.vertices) {
-    const Rational s = l.z() / (l.z() - v.z());  // l + s (v - l) lies on z = 0
-    pts.emplace_back(l.x() + s * (v.x() - l.x()), l.y() + s * (v.y() - l.y()));
-  }
-  std::vector<Point_2> hull;
-  CGAL::convex_hull_2(pts.begin(), pts.end(), std::back_inserter(hull));  // counter-clockwise
-  Interval_polygon out;
-  Rational x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Point_2& a = hull[i];
-    const Point_2& b = hull[(i + 1) % hull.size()];
-    // Inside (left of a -> b): (b - a) x (q - a) >= 0, i.e. a x + b y + c <= 0 with
-    const Rational A = b.y() - a.y(), B = a.x() - b.x(), C = -(A * a.x() + B * a.y());
-    if (hull.size() >= 3) out.sides.push_back({to_interval(A), to_interval(B), to_interval(C)});
-    x0 = CGAL::min(x0, a.x());
-    x1 = CGAL::max(x1, a.x());
-    y0 = CGAL::min(y0, a.y());
-    y1 = CGAL::max(y1, a.y());
-  }
-  out.x = Interval(to_interval(x0).inf(), to_interval(x1).sup());
-  out.y = Interval(to_interval(y0).inf(), to_interval(y1).sup());
-  return out;
-}
-
-// The shadow on z = 0 of an object X that reaches above and below the point light l: the plane
-// points x with the segment [x, l] meeting X, which is the section by z = 0 of the cone from l
-// over X (every point of X lies above z = 0, so the cone's points on z = 0 lie beyond X from l).
-// The cone is bounded by the planes through l and X's silhouette edges seen from l; each gives
-// a side. Unbounded, so its box is the whole plane. Empty optional when l lies in a face plane
-// of X (the silhouette is not determined by signs: the caller gives up on this point).
-std::optional<Interval_polygon> cone_shadow(const Polytope& X, const Point_3& l) {
+// The hard shadow on z = 0 of object X from the point light l (not above all of X): the plane
+// points x with the segment [x, l] meeting X, i.e. the section by z = 0 of the cone from l over
+// X (every point of X lies above z = 0, so the cone's points on z = 0 lie beyond X from l). The
+// cone is bounded by the planes through l and X's silhouette edges seen from l; each gives a
+// side. Which faces see l, and on which side of each plane X lies, are exact signs (interval
+// filter, rational rerun); the sides' coefficients are interval enclosures of the exact ones,
+// which is all the proofs need. When X lies below l the shadow is bounded: its box encloses the
+// projections of the silhouette vertices (the hull of the projected vertices); otherwise it is
+// the whole plane. Empty optional when l lies in a face plane of X (the caller gives up on l).
+std::optional<Interval_polygon> shadow_region(const Polytope& X, const Point_3& l, bool below) {
+  const std::array<Interval, 3> il{to_interval(l.x()), to_interval(l.y()), to_interval(l.z())};
+  const auto isub = [](const std::array<Interval, 3>& a, const std::array<Interval, 3>& b) {
+    return std::array<Interval, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  };
+  const auto idot = [](const std::array<Interval, 3>& a, const std::array<Interval, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
   std::vector<int> sees(X.faces.size());
   for (std::size_t f = 0; f < X.faces.size(); ++f) {
-    sees[f] = static_cast<int>(X.faces[f].plane.oriented_side(l));
+    const Plane_3& pl = X.faces[f].plane;
+    const Interval v = to_interval(pl.a()) * il[0] + to_interval(pl.b()) * il[1] + to_interval(pl.c()) * il[2] + to_interval(pl.d());
+    sees[f] = v.inf() > 0 ? 1 : v.sup() < 0 ? -1 : static_cast<int>(pl.oriented_side(l));
     if (sees[f] == 0) return std::nullopt;
   }
   Interval_polygon out;
   out.x = out.y = Interval::largest();
+  double bx0 = HUGE_VAL, bx1 = -HUGE_VAL, by0 = HUGE_VAL, by1 = -HUGE_VAL;
   for (const Edge& e : X.edges) {
     if (sees[e.face_left] == sees[e.face_right]) continue;
-    const Point_3& a = X.vertices[e.v0];
-    const Point_3& b = X.vertices[e.v1];
-    const Vector_3 n = CGAL::cross_product(a - l, b - l);
+    const auto& a = X.ivertices[e.v0];
+    const auto& b = X.ivertices[e.v1];
+    const auto da = isub(a, il), db = isub(b, il);
+    const std::array<Interval, 3> n{da[1] * db[2] - da[2] * db[1], da[2] * db[0] - da[0] * db[2], da[0] * db[1] - da[1] * db[0]};
+    // The side of X: a vertex of the two faces at the edge off the plane (exact on doubt).
     int side = 0;
-    for (const Point_3& w : X.vertices)
-      if ((side = CGAL::sign(n * (w - l))) != 0) break;
-    if (side == 0) return std::nullopt;
+    for (int f : {e.face_left, e.face_right})
+      for (int w : X.faces[f].vertices) {
+        if (side != 0 || w == e.v0 || w == e.v1) continue;
+        const Interval h = idot(n, isub(X.ivertices[w], il));
+        if (h.inf() > 0) side = 1;
+        else if (h.sup() < 0) side = -1;
+      }
+    if (side == 0) {
+      const Vector_3 en = CGAL::cross_product(X.vertices[e.v0] - l, X.vertices[e.v1] - l);
+      for (const Point_3& w : X.vertices)
+        if ((side = CGAL::sign(en * (w - l))) != 0) break;
+      if (side == 0) return std::nullopt;
+    }
     // X, and the cone, are where side n.(p - l) >= 0; on z = 0 the side (inside where
     // A x + B y + C <= 0) is -side (n_x x + n_y y - n.l).
-    const Rational A = -side * n.x(), B = -side * n.y(), C = side * (n * (l - CGAL::ORIGIN));
-    out.sides.push_back({to_interval(A), to_interval(B), to_interval(C)});
+    const Interval sg(side);
+    out.sides.push_back({-sg * n[0], -sg * n[1], sg * idot(n, il)});
+    if (below)
+      for (const auto* w : {&a, &b}) {  // l + s (w - l) on z = 0, s = l_z / (l_z - w_z)
+        const Interval sc = il[2] / (il[2] - (*w)[2]);
+        const Interval px = il[0] + sc * ((*w)[0] - il[0]), py = il[1] + sc * ((*w)[1] - il[1]);
+        bx0 = std::min(bx0, px.inf());
+        bx1 = std::max(bx1, px.sup());
+        by0 = std::min(by0, py.inf());
+        by1 = std::max(by1, py.sup());
+      }
   }
   if (out.sides.empty()) return std::nullopt;
+  if (below) {
+    out.x = Interval(bx0, bx1);
+    out.y = Interval(by0, by1);
+  }
   return out;
 }
 
@@ -518,6 +529,7 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
     }
     shadows[li].resize(chosen.size());
     detail::parallel_for(chosen.size(), [&](std::size_t c) {
+      CGAL::Protect_FPU_rounding<true> guard;  // interval sides
       const Point_3& l = L.vertices[chosen[c]];
       Point_light_shadows& sh = shadows[li][c];
       for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o) {
@@ -528,12 +540,9 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
           below = below && v.z() < l.z();
           above = above && v.z() > l.z();
         }
-        if (below) {
-          sh.polygons.push_back(shadow_polygon(X, l));
-        } else if (!above) {  // straddles the point's height: an unbounded shadow
-          if (auto cone = cone_shadow(X, l)) sh.polygons.push_back(std::move(*cone));
-          else sh.complete = false;
-        }
+        if (above) continue;  // no segment from the plane to l meets X
+        if (auto region = shadow_region(X, l, below)) sh.polygons.push_back(std::move(*region));
+        else sh.complete = false;
       }
     });
   }
