@@ -87,20 +87,26 @@ if(PENUMBRA_BUILD_TESTS)
 endif()
 
 if(PENUMBRA_BUILD_BENCH)
-  execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE PENUMBRA_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT PENUMBRA_GIT_COMMIT)
-    set(PENUMBRA_GIT_COMMIT unknown)
-  endif()
+  # The commit of each build, refreshed at every build (not only at configure time).
+  set(PENUMBRA_GENERATED ${CMAKE_BINARY_DIR}/generated)
+  file(MAKE_DIRECTORY ${PENUMBRA_GENERATED})
+  add_custom_target(penumbra_commit_header
+    COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${PENUMBRA_GENERATED}/penumbra_commit.h
+            -P ${CMAKE_SOURCE_DIR}/cmake/commit_header.cmake
+    BYPRODUCTS ${PENUMBRA_GENERATED}/penumbra_commit.h
+    COMMENT "penumbra: commit of this build")
   add_executable(classify_bench bench/classify_bench.cpp)
-  target_compile_definitions(classify_bench PRIVATE PENUMBRA_GIT_COMMIT="${PENUMBRA_GIT_COMMIT}")
+  target_include_directories(classify_bench PRIVATE ${PENUMBRA_GENERATED})
+  add_dependencies(classify_bench penumbra_commit_header)
   add_executable(skeleton_bench bench/skeleton_bench.cpp)
   target_link_libraries(skeleton_bench PRIVATE penumbra_lib)
-  target_compile_definitions(skeleton_bench PRIVATE PENUMBRA_GIT_COMMIT="${PENUMBRA_GIT_COMMIT}")
+  target_include_directories(skeleton_bench PRIVATE ${PENUMBRA_GENERATED})
+  add_dependencies(skeleton_bench penumbra_commit_header)
   set_target_properties(skeleton_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   add_executable(shadows_bench bench/shadows_bench.cpp)
   target_link_libraries(shadows_bench PRIVATE penumbra_lib)
-  target_compile_definitions(shadows_bench PRIVATE PENUMBRA_GIT_COMMIT="${PENUMBRA_GIT_COMMIT}")
+  target_include_directories(shadows_bench PRIVATE ${PENUMBRA_GENERATED})
+  add_dependencies(shadows_bench penumbra_commit_header)
   set_target_properties(shadows_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   target_link_libraries(classify_bench PRIVATE penumbra_lib)
   set_target_properties(classify_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -41,6 +41,9 @@ inline const char* build_type() {
 #endif
 }
 
+#if __has_include("penumbra_commit.h")
+#include "penumbra_commit.h"  // generated at build time (cmake/commit_header.cmake)
+#endif
 #ifndef PENUMBRA_GIT_COMMIT
 #define PENUMBRA_GIT_COMMIT "unknown"
 #endif
