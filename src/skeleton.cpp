@@ -457,16 +457,10 @@ struct Builder {
         a[i] = g[E[i].first].iedges[E[i].second].first;
         u[i] = g[E[i].first].iedges[E[i].second].second;
       }
-      auto lin = [&](const I3& uu, const I3& ax, const I3& w) {
-        return std::make_pair(detail::det3(uu, detail::sub(ax, a[0]), w), -detail::det3(uu, u[0], w));
-      };
-      const auto num = lin(u[1], a[1], detail::sub(a[1], a[3]));
-      const auto den = lin(u[1], a[1], u[3]);
-      const auto f = lin(u[2], a[2], detail::sub(a[3], a[2]));
-      const auto h = lin(u[2], a[2], u[3]);
-      const Interval q[3] = {f.second * den.second + num.second * h.second,
-                             f.first * den.second + f.second * den.first + num.first * h.second + num.second * h.first,
-                             f.first * den.first + num.first * h.first};
+      Meet_products<Interval> m;
+      m.set(a, u);
+      const auto L = m.lins(a[3], u[3]);
+      const Interval q[3] = {L.qa, L.qb, L.qc};
       return family_maybe(a, u, q);
     } catch (const CGAL::Uncertain_conversion_exception&) {
       return true;

@@ -105,16 +105,15 @@ std::vector<P2<NT>> chain_hull(std::vector<P2<NT>> u) {
 }
 
 // Strictly convex hull, counter-clockwise. 1 point, 2 points (a segment) or a polygon. With
-// `ids` (the vertex of each point) and `twins`, projected twins are ordered exactly.
+// `twins` (pts[i] is then the projection of the object's vertex i), projected twins are ordered
+// exactly.
 template <class NT>
-std::vector<P2<NT>> hull(std::vector<P2<NT>> pts, const std::vector<int>* ids = nullptr, const Twins* twins = nullptr) {
+std::vector<P2<NT>> hull(std::vector<P2<NT>> pts, const Twins* twins = nullptr) {
   std::vector<std::size_t> order(pts.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  const auto twin_pair = [&](std::size_t i, std::size_t j) {
-    return ids && twins && twins->twin[(*ids)[i]] == (*ids)[j];
-  };
+  const auto twin_pair = [&](std::size_t i, std::size_t j) { return twins && twins->twin[i] == static_cast<int>(j); };
   std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
-    if (twin_pair(i, j)) return twins->below[(*ids)[i]] != 0;
+    if (twin_pair(i, j)) return twins->below[i] != 0;
     return lex_less(pts[i], pts[j]);
   });
   std::vector<P2<NT>> u;
@@ -422,13 +421,8 @@ std::vector<P2<NT>> projection(const Impl& impl, const Scene& scene, int obj, co
   const Polytope& P = scene.objects[obj].shape;
   std::vector<P2<NT>> pts;
   pts.reserve(P.vertices.size());
-  thread_local std::vector<int> ids;
-  ids.clear();
-  for (std::size_t i = 0; i < P.vertices.size(); ++i) {
-    pts.push_back(project<NT>(P.vertices[i], impl.ivert[obj][i], qx, qy));
-    ids.push_back(static_cast<int>(i));
-  }
-  return hull(std::move(pts), &ids, &impl.twins[obj]);
+  for (std::size_t i = 0; i < P.vertices.size(); ++i) pts.push_back(project<NT>(P.vertices[i], impl.ivert[obj][i], qx, qy));
+  return hull(std::move(pts), &impl.twins[obj]);
 }
 
 template <class NT>
