@@ -48,6 +48,7 @@ add_library(penumbra_lib
   src/regions.cpp
   src/traces.cpp
   src/reach.cpp
+  src/arc_traits.cpp
   src/arrangements.cpp
   src/shadows.cpp
   src/drawing.cpp

@@ -1,6 +1,7 @@
 #include "penumbra/arrangements.h"
 
-#include <CGAL/Arr_algebraic_segment_traits_2.h>
+#include "arc_traits.h"
+
 #include <CGAL/Arr_batched_point_location.h>
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
@@ -20,22 +21,17 @@ namespace penumbra {
 
 namespace {
 
-using Z = CGAL::Gmpz;
-using Base_traits = CGAL::Arr_algebraic_segment_traits_2<Z>;
+using Base_traits = arc::Arc_traits_2;
 using Traits = CGAL::Arr_consolidated_curve_data_traits_2<Base_traits, int>;
 using Dcel = CGAL::Arr_face_extended_dcel<Traits, int>;
 using Arr = CGAL::Arrangement_2<Traits, Dcel>;
-using Alg = Base_traits::Algebraic_real_1;
-using Bound = Base_traits::Bound;
-using Poly2 = Base_traits::Polynomial_2;
-using PT2 = CGAL::Polynomial_traits_d<Poly2>;
-using Poly1 = PT2::Coefficient_type;
-using Base_xcv = Base_traits::X_monotone_curve_2;
+using Alg = arc::Alg;
+using Poly1 = arc::Poly1;
+using Base_xcv = arc::X_monotone_curve_2;
 using Xcv = Traits::X_monotone_curve_2;
 using Point = Traits::Point_2;
-using Curve_2 = Base_traits::Curve_2;
 
-static_assert(std::is_same<Bound, Rational>::value, "the curve kernel's bounds are our rationals");
+static_assert(std::is_same<arc::AK::Bound, Rational>::value, "the algebraic kernel's bounds are our rationals");
 
 const Base_traits& base_traits() {
   static const Base_traits t;
@@ -44,7 +40,7 @@ const Base_traits& base_traits() {
 
 // Integer polynomial in t proportional to p (exactly zero when p is).
 Poly1 integer_poly(const Poly_t& p) {
-  std::vector<Z> coeffs = scaled_to_integers(p.c.data(), p.c.size());
+  std::vector<CGAL::Gmpz> coeffs = scaled_to_integers(p.c.data(), p.c.size());
   while (!coeffs.empty() && coeffs.back() == 0) coeffs.pop_back();
   if (coeffs.empty()) return Poly1(0);
   return Poly1(coeffs.begin(), coeffs.end());
@@ -64,7 +60,6 @@ Poly_t scaled(const Poly_t& a, const Rational& k) {
 // X' W - X W' (degree <= 2 for quadratic X, W: the cubic terms cancel).
 Poly_t x_derivative_numerator(const Poly_t& X, const Poly_t& W) {
   Poly_t r;
-  // Coefficients of X'W - XW' computed directly (the t^3 terms cancel).
   const auto& x = X.c;
   const auto& w = W.c;
   r.c[0] = x[1] * w[0] - x[0] * w[1];
@@ -73,30 +68,25 @@ Poly_t x_derivative_numerator(const Poly_t& X, const Poly_t& W) {
   return r;
 }
 
-Poly2 conic_polynomial(const std::array<Rational, 6>& c) {
-  const std::vector<Z> n = scaled_to_integers(c.data(), c.size());
-  const Poly2 x = PT2::Shift()(Poly2(1), 1, 0), y = PT2::Shift()(Poly2(1), 1, 1);
-  return Poly2(n[0]) * x * x + Poly2(n[1]) * y * y + Poly2(n[2]) * x * y + Poly2(n[3]) * x + Poly2(n[4]) * y + Poly2(n[5]);
-}
-
 // A rational strictly between the algebraic reals a < b, short when possible.
 Rational rational_between(const Alg& a, const Alg& b) {
+  auto approx_abs = arc::kernel().approximate_absolute_1_object();
   for (int prec = 8;; prec *= 2) {
-    const auto ia = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, prec);
-    const auto ib = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(b, prec);
+    const auto ia = approx_abs(a, prec);
+    const auto ib = approx_abs(b, prec);
     if (ia.second < ib.first) {
       // Short, and away from both ends: within the middle half of the gap.
       const Rational q = (ib.first - ia.second) / 4;
       return simplest_rational(ia.second + q, ib.first - q);
     }
-    if (prec > 1 << 16) return Base_traits::Algebraic_kernel_d_2().bound_between_1_object()(a, b);
+    if (prec > 1 << 16) return arc::kernel().bound_between_1_object()(a, b);
   }
 }
 
 // A short rational beyond the algebraic real a, towards `bound` (above a when `above`), at most
 // 1e-12 (relative) from a and strictly between a and bound.
 Rational rational_near(const Alg& a, const Alg& bound, bool above) {
-  auto approx_abs = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object();
+  auto approx_abs = arc::kernel().approximate_absolute_1_object();
   for (int prec = 64;; prec *= 2) {
     const auto ia = approx_abs(a, prec);
     const auto ib = approx_abs(bound, prec);
@@ -109,27 +99,31 @@ Rational rational_near(const Alg& a, const Alg& bound, bool above) {
 
 Exact_coordinate exact_coordinate(const Alg& a) {
   Exact_coordinate e;
+  if (a.is_rational()) {
+    const Rational& r = a.rational();
+    const Rational c[2] = {-r, Rational(1)};
+    for (const CGAL::Gmpz& z : scaled_to_integers(c, 2)) e.polynomial.push_back(to_string(Rational(z)));
+    e.lo = e.hi = to_string(r);
+    e.approx = CGAL::to_double(r);
+    return e;
+  }
   const Poly1& p = a.polynomial();
   for (int i = 0; i <= CGAL::degree(p); ++i) {
     std::ostringstream os;
     os << p[i];
     e.polynomial.push_back(os.str());
   }
-  const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, 64);
+  const auto iv = arc::kernel().approximate_absolute_1_object()(a, 64);
   e.lo = to_string(iv.first);
   e.hi = to_string(iv.second);
   e.approx = CGAL::to_double((iv.first + iv.second) / 2);
-  if (a.is_rational()) {
-    e.lo = e.hi = to_string(a.rational());
-    e.approx = CGAL::to_double(a.rational());
-  }
   return e;
 }
 
 // The y of a point with x-coordinate x on the line u x + v y + w = 0 (v != 0), as an algebraic
 // number directly: y = alpha x + beta is a root of p((y - beta) / alpha) for x's polynomial p,
 // and the affine image of x's isolating interval isolates it (the map is a bijection of the
-// roots). Exact, and far cheaper than CGAL's y of a point (a resultant and a fibre analysis).
+// roots). Exact, and cheaper than the point's own y (a resultant).
 Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational& v, const Rational& w) {
   const Rational alpha = -u / v, beta = -w / v;
   Exact_coordinate e;
@@ -156,7 +150,7 @@ Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational
     power = std::move(next);
   }
   for (const CGAL::Gmpz& z : scaled_to_integers(q.data(), q.size())) e.polynomial.push_back(to_string(Rational(z)));
-  const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(x, 64);
+  const auto iv = arc::kernel().approximate_absolute_1_object()(x, 64);
   Rational lo = alpha * iv.first + beta, hi = alpha * iv.second + beta;
   if (hi < lo) std::swap(lo, hi);
   e.lo = to_string(lo);
@@ -165,16 +159,16 @@ Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational
   return e;
 }
 
-// Doubles near the point (within 2^-60 of each exact coordinate), for drawing: each coordinate
-// as an algebraic number of its own, approximated by CGAL's univariate root refinement (cheaper
-// than the bivariate refinement behind Xy_coordinate_2::to_double).
-double approx_coordinate(const Alg& a) {
-  if (a.is_rational()) return CGAL::to_double(a.rational());
-  const auto iv = Base_traits::Algebraic_kernel_d_2().approximate_absolute_1_object()(a, 60);
-  return CGAL::to_double((iv.first + iv.second) / 2);
+double approx_x(const Point& p) { return p.approx()[0]; }
+std::array<double, 2> approx(const Point& p) { return p.approx(); }
+
+// The branch (arc_traits.h) of the support's curve at a rational point inside a piece.
+int branch_at(const arc::Support& s, const Rational& x, const Rational& y) {
+  const auto& F = s.F;
+  if (s.linear) return CGAL::sign(F[4]);
+  if (F[1] == 0) return CGAL::sign(F[2] * x + F[4]);
+  return CGAL::sign(F[2] * x + 2 * F[1] * y + F[4]);
 }
-double approx_x(const Point& p) { return approx_coordinate(p.x()); }
-std::array<double, 2> approx(const Point& p) { return {approx_coordinate(p.x()), approx_coordinate(p.xy().y())}; }
 
 }  // namespace
 
@@ -186,18 +180,14 @@ struct Plane_arrangement::Impl {
 
   explicit Impl(const Window& w) : window(w) {
     if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("arrangement: empty window");
-    auto cp = base_traits().construct_point_2_object();
-    auto seg = base_traits().construct_x_monotone_segment_2_object();
-    const Point c[4] = {cp(w.x0, w.y0), cp(w.x1, w.y0), cp(w.x1, w.y1), cp(w.x0, w.y1)};
+    const std::pair<Rational, Rational> c[4] = {{w.x0, w.y0}, {w.x1, w.y0}, {w.x1, w.y1}, {w.x0, w.y1}};
     std::vector<Xcv> sides;
     for (int i = 0; i < 4; ++i) {
       Curve_info ci;
       ci.window_side = true;
       ci.linear = true;
       curves.push_back(ci);
-      std::vector<Base_xcv> out;
-      seg(c[i], c[(i + 1) % 4], std::back_inserter(out));
-      for (const Base_xcv& b : out) sides.emplace_back(b, static_cast<int>(curves.size()) - 1);
+      sides.emplace_back(rational_segment(c[i], c[(i + 1) % 4]), static_cast<int>(curves.size()) - 1);
     }
     CGAL::insert(arr, sides.begin(), sides.end());
   }
@@ -234,24 +224,14 @@ struct Plane_arrangement::Impl {
     return nullptr;
   }
 
-  // Doubles near the vertex for drawing: on a line that is not steep, y from the line's equation
-  // at x (CGAL's y of a point costs a resultant and a fibre analysis); else CGAL's refinement.
-  std::array<double, 2> approx_vertex(Arr::Vertex_const_handle v) const {
-    const Curve_info* line = line_through(v);
-    if (line && CGAL::abs(line->conic[3]) <= 1000 * CGAL::abs(line->conic[4])) {
-      const double x = approx_x(v->point());
-      const double u = CGAL::to_double(line->conic[3]), vv = CGAL::to_double(line->conic[4]), w = CGAL::to_double(line->conic[5]);
-      return {x, -(u * x + w) / vv};
-    }
-    return approx(v->point());
-  }
+  std::array<double, 2> approx_vertex(Arr::Vertex_const_handle v) const { return approx(v->point()); }
 
   bool strictly_inside(const Rational& x, const Rational& y) const {
     return window.x0 < x && x < window.x1 && window.y0 < y && y < window.y1;
   }
 
   void add_trace(const Trace& tr, int trace_index, std::vector<Xcv>& out) {
-    const auto& ak = Base_traits::Algebraic_kernel_d_2();
+    const auto& ak = arc::kernel();
     auto solve = ak.solve_1_object();
     auto cmp = ak.compare_1_object();
     Curve_info ci;
@@ -296,94 +276,58 @@ struct Plane_arrangement::Impl {
     }
     nodes.emplace_back(hi, 0);
 
-    auto cp = base_traits().construct_point_2_object();
-    auto seg = base_traits().construct_x_monotone_segment_2_object();
-    std::optional<Curve_2> cv;
     const auto point_at = [&](const Rational& t) {
       const auto p = trace_point(tr, t);
       if (!p) throw std::logic_error("arrangement: trace point at infinity");
       return *p;
     };
-    const auto emit = [&](const std::vector<Base_xcv>& xs) {
-      for (const Base_xcv& b : xs) out.emplace_back(b, id);
-      ++inserted;
-    };
-    // An x-monotone piece between rational parameters, or from a rational one to a vertical
-    // tangency point (`critical_end`: 0 none, 1 the lower end, 2 the upper end).
-    const auto build = [&](const Rational& ta, const Rational& tb, int critical_end) {
-      const Rational tm = critical_end == 1 ? tb : critical_end == 2 ? ta : (ta + tb) / 2;
-      std::vector<Base_xcv> xs;
-      if (tr.linear) {
-        if (critical_end) throw std::invalid_argument("fold");
-        const auto [ax, ay] = point_at(ta);
-        const auto [bx, by] = point_at(tb);
-        if (ax == bx && ay == by) return;
-        seg(cp(ax, ay), cp(bx, by), std::back_inserter(xs));
-        emit(xs);
-        return;
-      }
-      if (!cv) cv = base_traits().construct_curve_2_object()(conic_polynomial(tr.conic));
-      if (critical_end == 0) {
-        auto a = point_at(ta), b = point_at(tb);
-        if (a.first == b.first) return;  // a zero-length piece
-        if (b.first < a.first) std::swap(a, b);
-        // Directly on the curve: the arc number of a point (x, y) of the conic is 1 iff the
-        // other root y' = -(t x + v) / s - y of the conic at x lies below y (s != 0).
-        const auto& c = tr.conic;
-        const auto arcno_of = [&](const std::pair<Rational, Rational>& p) {
-          if (c[1] == 0) return 0;
-          const Rational other = -(c[2] * p.first + c[4]) / c[1] - p.second;
-          return other < p.second ? 1 : 0;
-        };
-        const auto m = point_at((ta + tb) / 2);
-        const int an = arcno_of(m), ap = arcno_of(a), aq = arcno_of(b);
-        if (ap != an || aq != an) throw std::logic_error("arrangement: an x-monotone conic piece changes branch");
-        xs.push_back(Base_xcv(Point(Alg(a.first), *cv, ap), Point(Alg(b.first), *cv, aq), *cv, an, ap, aq));
-      } else {
-        const auto [px, py] = point_at(tm);
-        // Does x grow with t on this piece? The sign of X'W - XW' at the rational end, which is
-        // its sign all along the piece (its next root is the critical end).
-        const int s = CGAL::sign(D(tm));
-        if (s == 0) throw std::logic_error("arrangement: vertical tangent inside an x-monotone piece");
-        // The rational end is the left (min) end iff moving from it towards the critical end
-        // increases x.
-        const bool towards_increasing_t = critical_end == 2;
-        const bool rational_is_left = (s > 0) == towards_increasing_t;
-        seg(*cv, cp(px, py), rational_is_left ? Base_traits::MIN_ENDPOINT : Base_traits::MAX_ENDPOINT, std::back_inserter(xs));
-      }
-      emit(xs);
-    };
+    const arc::Support_ptr support =
+        tr.linear ? nullptr : arc::make_support(tr.conic, tr.X.c, tr.Y.c, tr.W.c);
 
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
       const Rational tm = rational_between(nodes[i].first, nodes[i + 1].first);
       const auto pm = trace_point(tr, tm);
       if (!pm || !strictly_inside(pm->first, pm->second)) continue;
       // Ends: rational, rounded outward (a crossing of a window side), or critical.
-      Rational ta, tb;
-      bool crit_a = false, crit_b = false;
       const auto& A = nodes[i];
       const auto& B = nodes[i + 1];
       if ((A.second & 1) || (B.second & 1)) throw std::logic_error("arrangement: a piece inside the window reaches infinity");
-      if (A.second & 2) crit_a = true;
-      else if (A.first.is_rational()) ta = A.first.rational();
-      else ta = rational_near(A.first, nodes[i - 1].first, false);
-      if (B.second & 2) crit_b = true;
-      else if (B.first.is_rational()) tb = B.first.rational();
-      else tb = rational_near(B.first, nodes[i + 2].first, true);
-      try {
-        if (!crit_a && !crit_b) build(ta, tb, 0);
-        else if (crit_a && crit_b) {
-          build(tm, tm, 1);  // from tm down to the lower critical end
-          build(tm, tm, 2);  // from tm up to the upper critical end
-        } else if (crit_a) build(tb, tb, 1);
-        else build(ta, ta, 2);
-      } catch (const std::invalid_argument&) {
-        std::ostringstream os;
-        os << "trace " << trace_index << " (arc " << (tr.arcs.empty() ? -1 : tr.arcs[0])
-           << ") folds back on its line: a degenerate eee section the arrangement cannot represent";
-        throw std::invalid_argument(os.str());
+      if (tr.linear) {
+        if ((A.second & 2) || (B.second & 2)) {
+          std::ostringstream os;
+          os << "trace " << trace_index << " (arc " << (tr.arcs.empty() ? -1 : tr.arcs[0])
+             << ") folds back on its line: a degenerate eee section the arrangement cannot represent";
+          throw std::invalid_argument(os.str());
+        }
       }
+      // The end point at node k: a vertical tangency point (exact, P(tau)), or the point of a
+      // rational parameter (the node's, or one just beyond a window crossing).
+      const auto end_point = [&](std::size_t k, bool upper) -> Point {
+        const auto& N = nodes[k];
+        if ((N.second & 2) && support) return arc::Point_2::at_parameter(support, N.first);
+        Rational t;
+        if (N.first.is_rational()) t = N.first.rational();
+        else t = upper ? rational_near(N.first, nodes[k + 1].first, true) : rational_near(N.first, nodes[k - 1].first, false);
+        const auto p = point_at(t);
+        return Point(p.first, p.second);
+      };
+      const Point pa = end_point(i, false), pb = end_point(i + 1, true);
+      if (arc::compare_xy(pa, pb) == 0) continue;  // a zero-length piece
+      if (tr.linear) {
+        out.emplace_back(rational_segment({pa.rational_x(), point_at_rational_y(pa)}, {pb.rational_x(), point_at_rational_y(pb)}), id);
+        ++inserted;
+        continue;
+      }
+      const int branch = branch_at(*support, pm->first, pm->second);
+      if (branch == 0) throw std::logic_error("arrangement: a vertical tangent inside an x-monotone piece");
+      out.emplace_back(Base_xcv(support, pa, pb, branch), id);
+      ++inserted;
     }
+  }
+
+  static Rational point_at_rational_y(const Point& p) {
+    if (!p.is_rational()) throw std::logic_error("arrangement: an irrational end point of a segment");
+    return p.rational_y();
   }
 
   // A trace that is a line with P(t) projective-linear in t: every break point is rational
@@ -429,23 +373,10 @@ struct Plane_arrangement::Impl {
     flush();
   }
 
-  // The segment between two rational points, built directly on its line's curve (the generic
-  // constructor re-derives the points' positions on the curve, which costs much more).
-  Base_xcv rational_segment(std::pair<Rational, Rational> a, std::pair<Rational, Rational> b) {
-    if (b < a) std::swap(a, b);
-    if (a.first == b.first) {
-      auto cp = base_traits().construct_point_2_object();
-      auto seg = base_traits().construct_x_monotone_segment_2_object();
-      std::vector<Base_xcv> xs;
-      seg(cp(a.first, a.second), cp(b.first, b.second), std::back_inserter(xs));
-      return xs.at(0);
-    }
-    // (y1 - y0) x - (x1 - x0) y + (x1 y0 - x0 y1) = 0, with integer coefficients.
-    std::array<Rational, 6> c{Rational(0), Rational(0), Rational(0), b.second - a.second, a.first - b.first,
-                              b.first * a.second - a.first * b.second};
-    const Curve_2 cv = base_traits().construct_curve_2_object()(conic_polynomial(c));
-    const Point p(Alg(a.first), cv, 0), q(Alg(b.first), cv, 0);
-    return Base_xcv(p, q, cv, 0, 0, 0);
+  // The segment between two distinct rational points.
+  static Base_xcv rational_segment(const std::pair<Rational, Rational>& a, const std::pair<Rational, Rational>& b) {
+    const arc::Support_ptr s = arc::make_segment_support(a.first, a.second, b.first, b.second);
+    return Base_xcv(s, Point(a.first, a.second), Point(b.first, b.second), CGAL::sign(s->F[4]));
   }
 
   // Faces inside the window: reached from the inner side of the window's sides.
@@ -533,8 +464,7 @@ struct Plane_arrangement::Impl {
     const auto xapprox = [&](Arr::Vertex_const_handle v) {
       auto it = vertex_x.find(v);
       if (it == vertex_x.end()) {
-        const Alg& x = v->point().x();
-        it = vertex_x.emplace(v, CGAL::to_double((x.low() + x.high()) / 2)).first;
+        it = vertex_x.emplace(v, v->point().approx()[0]).first;
       }
       return it->second;
     };
@@ -557,7 +487,6 @@ struct Plane_arrangement::Impl {
       j.size = std::max(1e-300, xmax - xmin);
       jobs.push_back(std::move(j));
     }
-    auto cp = base_traits().construct_point_2_object();
     // Each round's candidates are located together by CGAL's batched point location (a sweep;
     // CGAL's landmarks strategy hangs on curved arrangements, and building a trapezoidal map
     // costs more than the two or three sweeps needed here).
@@ -574,9 +503,9 @@ struct Plane_arrangement::Impl {
         if (j.done) continue;
         const Rational delta = Rational(j.size / 4) / Rational(CGAL::Gmpz(1) << (3 * round));
         for (Arr::Halfedge_handle h : j.hs) {
-          const Alg xa = h->source()->point().x(), xb = h->target()->point().x();
+          const Point &pa = h->source()->point(), &pb = h->target()->point();
           const bool l2r = h->direction() == CGAL::ARR_LEFT_TO_RIGHT;
-          const Rational xm = l2r ? rational_between(xa, xb) : rational_between(xb, xa);
+          const Rational xm = l2r ? arc::rational_between_x(pa, pb) : arc::rational_between_x(pb, pa);
           // The face lies above a left-to-right halfedge and below a right-to-left one.
           Rational y;
           const Curve_info* line = linear_curve(h);
@@ -585,12 +514,19 @@ struct Plane_arrangement::Impl {
             const Rational yl = -(c[3] * xm + c[5]) / c[4];
             y = l2r ? simplest_rational(yl + delta / 2, yl + delta) : simplest_rational(yl - delta, yl - delta / 2);
           } else {
-            const Point on = base_traits().construct_point_2_object()(Alg(xm), static_cast<const Base_xcv&>(h->curve()));
-            while (Rational(on.xy().upper_bound_y() - on.xy().lower_bound_y()) > delta / 4) on.xy().refine_y();
-            const Rational up = on.xy().upper_bound_y(), dn = on.xy().lower_bound_y();
+            const Point on = static_cast<const Base_xcv&>(h->curve()).point_at_x(xm);
+            Rational up, dn;
+            if (on.is_rational()) up = dn = on.rational_y();
+            else
+              for (int prec = 16;; prec *= 2) {
+                const auto b = arc::kernel().approximate_absolute_1_object()(on.y(), prec);
+                dn = b.first;
+                up = b.second;
+                if (up - dn <= delta / 4) break;
+              }
             y = l2r ? simplest_rational(up + delta / 2, up + delta) : simplest_rational(dn - delta, dn - delta / 2);
           }
-          queries.push_back(cp(xm, y));
+          queries.push_back(Point(xm, y));
           owner.push_back({ji, {xm, y}});
         }
       }
@@ -689,10 +625,7 @@ struct Plane_arrangement::Impl {
     // The branch from the arc's exact arc number: inside its x-range the conic has two real
     // points over each x (s != 0; the discriminant vanishes only at vertical tangents, which are
     // edge ends), and arc number 0 is the lower one, the root with -sign(s) sqrt(disc).
-    if (s != 0) {
-      const int arcno = h->curve().arcno();
-      branch = (arcno == 0) == (s > 0) ? -1 : 1;
-    }
+    if (s != 0) branch = h->curve().branch();
     Polyline_2 out{a};
     std::function<void(std::array<double, 2>, std::array<double, 2>, int)> rec = [&](std::array<double, 2> p,
                                                                                       std::array<double, 2> q, int depth) {
@@ -763,9 +696,8 @@ void Plane_arrangement::label_faces(const std::function<int(const Rational&, con
 std::size_t Plane_arrangement::remove_unlabelled_edges() { return impl_->remove_unlabelled_edges(); }
 
 std::vector<int> Plane_arrangement::labels_at(const std::vector<std::pair<Rational, Rational>>& points) const {
-  auto cp = base_traits().construct_point_2_object();
   std::vector<Point> qs;
-  for (const auto& [x, y] : points) qs.push_back(cp(x, y));
+  for (const auto& [x, y] : points) qs.emplace_back(x, y);
   const std::vector<Arr::Face_const_handle> faces = impl_->locate_faces(qs);
   std::vector<int> out(qs.size(), -2);
   for (std::size_t i = 0; i < qs.size(); ++i)
@@ -832,7 +764,7 @@ std::vector<Boundary_edge> Plane_arrangement::edges(double tolerance, bool exact
       const auto y_of = [&](Arr::Vertex_const_handle v) {
         if (const Curve_info* line = impl_->line_through(v))
           return exact_y_on_line(v->point().x(), line->conic[3], line->conic[4], line->conic[5]);
-        return exact_coordinate(v->point().xy().y());
+        return exact_coordinate(v->point().y());
       };
       b.source = {exact_coordinate(s.x()), y_of(h->source())};
       b.target = {exact_coordinate(t.x()), y_of(h->target())};

@@ -8,17 +8,21 @@
 // regions, and each face is one connected region of one label (method.md section 7: the exact
 // counterpart of the crossing filter and of the loop test, one classifier point per face).
 //
-// Exact: CGAL's Arr_algebraic_segment_traits_2 over GMP integers. Curves are real algebraic
-// curves given by integer polynomials, points have algebraic coordinates, every predicate is exact
-// (CGAL 5.5.1's Arr_conic_traits_2 is not used: it builds wrong data for rotated hyperbolic arcs
-// and crashes on line pairs). Every input point of a curve piece is rational or a vertical tangency
-// point of its conic; parameters in Q(sqrt d) are rounded outward, which can only add edges that
-// the labelling removes. Face sample points are rational and checked exactly to lie in their face
-// (CGAL's batched point location, as for labels_at). Doubles appear only in
-// polylines (drawing) and in choosing candidate sample points.
+// Exact: CGAL's Arrangement_2 with our traits for parametrised arcs (src/arc_traits.h): every
+// curve piece is part of a line or conic with a proper rational parametrisation of degree <= 2
+// (the trace's), points have exact algebraic coordinates (rational, or a parameter that is a
+// root of an integer polynomial), and every predicate is the exact sign of a univariate
+// polynomial at such a root, filtered by interval arithmetic. (CGAL 5.5.1's Arr_conic_traits_2
+// builds wrong data for rotated hyperbolic arcs; Arr_algebraic_segment_traits_2, used before, is
+// exact but analyses each conic's topology, 2.6 ms per conic, three times slower in all.) Every
+// input point of a curve piece is rational or a vertical tangency point of its conic; window
+// crossings in Q(sqrt d) are rounded outward, which can only add edges that the labelling
+// removes. Face sample points are rational and checked exactly to lie in their face (CGAL's
+// batched point location, as for labels_at). Doubles appear only in polylines (drawing), in
+// interval filters and in choosing candidate sample points.
 //
-// Not thread-safe: CGAL's curve kernel has a global cache. Use one arrangement at a time per
-// process (parallelise around it, per scene or per process).
+// Not thread-safe: points cache refinements of their algebraic numbers. Use an arrangement and
+// everything taken from it in one thread (parallelise around it, per scene or per process).
 #pragma once
 
 #include "penumbra/kernel.h"

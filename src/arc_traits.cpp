@@ -1,0 +1,673 @@
+#include "arc_traits.h"
+
+#include <CGAL/Polynomial.h>
+#include <CGAL/Polynomial_traits_d.h>
+#include <CGAL/FPU.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace penumbra::arc {
+
+const AK& kernel() {
+  static thread_local const AK k;
+  return k;
+}
+
+namespace {
+
+using Poly2 = CGAL::Polynomial<Poly1>;
+
+IV iv_of(const Rational& lo, const Rational& hi) { return IV(CGAL::to_interval(lo).first, CGAL::to_interval(hi).second); }
+IV iv_of(const Rational& r) { return IV(CGAL::to_interval(r)); }
+
+int sgn(const Rational& r) { return CGAL::sign(r); }
+
+// Integer polynomial proportional (by a positive factor) to c[0] + c[1] u + ... ; zero if all are.
+Poly1 integer_poly(const Rational* c, std::size_t n) {
+  std::vector<Z> z = scaled_to_integers(c, n);
+  while (!z.empty() && z.back() == 0) z.pop_back();
+  if (z.empty()) return Poly1(0);
+  return Poly1(z.begin(), z.end());
+}
+
+// G(X, Y, W) homogenised of degree 2 (W^2 G(X / W, Y / W)) on the support's integer polynomials:
+// its sign at tau is the sign of G at P(tau).
+Poly1 homogenised(const Support& s, const Conic& G) {
+  const std::vector<Z> g = scaled_to_integers(G.data(), 6);
+  const Poly1 &X = s.Xz, &Y = s.Yz, &W = s.Wz;
+  Poly1 r(0);
+  if (g[0] != 0) r += Poly1(g[0]) * X * X;
+  if (g[1] != 0) r += Poly1(g[1]) * Y * Y;
+  if (g[2] != 0) r += Poly1(g[2]) * X * Y;
+  if (g[3] != 0) r += Poly1(g[3]) * X * W;
+  if (g[4] != 0) r += Poly1(g[4]) * Y * W;
+  if (g[5] != 0) r += Poly1(g[5]) * W * W;
+  return r;
+}
+
+IV eval(const std::array<IV, 3>& p, const IV& t) { return p[0] + t * (p[1] + t * p[2]); }
+
+std::array<IV, 6> conic_iv(const Conic& G) {
+  std::array<IV, 6> r;
+  for (int i = 0; i < 6; ++i) r[i] = iv_of(G[i]);
+  return r;
+}
+
+IV conic_at(const std::array<IV, 6>& g, const IV& x, const IV& y) {
+  return g[0] * x * x + g[1] * y * y + g[2] * x * y + g[3] * x + g[4] * y + g[5];
+}
+
+Rational conic_at(const Conic& g, const Rational& x, const Rational& y) {
+  return g[0] * x * x + g[1] * y * y + g[2] * x * y + g[3] * x + g[4] * y + g[5];
+}
+
+// The linear forms dF/dx = 2 r x + t y + u and dF/dy = t x + 2 s y + v as conic coefficients.
+Conic d_dx(const Conic& F) { return {Rational(0), Rational(0), Rational(0), 2 * F[0], F[2], F[3]}; }
+Conic d_dy(const Conic& F) { return {Rational(0), Rational(0), Rational(0), F[2], 2 * F[1], F[4]}; }
+// Product of two linear forms (entries 3, 4, 5).
+Conic product(const Conic& a, const Conic& b) {
+  return {a[3] * b[3], a[4] * b[4], a[3] * b[4] + a[4] * b[3], a[3] * b[5] + a[5] * b[3], a[4] * b[5] + a[5] * b[4], a[5] * b[5]};
+}
+Conic minus(const Conic& a, const Conic& b) {
+  Conic r;
+  for (int i = 0; i < 6; ++i) r[i] = a[i] - b[i];
+  return r;
+}
+
+int degree_of(const std::array<Rational, 3>& p) { return p[2] != 0 ? 2 : p[1] != 0 ? 1 : p[0] != 0 ? 0 : -1; }
+
+std::vector<std::pair<Alg, int>> real_roots(const Poly1& p) {
+  std::vector<std::pair<Alg, int>> r;
+  if (CGAL::degree(p) < 1) return r;
+  kernel().solve_1_object()(p, std::back_inserter(r));
+  return r;
+}
+
+}  // namespace
+
+// ----------------------------------------------------------------------------------- supports
+
+Support_ptr make_support(const Conic& F, const std::array<Rational, 3>& X, const std::array<Rational, 3>& Y,
+                         const std::array<Rational, 3>& W) {
+  auto s = std::make_shared<Support>();
+  s->F = F;
+  int first = 0;
+  while (first < 6 && F[first] == 0) ++first;
+  if (first == 6) throw std::invalid_argument("arc traits: a support with a zero equation");
+  for (int i = 0; i < 6; ++i) s->Fn[i] = F[i] / F[first];
+  s->linear = F[0] == 0 && F[1] == 0 && F[2] == 0;
+  s->X = X;
+  s->Y = Y;
+  s->W = W;
+  Rational all[9] = {X[0], X[1], X[2], Y[0], Y[1], Y[2], W[0], W[1], W[2]};
+  const std::vector<Z> z = scaled_to_integers(all, 9);
+  const auto poly = [&](int o) {
+    std::vector<Z> c{z[o], z[o + 1], z[o + 2]};
+    while (!c.empty() && c.back() == 0) c.pop_back();
+    return c.empty() ? Poly1(0) : Poly1(c.begin(), c.end());
+  };
+  s->Xz = poly(0);
+  s->Yz = poly(3);
+  s->Wz = poly(6);
+  for (int i = 0; i < 3; ++i) {
+    s->Xi[i] = iv_of(X[i]);
+    s->Yi[i] = iv_of(Y[i]);
+    s->Wi[i] = iv_of(W[i]);
+  }
+  if (!s->linear) {
+    // Horizontal tangents: Y' W - Y W' = 0 (degree <= 2).
+    const Rational h[3] = {Y[1] * W[0] - Y[0] * W[1], 2 * (Y[2] * W[0] - Y[0] * W[2]), Y[2] * W[1] - Y[1] * W[2]};
+    for (const auto& [tau, m] : real_roots(integer_poly(h, 3))) {
+      (void)m;
+      const auto b = kernel().approximate_absolute_1_object()(tau, 60);
+      CGAL::Protect_FPU_rounding<true> guard;
+      const IV t = iv_of(b.first, b.second);
+      const IV w = eval(s->Wi, t);
+      if (w.inf() <= 0 && w.sup() >= 0) {
+        // Near a point at infinity: no finite box; the curve pieces never reach it, and a
+        // tangent there cannot lie inside a bounded piece, but stay safe: unbounded.
+        s->horizontal_tangents.push_back({IV(-1e300, 1e300), IV(-1e300, 1e300)});
+        continue;
+      }
+      s->horizontal_tangents.push_back({eval(s->Xi, t) / w, eval(s->Yi, t) / w});
+    }
+  }
+  return s;
+}
+
+Support_ptr make_segment_support(const Rational& ax, const Rational& ay, const Rational& bx, const Rational& by) {
+  if (ax == bx && ay == by) throw std::invalid_argument("arc traits: a segment of length zero");
+  // (by - ay) x - (bx - ax) y + (bx ay - ax by) = 0
+  const Conic F{Rational(0), Rational(0), Rational(0), by - ay, ax - bx, bx * ay - ax * by};
+  return make_support(F, {ax, bx - ax, Rational(0)}, {ay, by - ay, Rational(0)}, {Rational(1), Rational(0), Rational(0)});
+}
+
+bool same_support(const Support& a, const Support& b) { return &a == &b || a.Fn == b.Fn; }
+
+// ------------------------------------------------------------------------------------- points
+
+struct Point_rep {
+  int kind = 0;  // 0: rational; 1: x rational, y = a (a root of ypoly); 2: P(a) on support s
+  Rational x, y;
+  bool has_xr = false, has_yr = false;  // kind 2: x (y) known rational
+  Alg a;
+  Poly1 ypoly;
+  Support_ptr s;
+  IV ix, iy, it;
+  int prec = 0;
+  std::optional<Alg> xa, ya;
+};
+
+namespace {
+
+void set_boxes(Point_rep& r, const Rational& lo, const Rational& hi) {
+  CGAL::Protect_FPU_rounding<true> guard;
+  if (r.kind == 1) {
+    r.iy = iv_of(lo, hi);
+    return;
+  }
+  r.it = iv_of(lo, hi);
+  const IV w = eval(r.s->Wi, r.it);
+  if (r.has_xr) r.ix = iv_of(r.x);
+  else if (w.inf() > 0 || w.sup() < 0) r.ix = eval(r.s->Xi, r.it) / w;
+  else r.ix = IV(-1e300, 1e300);
+  if (r.has_yr) r.iy = iv_of(r.y);
+  else if (w.inf() > 0 || w.sup() < 0) r.iy = eval(r.s->Yi, r.it) / w;
+  else r.iy = IV(-1e300, 1e300);
+}
+
+void init_boxes(Point_rep& r) {
+  if (r.kind == 0) {
+    r.ix = iv_of(r.x);
+    r.iy = iv_of(r.y);
+    return;
+  }
+  if (r.kind == 1) r.ix = iv_of(r.x);
+  set_boxes(r, r.a.low(), r.a.high());
+}
+
+}  // namespace
+
+Point_2::Point_2() : Point_2(Rational(0), Rational(0)) {}
+
+Point_2::Point_2(const Rational& x, const Rational& y) : rep_(std::make_shared<Point_rep>()) {
+  rep_->kind = 0;
+  rep_->x = x;
+  rep_->y = y;
+  init_boxes(*rep_);
+}
+
+std::optional<Point_2> Point_2::on_branch(const Support_ptr& s, const Rational& x, int branch) {
+  const Conic& F = s->F;
+  const Rational c[3] = {F[0] * x * x + F[3] * x + F[5], F[2] * x + F[4], F[1]};
+  const Poly1 p = integer_poly(c, 3);
+  const auto roots = real_roots(p);
+  if (roots.empty()) return std::nullopt;
+  const bool upper = branch * sgn(F[1]) > 0;
+  const Alg& y = roots.size() == 1 ? roots[0].first : (upper ? roots.back().first : roots.front().first);
+  if (y.is_rational()) return Point_2(x, y.rational());
+  Point_2 q;
+  q.rep_ = std::make_shared<Point_rep>();
+  Point_rep& r = *q.rep_;
+  r.kind = 1;
+  r.x = x;
+  r.has_xr = true;
+  r.a = y;
+  r.ypoly = p;
+  r.s = s;
+  init_boxes(r);
+  return q;
+}
+
+Point_2 Point_2::at_parameter(const Support_ptr& s, const Alg& tau) {
+  if (tau.is_rational()) {
+    const Rational& t = tau.rational();
+    const Rational w = s->W[0] + t * (s->W[1] + t * s->W[2]);
+    if (w == 0) throw std::logic_error("arc traits: a point at infinity");
+    return Point_2((s->X[0] + t * (s->X[1] + t * s->X[2])) / w, (s->Y[0] + t * (s->Y[1] + t * s->Y[2])) / w);
+  }
+  Point_2 q;
+  q.rep_ = std::make_shared<Point_rep>();
+  Point_rep& r = *q.rep_;
+  r.kind = 2;
+  r.a = tau;
+  r.s = s;
+  const Conic& F = s->F;
+  if (s->linear && F[4] == 0) {
+    r.has_xr = true;
+    r.x = -F[5] / F[3];
+  }
+  if (s->linear && F[3] == 0) {
+    r.has_yr = true;
+    r.y = -F[5] / F[4];
+  }
+  init_boxes(r);
+  return q;
+}
+
+bool Point_2::is_rational() const { return rep_->kind == 0; }
+bool Point_2::x_is_rational() const { return rep_->kind < 2 || rep_->has_xr; }
+const Rational& Point_2::rational_x() const { return rep_->x; }
+const Rational& Point_2::rational_y() const { return rep_->y; }
+
+std::array<IV, 2> Point_2::box() const { return {rep_->ix, rep_->iy}; }
+
+void Point_2::refine() const {
+  Point_rep& r = *rep_;
+  if (r.kind == 0) return;
+  if (r.prec >= 112) return;  // doubles cannot get closer
+  r.prec = r.prec == 0 ? 56 : 2 * r.prec;
+  const auto b = kernel().approximate_absolute_1_object()(r.a, r.prec);
+  set_boxes(r, b.first, b.second);
+}
+
+std::array<double, 2> Point_2::approx() const {
+  if (rep_->kind != 0 && rep_->prec < 56) refine();
+  return {CGAL::to_double((rep_->ix.inf() + rep_->ix.sup()) / 2), CGAL::to_double((rep_->iy.inf() + rep_->iy.sup()) / 2)};
+}
+
+namespace {
+
+// Rational enclosure of c0 + c1 t + c2 t^2 over [lo, hi] (naive interval arithmetic, exact).
+std::pair<Rational, Rational> rational_range(const std::array<Rational, 3>& c, const Rational& lo, const Rational& hi) {
+  const auto mul = [](const std::pair<Rational, Rational>& a, const std::pair<Rational, Rational>& b) {
+    const Rational p[4] = {a.first * b.first, a.first * b.second, a.second * b.first, a.second * b.second};
+    return std::make_pair(*std::min_element(p, p + 4), *std::max_element(p, p + 4));
+  };
+  const std::pair<Rational, Rational> t{lo, hi};
+  std::pair<Rational, Rational> r{c[2], c[2]};
+  r = mul(r, t);
+  r = {r.first + c[1], r.second + c[1]};
+  r = mul(r, t);
+  return {r.first + c[0], r.second + c[0]};
+}
+
+// The root of res (a polynomial in one coordinate) that is this point's coordinate C / W at
+// tau, selected by exact rational enclosures of C(tau) / W(tau) at growing precision.
+Alg select_root(const Point_rep& p, const Poly1& res, const std::array<Rational, 3>& C) {
+  if (CGAL::is_zero(res)) throw std::logic_error("arc traits: a zero resultant (a point at infinity)");
+  std::vector<Alg> roots;
+  for (const auto& [r, m] : real_roots(res)) {
+    (void)m;
+    roots.push_back(r);
+  }
+  if (roots.size() == 1) return roots[0];
+  auto approx = kernel().approximate_absolute_1_object();
+  for (int prec = 64;; prec *= 2) {
+    const auto t = approx(p.a, prec);
+    const auto c = rational_range(C, t.first, t.second), w = rational_range(p.s->W, t.first, t.second);
+    std::vector<std::size_t> hit;
+    if (w.first > 0 || w.second < 0) {
+      const Rational q[4] = {c.first / w.first, c.first / w.second, c.second / w.first, c.second / w.second};
+      const Rational lo = *std::min_element(q, q + 4), hi = *std::max_element(q, q + 4);
+      for (std::size_t i = 0; i < roots.size(); ++i) {
+        const auto ab = approx(roots[i], prec);
+        if (!(ab.second < lo || ab.first > hi)) hit.push_back(i);
+      }
+      if (hit.size() == 1) return roots[hit[0]];
+    }
+    if (prec > (1 << 16)) throw std::logic_error("arc traits: cannot identify a coordinate");
+  }
+}
+
+// Minimal-polynomial coordinate of P(tau): the resultant in t of tau's polynomial and
+// c W(t) - C(t), a polynomial in the coordinate c.
+Alg parametric_coordinate(const Point_2& p, const Poly1& C) {
+  const Point_rep& r = p.rep();
+  const Poly1& m = r.a.polynomial();
+  std::vector<Poly1> a, b;
+  for (int i = 0; i <= CGAL::degree(m); ++i) a.push_back(Poly1(m[i]));
+  const Poly1& W = r.s->Wz;
+  const int d = std::max(CGAL::degree(W), CGAL::degree(C));
+  for (int k = 0; k <= d; ++k) {
+    const Z wk = k <= CGAL::degree(W) ? W[k] : Z(0);
+    const Z ck = k <= CGAL::degree(C) ? C[k] : Z(0);
+    const Z e[2] = {-ck, wk};
+    b.push_back(Poly1(e, e + 2));
+  }
+  while (b.size() > 1 && CGAL::is_zero(b.back())) b.pop_back();
+  const Poly1 res = CGAL::resultant(Poly2(a.begin(), a.end()), Poly2(b.begin(), b.end()));
+  return select_root(r, res, &C == &r.s->Xz ? r.s->X : r.s->Y);
+}
+
+}  // namespace
+
+const Alg& Point_2::x() const {
+  Point_rep& r = *rep_;
+  if (!r.xa) {
+    if (r.kind < 2 || r.has_xr) r.xa = Alg(r.x);
+    else r.xa = parametric_coordinate(*this, r.s->Xz);
+  }
+  return *r.xa;
+}
+
+const Alg& Point_2::y() const {
+  Point_rep& r = *rep_;
+  if (!r.ya) {
+    if (r.kind == 0 || (r.kind == 2 && r.has_yr)) r.ya = Alg(r.y);
+    else if (r.kind == 1) r.ya = r.a;
+    else r.ya = parametric_coordinate(*this, r.s->Yz);
+  }
+  return *r.ya;
+}
+
+int Point_2::sign_at(const Conic& G) const {
+  Point_rep& r = *rep_;
+  if (r.kind == 0) return sgn(conic_at(G, r.x, r.y));
+  if (r.kind == 1) {
+    const Rational& x = r.x;
+    const Rational c[3] = {G[0] * x * x + G[3] * x + G[5], G[2] * x + G[4], G[1]};
+    if (c[0] == 0 && c[1] == 0 && c[2] == 0) return 0;
+    for (int round = 0; round < 3; ++round) {
+      {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const IV y = r.iy;
+        const IV v = iv_of(c[0]) + y * (iv_of(c[1]) + y * iv_of(c[2]));
+        if (v.inf() > 0) return 1;
+        if (v.sup() < 0) return -1;
+      }
+      if (round < 2) refine();
+    }
+    return static_cast<int>(kernel().sign_at_1_object()(integer_poly(c, 3), r.a));
+  }
+  const std::array<IV, 6> g = conic_iv(G);
+  for (int round = 0; round < 3; ++round) {
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const IV X = eval(r.s->Xi, r.it), Y = eval(r.s->Yi, r.it), W = eval(r.s->Wi, r.it);
+      const IV v = g[0] * X * X + g[1] * Y * Y + g[2] * X * Y + g[3] * X * W + g[4] * Y * W + g[5] * W * W;
+      if (v.inf() > 0) return 1;
+      if (v.sup() < 0) return -1;
+    }
+    if (round < 2) refine();
+  }
+  const Poly1 h = homogenised(*r.s, G);
+  if (CGAL::is_zero(h)) return 0;
+  return static_cast<int>(kernel().sign_at_1_object()(h, r.a));
+}
+
+namespace {
+
+bool y_is_rational(const Point_rep& r) { return r.kind == 0 || (r.kind == 2 && r.has_yr); }
+
+int compare_coordinate(const Point_2& p, const Point_2& q, int c) {
+  if (p.same_object(q)) return 0;
+  const Point_rep &a = p.rep(), &b = q.rep();
+  const bool ra = c == 0 ? p.x_is_rational() : y_is_rational(a);
+  const bool rb = c == 0 ? q.x_is_rational() : y_is_rational(b);
+  if (ra && rb) return CGAL::compare(c == 0 ? a.x : a.y, c == 0 ? b.x : b.y);
+  for (int round = 0; round < 3; ++round) {
+    const IV u = p.box()[c], v = q.box()[c];
+    if (u.sup() < v.inf()) return -1;
+    if (u.inf() > v.sup()) return 1;
+    if (round < 2) {
+      p.refine();
+      q.refine();
+    }
+  }
+  const Conic axis = c == 0 ? Conic{Rational(0), Rational(0), Rational(0), Rational(1), Rational(0), Rational(0)}
+                            : Conic{Rational(0), Rational(0), Rational(0), Rational(0), Rational(1), Rational(0)};
+  if (rb) {
+    Conic g = axis;
+    g[5] = -(c == 0 ? b.x : b.y);
+    return p.sign_at(g);
+  }
+  if (ra) {
+    Conic g = axis;
+    g[5] = -(c == 0 ? a.x : a.y);
+    return -q.sign_at(g);
+  }
+  return static_cast<int>(kernel().compare_1_object()(c == 0 ? p.x() : p.y(), c == 0 ? q.x() : q.y()));
+}
+
+}  // namespace
+
+int compare_x(const Point_2& p, const Point_2& q) { return compare_coordinate(p, q, 0); }
+int compare_y(const Point_2& p, const Point_2& q) { return compare_coordinate(p, q, 1); }
+int compare_xy(const Point_2& p, const Point_2& q) {
+  if (p.same_object(q)) return 0;
+  const int c = compare_x(p, q);
+  return c != 0 ? c : compare_y(p, q);
+}
+
+Rational rational_between_x(const Point_2& p, const Point_2& q) {
+  if (p.x_is_rational() && q.x_is_rational()) {
+    const Rational a = p.rational_x(), b = q.rational_x();
+    if (!(a < b)) throw std::logic_error("arc traits: rational_between_x of unordered points");
+    const Rational d = (b - a) / 4;
+    return simplest_rational(a + d, b - d);
+  }
+  for (int round = 0; round < 3; ++round) {
+    const IV u = p.box()[0], v = q.box()[0];
+    if (u.sup() < v.inf()) {
+      const Rational a(u.sup()), b(v.inf());
+      const Rational d = (b - a) / 4;
+      return simplest_rational(a + d, b - d);
+    }
+    p.refine();
+    q.refine();
+  }
+  return kernel().bound_between_1_object()(p.x(), q.x());
+}
+
+// ------------------------------------------------------------------------------------- curves
+
+X_monotone_curve_2::X_monotone_curve_2(const Support_ptr& s, const Point_2& a, const Point_2& b, int branch)
+    : s_(s), branch_(branch) {
+  const int c = compare_xy(a, b);
+  if (c == 0) throw std::logic_error("arc traits: a curve of length zero");
+  left_ = c < 0 ? a : b;
+  right_ = c < 0 ? b : a;
+  vertical_ = s->linear && s->F[4] == 0;
+  const auto l = left_.box(), r = right_.box();
+  bbox_ = {IV(std::min(l[0].inf(), r[0].inf())), IV(std::max(l[0].sup(), r[0].sup())), IV(std::min(l[1].inf(), r[1].inf())),
+           IV(std::max(l[1].sup(), r[1].sup()))};
+  for (const auto& h : s->horizontal_tangents) {
+    if (h[0].sup() < bbox_[0].inf() || h[0].inf() > bbox_[1].sup()) continue;
+    bbox_[2] = IV(std::min(bbox_[2].inf(), h[1].inf()));
+    bbox_[3] = IV(std::max(bbox_[3].sup(), h[1].sup()));
+  }
+}
+
+Point_2 X_monotone_curve_2::point_at_x(const Rational& x) const {
+  const Conic& F = s_->F;
+  if (vertical_) throw std::logic_error("arc traits: point_at_x on a vertical curve");
+  if (F[1] == 0) return Point_2(x, -(F[0] * x * x + F[3] * x + F[5]) / (F[2] * x + F[4]));
+  const auto p = Point_2::on_branch(s_, x, branch_);
+  if (!p) throw std::logic_error("arc traits: no point of the curve at this x");
+  return *p;
+}
+
+namespace {
+
+// F(q) = 0 is known without computation when q was built on an equal support.
+int sign_of_support_at(const Point_2& q, const Support& s) {
+  const Point_rep& r = q.rep();
+  if (r.kind != 0 && r.s && same_support(*r.s, s)) return 0;
+  return q.sign_at(s.F);
+}
+
+// The sign of (y of q) - (the curve's y at q's x), q strictly inside the curve's x-range.
+int compare_y_inside(const Point_2& q, const X_monotone_curve_2& cv) {
+  const Support& S = *cv.support();
+  const int f = sign_of_support_at(q, S);
+  if (S.F[1] == 0) return f * cv.branch();
+  const int m = q.sign_at(d_dy(S.F));
+  const int ss = sgn(S.F[1]);
+  if (m != cv.branch()) return m == 0 ? -cv.branch() * ss : m * ss;
+  return cv.branch() * f;
+}
+
+// The real common points of two different supports (all of them, unsorted).
+std::vector<Point_2> support_intersections(const Support_ptr& a, const Support_ptr& b) {
+  std::vector<Point_2> out;
+  if (a->linear && b->linear) {
+    const Conic &f = a->F, &g = b->F;
+    const Rational det = f[3] * g[4] - g[3] * f[4];
+    if (det == 0) return out;
+    out.emplace_back((-f[5] * g[4] + g[5] * f[4]) / det, (-f[3] * g[5] + g[3] * f[5]) / det);
+    return out;
+  }
+  // Parametrise a line if there is one (degree 2), else a (degree 4).
+  const Support_ptr& P = b->linear ? b : a;
+  const Support& O = b->linear ? *a : *b;
+  const Poly1 g = homogenised(*P, O.F);
+  if (CGAL::is_zero(g)) {
+    std::ostringstream os;
+    os << "arc traits: one support contains the other:";
+    for (const Rational& c : a->F) os << " " << c;
+    os << " /";
+    for (const Rational& c : b->F) os << " " << c;
+    throw std::logic_error(os.str());
+  }
+  for (const auto& [tau, m] : real_roots(g)) {
+    (void)m;
+    if (kernel().sign_at_1_object()(P->Wz, tau) == CGAL::ZERO) continue;  // at infinity
+    out.push_back(Point_2::at_parameter(P, tau));
+  }
+  // P(infinity) is not any P(t): a finite point of the support when deg W is the top degree.
+  const int dp = std::max({degree_of(P->X), degree_of(P->Y), degree_of(P->W)});
+  if (dp >= 1 && degree_of(P->W) == dp) {
+    const Rational x = P->X[dp] / P->W[dp], y = P->Y[dp] / P->W[dp];
+    if (conic_at(O.F, x, y) == 0) out.emplace_back(x, y);
+  }
+  return out;
+}
+
+// Whether q, a point of cv's support, lies on cv; an equal end point replaces q.
+bool on_curve(const X_monotone_curve_2& cv, Point_2& q) {
+  if (cv.is_vertical()) {
+    const int a = compare_y(q, cv.left()), b = compare_y(q, cv.right());
+    if (a < 0 || b > 0) return false;
+    if (a == 0) q = cv.left();
+    else if (b == 0) q = cv.right();
+    return true;
+  }
+  const int l = compare_x(q, cv.left());
+  if (l < 0) return false;
+  if (l == 0) {
+    if (compare_y(q, cv.left()) != 0) return false;
+    q = cv.left();
+    return true;
+  }
+  const int r = compare_x(q, cv.right());
+  if (r > 0) return false;
+  if (r == 0) {
+    if (compare_y(q, cv.right()) != 0) return false;
+    q = cv.right();
+    return true;
+  }
+  const Support& S = *cv.support();
+  if (S.F[1] == 0) return true;
+  return q.sign_at(d_dy(S.F)) == cv.branch();
+}
+
+bool boxes_overlap(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
+  const auto &p = a.bbox(), &q = b.bbox();
+  return !(p[1].sup() < q[0].inf() || q[1].sup() < p[0].inf() || p[3].sup() < q[2].inf() || q[3].sup() < p[2].inf());
+}
+
+// Whether the curve rises from p (a vertical tangency point at one of its ends): its branch
+// lies above the tangent point's midline.
+bool rises(const X_monotone_curve_2& cv) { return cv.branch() * sgn(cv.support()->F[1]) > 0; }
+
+// Order just right (dir = +1) or left (dir = -1) of p, from a sample at a rational x between p
+// and the nearest of the curves' ends and of the supports' other common points on that side.
+int compare_by_sample(const X_monotone_curve_2& a, const X_monotone_curve_2& b, const Point_2& p, int dir) {
+  Point_2 bound = dir > 0 ? (compare_x(a.right(), b.right()) <= 0 ? a.right() : b.right())
+                          : (compare_x(a.left(), b.left()) >= 0 ? a.left() : b.left());
+  for (const Point_2& q : support_intersections(a.support(), b.support())) {
+    const int s = compare_x(q, p);
+    if (s == dir && compare_x(q, bound) == -dir) bound = q;
+  }
+  const Rational x = dir > 0 ? rational_between_x(p, bound) : rational_between_x(bound, p);
+  return compare_y_inside(a.point_at_x(x), b);
+}
+
+int compare_near(const X_monotone_curve_2& a, const X_monotone_curve_2& b, const Point_2& p, int dir) {
+  if (a.is_vertical() && b.is_vertical()) return 0;
+  if (a.is_vertical()) return dir;
+  if (b.is_vertical()) return -dir;
+  if (same_support(*a.support(), *b.support())) {
+    if (a.branch() == b.branch()) return 0;
+    return rises(a) ? 1 : -1;  // the two branches of one conic: the upper one is above
+  }
+  const Conic &fa = a.support()->F, &fb = b.support()->F;
+  const Conic ya = d_dy(fa), yb = d_dy(fb);
+  const int sa = p.sign_at(ya), sb = p.sign_at(yb);
+  if (sa != 0 && sb != 0) {
+    // slope_a - slope_b = (dF_b/dx dF_a/dy - dF_a/dx dF_b/dy) / (dF_a/dy dF_b/dy)
+    const int g = p.sign_at(minus(product(d_dx(fb), ya), product(d_dx(fa), yb)));
+    if (g != 0) return dir * g * sa * sb;
+  } else if (sa == 0 && sb != 0) {
+    return rises(a) ? 1 : -1;
+  } else if (sb == 0 && sa != 0) {
+    return rises(b) ? -1 : 1;
+  }
+  return compare_by_sample(a, b, p, dir);
+}
+
+}  // namespace
+
+int compare_y_at_x(const Point_2& q, const X_monotone_curve_2& cv) {
+  if (cv.is_vertical()) {
+    if (compare_y(q, cv.left()) < 0) return -1;
+    if (compare_y(q, cv.right()) > 0) return 1;
+    return 0;
+  }
+  if (compare_x(q, cv.left()) == 0) return compare_y(q, cv.left());
+  if (compare_x(q, cv.right()) == 0) return compare_y(q, cv.right());
+  return compare_y_inside(q, cv);
+}
+
+int compare_y_at_x_right(const X_monotone_curve_2& a, const X_monotone_curve_2& b, const Point_2& p) {
+  return compare_near(a, b, p, 1);
+}
+int compare_y_at_x_left(const X_monotone_curve_2& a, const X_monotone_curve_2& b, const Point_2& p) {
+  return compare_near(a, b, p, -1);
+}
+
+void intersect(const X_monotone_curve_2& a, const X_monotone_curve_2& b, std::vector<Point_2>& points,
+               std::optional<X_monotone_curve_2>& overlap) {
+  points.clear();
+  overlap.reset();
+  if (!boxes_overlap(a, b)) return;
+  if (same_support(*a.support(), *b.support())) {
+    if (a.is_vertical() || a.branch() == b.branch()) {
+      const Point_2& lo = compare_xy(a.left(), b.left()) >= 0 ? a.left() : b.left();
+      const Point_2& hi = compare_xy(a.right(), b.right()) <= 0 ? a.right() : b.right();
+      const int c = compare_xy(lo, hi);
+      if (c < 0) overlap = X_monotone_curve_2(a.support(), lo, hi, a.branch());
+      else if (c == 0) points.push_back(lo);
+      return;
+    }
+    // Two branches of one conic meet only at vertical tangency points, which are end points.
+    for (const Point_2& p : {a.left(), a.right()})
+      for (const Point_2& q : {b.left(), b.right()})
+        if (compare_xy(p, q) == 0) points.push_back(p);
+    std::sort(points.begin(), points.end(), [](const Point_2& p, const Point_2& q) { return compare_xy(p, q) < 0; });
+    return;
+  }
+  for (Point_2 q : support_intersections(a.support(), b.support())) {
+    if (!on_curve(a, q) || !on_curve(b, q)) continue;
+    points.push_back(q);
+  }
+  std::sort(points.begin(), points.end(), [](const Point_2& p, const Point_2& q) { return compare_xy(p, q) < 0; });
+  points.erase(std::unique(points.begin(), points.end(), [](const Point_2& p, const Point_2& q) { return compare_xy(p, q) == 0; }),
+               points.end());
+}
+
+bool are_mergeable(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
+  if (!same_support(*a.support(), *b.support()) || a.branch() != b.branch()) return false;
+  return a.right().same_object(b.left()) || b.right().same_object(a.left()) || compare_xy(a.right(), b.left()) == 0 ||
+         compare_xy(b.right(), a.left()) == 0;
+}
+
+bool equal_curves(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
+  return same_support(*a.support(), *b.support()) && a.branch() == b.branch() && compare_xy(a.left(), b.left()) == 0 &&
+         compare_xy(a.right(), b.right()) == 0;
+}
+
+}  // namespace penumbra::arc
