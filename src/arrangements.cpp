@@ -447,6 +447,31 @@ struct Plane_arrangement::Impl {
     return out;
   }
 
+  // Whether the vertical segment from `on` (a point of h's curve, excluded) up (`up`) or down to
+  // s (included) meets no edge other than h. Exact; an edge that might touch it counts as a hit.
+  bool segment_is_free(Arr::Halfedge_const_handle h, const Point& on, const Point& s, bool up) const {
+    const auto sb = s.box(), ob = on.box();
+    const double x_lo = sb[0].inf(), x_hi = sb[0].sup();
+    const double y_lo = std::min(sb[1].inf(), ob[1].inf()), y_hi = std::max(sb[1].sup(), ob[1].sup());
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      if (Arr::Halfedge_const_handle(e) == h || Arr::Halfedge_const_handle(e->twin()) == h) continue;
+      const Base_xcv& c = e->curve();
+      const auto& b = c.bbox();
+      if (b[1].sup() < x_lo || b[0].inf() > x_hi || b[3].sup() < y_lo || b[2].inf() > y_hi) continue;
+      if (c.is_vertical()) {
+        if (arc::compare_x(s, c.left()) == 0) return false;
+        continue;
+      }
+      if (arc::compare_x(s, c.left()) < 0 || arc::compare_x(s, c.right()) > 0) continue;
+      const int ys = arc::compare_y_at_x(s, c);
+      if (ys == 0) return false;
+      const int yo = arc::compare_y_at_x(on, c);
+      // Blocked iff c's y at x lies in (on, s]: s above c and on at or below c (mirrored down).
+      if (up ? (ys > 0 && yo <= 0) : (ys < 0 && yo >= 0)) return false;
+    }
+    return true;
+  }
+
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<Arr::Face_handle> inside = inside_faces();
@@ -494,13 +519,12 @@ struct Plane_arrangement::Impl {
     const auto t_pl = t_jobs;
     double t_cand = 0, t_loc = 0;
     int rounds = 0;
-    for (int round = 0; round < 24; ++round) {
-      const auto t_cand_start = std::chrono::steady_clock::now();
-      std::vector<Point> queries;
-      std::vector<std::pair<std::size_t, std::pair<Rational, Rational>>> owner;
-      for (std::size_t ji = 0; ji < jobs.size(); ++ji) {
-        Job& j = jobs[ji];
-        if (j.done) continue;
+    // Each candidate (x, y) lies just above (below) a left-to-right (right-to-left) halfedge h of
+    // the face, at a rational x inside h's x-range: it is in the face iff the vertical segment
+    // from h's curve to it meets no other edge, which is checked exactly (edges whose boxes miss
+    // the segment are skipped), so no point location is needed.
+    for (Job& j : jobs) {
+      for (int round = 0; round < 24 && !j.done; ++round) {
         const Rational delta = Rational(j.size / 4) / Rational(CGAL::Gmpz(1) << (3 * round));
         for (Arr::Halfedge_handle h : j.hs) {
           const Point &pa = h->source()->point(), &pb = h->target()->point();
@@ -508,44 +532,38 @@ struct Plane_arrangement::Impl {
           const Rational xm = l2r ? arc::rational_between_x(pa, pb) : arc::rational_between_x(pb, pa);
           // The face lies above a left-to-right halfedge and below a right-to-left one.
           Rational y;
+          std::optional<Point> on;
           const Curve_info* line = linear_curve(h);
           if (line) {
             const auto& c = line->conic;  // u x + v y + w = 0, v != 0 (not vertical)
             const Rational yl = -(c[3] * xm + c[5]) / c[4];
             y = l2r ? simplest_rational(yl + delta / 2, yl + delta) : simplest_rational(yl - delta, yl - delta / 2);
+            on = Point(xm, yl);
           } else {
-            const Point on = static_cast<const Base_xcv&>(h->curve()).point_at_x(xm);
+            on = static_cast<const Base_xcv&>(h->curve()).point_at_x(xm);
             Rational up, dn;
-            if (on.is_rational()) up = dn = on.rational_y();
+            if (on->is_rational()) up = dn = on->rational_y();
             else
               for (int prec = 16;; prec *= 2) {
-                const auto b = arc::kernel().approximate_absolute_1_object()(on.y(), prec);
+                const auto b = arc::kernel().approximate_absolute_1_object()(on->y(), prec);
                 dn = b.first;
                 up = b.second;
                 if (up - dn <= delta / 4) break;
               }
             y = l2r ? simplest_rational(up + delta / 2, up + delta) : simplest_rational(dn - delta, dn - delta / 2);
           }
-          queries.push_back(Point(xm, y));
-          owner.push_back({ji, {xm, y}});
+          ++rounds;
+          if (segment_is_free(h, *on, Point(xm, y), l2r)) {
+            j.done = true;
+            j.point = {xm, y};
+            break;
+          }
         }
       }
-      if (queries.empty()) break;
-      ++rounds;
-      const auto tq = std::chrono::steady_clock::now();
-      t_cand += std::chrono::duration<double>(tq - t_cand_start).count();
-      const std::vector<Arr::Face_const_handle> found = locate_faces(queries);
-      for (std::size_t qi = 0; qi < queries.size(); ++qi) {
-        Job& j = jobs[owner[qi].first];
-        if (!j.done && found[qi] == Arr::Face_const_handle(j.f)) {
-          j.done = true;
-          j.point = owner[qi].second;
-        }
-      }
-      t_loc += std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count();
     }
+    t_cand = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_jobs).count();
     if (std::getenv("PENUMBRA_ARR_TIMES"))
-      std::fprintf(stderr, "  inside %.3f jobs %.3f pl %.3f candidates %.3f locate %.3f rounds %d\n",
+      std::fprintf(stderr, "  inside %.3f jobs %.3f pl %.3f candidates %.3f locate %.3f candidates tried %d\n",
                    std::chrono::duration<double>(t_inside - t0).count(), std::chrono::duration<double>(t_jobs - t_inside).count(),
                    std::chrono::duration<double>(t_pl - t_jobs).count(), t_cand, t_loc, rounds);
     for (const Job& j : jobs) {
