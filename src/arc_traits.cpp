@@ -398,6 +398,8 @@ int compare_coordinate(const Point_2& p, const Point_2& q, int c) {
   const bool ra = c == 0 ? p.x_is_rational() : y_is_rational(a);
   const bool rb = c == 0 ? q.x_is_rational() : y_is_rational(b);
   if (ra && rb) return CGAL::compare(c == 0 ? a.x : a.y, c == 0 ? b.x : b.y);
+  // One parametrisation, equal parameters: the same point.
+  if (a.kind == 2 && b.kind == 2 && a.s == b.s && kernel().compare_1_object()(a.a, b.a) == CGAL::EQUAL) return 0;
   for (int round = 0; round < 3; ++round) {
     const IV u = p.box()[c], v = q.box()[c];
     if (u.sup() < v.inf()) return -1;
@@ -510,9 +512,12 @@ std::vector<Point_2> support_intersections(const Support_ptr& a, const Support_p
     out.emplace_back((-f[5] * g[4] + g[5] * f[4]) / det, (-f[3] * g[5] + g[3] * f[5]) / det);
     return out;
   }
-  // Parametrise a line if there is one (degree 2), else a (degree 4).
-  const Support_ptr& P = b->linear ? b : a;
-  const Support& O = b->linear ? *a : *b;
+  // Parametrise a line if there is one (degree 2), else one of the conics (degree 4), chosen
+  // independently of the argument order, so that a point found twice is P(tau) of one support
+  // both times (equal points are then recognised by their parameters).
+  const bool use_b = b->linear != a->linear ? b->linear : std::less<const Support*>()(b.get(), a.get());
+  const Support_ptr& P = use_b ? b : a;
+  const Support& O = use_b ? *a : *b;
   const Poly1 g = homogenised(*P, O.F);
   if (CGAL::is_zero(g)) {
     std::ostringstream os;
