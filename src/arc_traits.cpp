@@ -5,6 +5,7 @@
 #include <CGAL/FPU.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -254,10 +255,64 @@ const Rational& Point_2::rational_y() const { return rep_->y; }
 
 std::array<IV, 2> Point_2::box() const { return {rep_->ix, rep_->iy}; }
 
+namespace {
+
+// Doubles lo < hi around the algebraic number a, a few ulps apart, certified by the exact signs
+// of a's (square-free) polynomial at them (a sign change inside a's isolating interval), or
+// false. Far cheaper than refining a to 2^-56 by the kernel.
+bool double_bracket(const Alg& a, double& lo, double& hi) {
+  const Poly1& m = a.polynomial();
+  const int d = CGAL::degree(m);
+  if (d < 1) return false;
+  double c[8];
+  if (d > 7) return false;
+  for (int i = 0; i <= d; ++i) {
+    c[i] = CGAL::to_double(m[i]);
+    if (!std::isfinite(c[i])) return false;
+  }
+  const Rational& L = a.low();
+  const Rational& H = a.high();
+  const CGAL::Sign s_lo = m.sign_at(L);
+  if (s_lo == CGAL::ZERO) return false;
+  double x0 = CGAL::to_double(L), x1 = CGAL::to_double(H);
+  if (!(x0 < x1) || !std::isfinite(x0) || !std::isfinite(x1)) return false;
+  const auto f = [&](double x) {
+    double v = c[d];
+    for (int i = d - 1; i >= 0; --i) v = v * x + c[i];
+    return v;
+  };
+  const double sl = static_cast<int>(s_lo);
+  for (int it = 0; it < 200 && x1 - x0 > 0; ++it) {
+    const double xm = 0.5 * (x0 + x1);
+    if (xm <= x0 || xm >= x1) break;
+    (f(xm) * sl > 0 ? x0 : x1) = xm;
+  }
+  double step = std::max(std::abs(x0), 1e-300) * 4e-16;
+  for (int k = 0; k < 4; ++k, step *= 256) {
+    const double a0 = x0 - step, a1 = x1 + step;
+    const Rational q0(a0), q1(a1);
+    if (q0 < L || q1 > H) return false;
+    if (m.sign_at(q0) == s_lo && m.sign_at(q1) == -s_lo) {
+      lo = a0;
+      hi = a1;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 void Point_2::refine() const {
   Point_rep& r = *rep_;
   if (r.kind == 0) return;
   if (r.prec >= 112) return;  // doubles cannot get closer
+  double lo, hi;
+  if (double_bracket(r.a, lo, hi)) {
+    r.prec = 112;
+    set_boxes(r, Rational(lo), Rational(hi));
+    return;
+  }
   r.prec = r.prec == 0 ? 56 : 2 * r.prec;
   const auto b = kernel().approximate_absolute_1_object()(r.a, r.prec);
   set_boxes(r, b.first, b.second);
