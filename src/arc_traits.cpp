@@ -86,6 +86,42 @@ std::vector<std::pair<Alg, int>> real_roots(const Poly1& p) {
   return r;
 }
 
+// Certified enclosures (doubles) of the real roots of c0 + c1 t + c2 t^2: a sign change of the
+// exact value at the ends of each, the enclosures disjoint. False when not found (then the
+// algebraic kernel decides).
+bool quadratic_root_brackets(const Rational c[3], std::vector<IV>& out) {
+  out.clear();
+  const auto value = [&](const Rational& t) { return CGAL::sign(c[0] + t * (c[1] + t * c[2])); };
+  if (c[2] == 0) {
+    if (c[1] != 0) out.push_back(iv_of(-c[0] / c[1]));
+    return true;
+  }
+  const Rational disc = c[1] * c[1] - 4 * c[0] * c[2];
+  if (disc < 0) return true;
+  if (disc == 0) {
+    out.push_back(iv_of(-c[1] / (2 * c[2])));
+    return true;
+  }
+  const double b = CGAL::to_double(c[1]), a2 = 2 * CGAL::to_double(c[2]), sd = std::sqrt(CGAL::to_double(disc));
+  double r[2] = {(-b - sd) / a2, (-b + sd) / a2};
+  if (r[1] < r[0]) std::swap(r[0], r[1]);
+  if (!std::isfinite(r[0]) || !std::isfinite(r[1])) return false;
+  for (int i = 0; i < 2; ++i) {
+    bool ok = false;
+    for (double step = std::max(std::abs(r[i]), 1e-300) * 1e-14; step < 1e300 && !ok; step *= 1024) {
+      const double lo = r[i] - step, hi = r[i] + step;
+      if (value(Rational(lo)) * value(Rational(hi)) < 0) {
+        out.push_back(IV(lo, hi));
+        ok = true;
+      }
+      if (step > std::abs(r[1] - r[0])) break;
+    }
+    if (!ok) return false;
+  }
+  if (!(out[0].sup() < out[1].inf())) return false;
+  return true;
+}
+
 }  // namespace
 
 // ----------------------------------------------------------------------------------- supports
@@ -120,11 +156,15 @@ Support_ptr make_support(const Conic& F, const std::array<Rational, 3>& X, const
   if (!s->linear) {
     // Horizontal tangents: Y' W - Y W' = 0 (degree <= 2).
     const Rational h[3] = {Y[1] * W[0] - Y[0] * W[1], 2 * (Y[2] * W[0] - Y[0] * W[2]), Y[2] * W[1] - Y[1] * W[2]};
-    for (const auto& [tau, m] : real_roots(integer_poly(h, 3))) {
-      (void)m;
-      const auto b = kernel().approximate_absolute_1_object()(tau, 60);
+    std::vector<IV> ts;
+    if (!quadratic_root_brackets(h, ts))
+      for (const auto& [tau, m] : real_roots(integer_poly(h, 3))) {
+        (void)m;
+        const auto b = kernel().approximate_absolute_1_object()(tau, 60);
+        ts.push_back(iv_of(b.first, b.second));
+      }
+    for (const IV& t : ts) {
       CGAL::Protect_FPU_rounding<true> guard;
-      const IV t = iv_of(b.first, b.second);
       const IV w = eval(s->Wi, t);
       if (w.inf() <= 0 && w.sup() >= 0) {
         // Near a point at infinity: no finite box; the curve pieces never reach it, and a

@@ -251,7 +251,24 @@ struct Plane_arrangement::Impl {
     // 4 = on a line of a window side.
     std::vector<std::pair<Alg, int>> br;
     const Alg lo(tr.t0), hi(tr.t1);
+    // Whether p (degree <= 2) may have a root strictly inside (t0, t1), from exact signs (a
+    // "maybe" when a root is at an end); only then are its roots isolated.
+    const auto may_have_root_inside = [&](const Poly_t& p) {
+      const int d = p.degree();
+      if (d < 1) return false;
+      if (d == 1) {
+        const Rational r = -p.c[0] / p.c[1];
+        return tr.t0 < r && r < tr.t1;
+      }
+      const int f0 = CGAL::sign(p(tr.t0)), f1 = CGAL::sign(p(tr.t1));
+      if (f0 == 0 || f1 == 0) return true;
+      if (f0 != f1) return true;
+      const Rational tv = -p.c[1] / (2 * p.c[2]);
+      if (!(tr.t0 < tv && tv < tr.t1)) return false;
+      return CGAL::sign(p(tv)) != f0;
+    };
     const auto add_roots = [&](const Poly_t& p, int kind) {
+      if (!may_have_root_inside(p)) return;
       const Poly1 ip = integer_poly(p);
       if (CGAL::degree(ip) < 1) return;  // constant (or zero: the whole trace is on that line)
       std::vector<std::pair<Alg, int>> roots;
