@@ -50,6 +50,8 @@ Poly1 homogenised(const Support& s, const Conic& G) {
 
 IV eval(const std::array<IV, 3>& p, const IV& t) { return p[0] + t * (p[1] + t * p[2]); }
 
+bool double_bracket(const Alg& a, double& lo, double& hi);
+
 std::array<IV, 6> conic_iv(const Conic& G) {
   std::array<IV, 6> r;
   for (int i = 0; i < 6; ++i) r[i] = iv_of(G[i]);
@@ -381,7 +383,8 @@ std::pair<Rational, Rational> rational_range(const std::array<Rational, 3>& c, c
 
 // The root of res (a polynomial in one coordinate) that is this point's coordinate C / W at
 // tau, selected by exact rational enclosures of C(tau) / W(tau) at growing precision.
-Alg select_root(const Point_rep& p, const Poly1& res, const std::array<Rational, 3>& C) {
+Alg select_root(const Point_2& pt, const Poly1& res, const std::array<Rational, 3>& C, int coordinate) {
+  const Point_rep& p = pt.rep();
   if (CGAL::is_zero(res)) throw std::logic_error("arc traits: a zero resultant (a point at infinity)");
   std::vector<Alg> roots;
   for (const auto& [r, m] : real_roots(res)) {
@@ -389,6 +392,21 @@ Alg select_root(const Point_rep& p, const Poly1& res, const std::array<Rational,
     roots.push_back(r);
   }
   if (roots.size() == 1) return roots[0];
+  {
+    // Doubles first: certified brackets of the roots against the point's box.
+    pt.refine();
+    const IV b = pt.box()[coordinate];
+    std::vector<std::size_t> hit;
+    for (std::size_t i = 0; i < roots.size(); ++i) {
+      double lo, hi;
+      IV r;
+      if (roots[i].is_rational()) r = iv_of(roots[i].rational());
+      else if (double_bracket(roots[i], lo, hi)) r = IV(lo, hi);
+      else r = iv_of(roots[i].low(), roots[i].high());
+      if (!(r.sup() < b.inf() || r.inf() > b.sup())) hit.push_back(i);
+    }
+    if (hit.size() == 1) return roots[hit[0]];
+  }
   auto approx = kernel().approximate_absolute_1_object();
   for (int prec = 64;; prec *= 2) {
     const auto t = approx(p.a, prec);
@@ -409,22 +427,56 @@ Alg select_root(const Point_rep& p, const Poly1& res, const std::array<Rational,
 
 // Minimal-polynomial coordinate of P(tau): the resultant in t of tau's polynomial and
 // c W(t) - C(t), a polynomial in the coordinate c.
+// Res_t(m(t), q(t)) for q = a t^2 + b t + c with a, b, c in Z[x] (q of degree <= 2 in t), as a
+// polynomial in x with the same roots (up to a constant factor): m is reduced modulo q to
+// (U t + V) / a^(d-1) by pseudo-division, and m(r1) m(r2) over q's roots is symmetric in them:
+// a^(d-1) Res = U^2 c - U V b + V^2 a; the factor a^(d-1) is divided out exactly. Far cheaper
+// than the general subresultant algorithm for these small degrees.
+Poly1 resultant_with_quadratic(const Poly1& m, const Poly1& a, const Poly1& b, const Poly1& c) {
+  const int d = CGAL::degree(m);
+  if (CGAL::is_zero(a)) {
+    // q = b t + c: Res = sum_i m_i (-c)^i b^(d - i).
+    Poly1 r(0), cp(1);
+    std::vector<Poly1> bp(d + 1, Poly1(1));
+    for (int i = 1; i <= d; ++i) bp[i] = bp[i - 1] * b;
+    for (int i = 0; i <= d; ++i) {
+      r += Poly1(m[i]) * cp * bp[d - i];
+      cp *= -c;
+    }
+    return r;
+  }
+  if (d == 0) return Poly1(m[0]);
+  // Pseudo-remainder: rem = a^(d-1) m mod q, as U t + V.
+  std::vector<Poly1> rem;
+  for (int i = 0; i <= d; ++i) rem.push_back(Poly1(m[i]));
+  for (int top = d; top >= 2; --top) {
+    const Poly1 lead = rem[top];
+    for (int i = 0; i < top; ++i) rem[i] *= a;
+    // subtract lead t^(top-2) (b t + c); the t^top term cancels
+    rem[top - 1] -= lead * b;
+    rem[top - 2] -= lead * c;
+    rem.pop_back();
+  }
+  const Poly1 U = rem.size() > 1 ? rem[1] : Poly1(0), V = rem[0];
+  Poly1 r = U * U * c - U * V * b + V * V * a;
+  for (int k = 0; k < d - 1 && CGAL::degree(a) >= 1; ++k) r = CGAL::integral_division(r, a);
+  return r;
+}
+
 Alg parametric_coordinate(const Point_2& p, const Poly1& C) {
   const Point_rep& r = p.rep();
   const Poly1& m = r.a.polynomial();
-  std::vector<Poly1> a, b;
-  for (int i = 0; i <= CGAL::degree(m); ++i) a.push_back(Poly1(m[i]));
   const Poly1& W = r.s->Wz;
-  const int d = std::max(CGAL::degree(W), CGAL::degree(C));
-  for (int k = 0; k <= d; ++k) {
+  // q(t) = x W(t) - C(t), coefficients in Z[x].
+  const auto coeff = [&](int k) {
     const Z wk = k <= CGAL::degree(W) ? W[k] : Z(0);
     const Z ck = k <= CGAL::degree(C) ? C[k] : Z(0);
     const Z e[2] = {-ck, wk};
-    b.push_back(Poly1(e, e + 2));
-  }
-  while (b.size() > 1 && CGAL::is_zero(b.back())) b.pop_back();
-  const Poly1 res = CGAL::resultant(Poly2(a.begin(), a.end()), Poly2(b.begin(), b.end()));
-  return select_root(r, res, &C == &r.s->Xz ? r.s->X : r.s->Y);
+    return Poly1(e, e + 2);
+  };
+  const Poly1 res = resultant_with_quadratic(m, coeff(2), coeff(1), coeff(0));
+  const bool is_x = &C == &r.s->Xz;
+  return select_root(p, res, is_x ? r.s->X : r.s->Y, is_x ? 0 : 1);
 }
 
 }  // namespace
