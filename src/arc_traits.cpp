@@ -201,6 +201,7 @@ struct Point_rep {
   IV ix, iy, it;
   int prec = 0;
   std::optional<Alg> xa, ya;
+  std::vector<Support_ptr> on;  // other supports the point is known to lie on (by construction)
 };
 
 namespace {
@@ -291,6 +292,7 @@ Point_2 Point_2::at_parameter(const Support_ptr& s, const Alg& tau) {
 }
 
 bool Point_2::is_rational() const { return rep_->kind == 0; }
+void Point_2::mark_on(const Support_ptr& s) const { rep_->on.push_back(s); }
 bool Point_2::x_is_rational() const { return rep_->kind < 2 || rep_->has_xr; }
 const Rational& Point_2::rational_x() const { return rep_->x; }
 const Rational& Point_2::rational_y() const { return rep_->y; }
@@ -502,7 +504,15 @@ const Alg& Point_2::y() const {
 
 int Point_2::sign_at(const Conic& G) const {
   Point_rep& r = *rep_;
-  if (r.kind == 0) return sgn(conic_at(G, r.x, r.y));
+  if (r.kind == 0) {
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const IV v = conic_at(conic_iv(G), r.ix, r.iy);
+      if (v.inf() > 0) return 1;
+      if (v.sup() < 0) return -1;
+    }
+    return sgn(conic_at(G, r.x, r.y));
+  }
   if (r.kind == 1) {
     const Rational& x = r.x;
     const Rational c[3] = {G[0] * x * x + G[3] * x + G[5], G[2] * x + G[4], G[1]};
@@ -635,6 +645,8 @@ namespace {
 int sign_of_support_at(const Point_2& q, const Support& s) {
   const Point_rep& r = q.rep();
   if (r.kind != 0 && r.s && same_support(*r.s, s)) return 0;
+  for (const Support_ptr& o : r.on)
+    if (same_support(*o, s)) return 0;
   return q.sign_at(s.F);
 }
 
@@ -678,6 +690,7 @@ std::vector<Point_2> support_intersections(const Support_ptr& a, const Support_p
     (void)m;
     if (kernel().sign_at_1_object()(P->Wz, tau) == CGAL::ZERO) continue;  // at infinity
     out.push_back(Point_2::at_parameter(P, tau));
+    out.back().mark_on(use_b ? a : b);
   }
   // P(infinity) is not any P(t): a finite point of the support when deg W is the top degree.
   const int dp = std::max({degree_of(P->X), degree_of(P->Y), degree_of(P->W)});

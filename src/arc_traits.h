@@ -81,6 +81,8 @@ class Point_2 {
   static Point_2 at_parameter(const Support_ptr& s, const Alg& tau);
 
   bool same_object(const Point_2& o) const { return rep_ == o.rep_; }
+  // Records that the point lies on support s (known by construction: an intersection point).
+  void mark_on(const Support_ptr& s) const;
   bool is_rational() const;
   const Rational& rational_x() const;  // only when x_is_rational()
   const Rational& rational_y() const;  // only when is_rational()
