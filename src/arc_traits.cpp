@@ -131,6 +131,8 @@ bool quadratic_root_brackets(const Rational c[3], std::vector<IV>& out) {
 Support_ptr make_support(const Conic& F, const std::array<Rational, 3>& X, const std::array<Rational, 3>& Y,
                          const std::array<Rational, 3>& W) {
   auto s = std::make_shared<Support>();
+  static thread_local std::uint64_t serial = 0;
+  s->serial = ++serial;
   s->F = F;
   int first = 0;
   while (first < 6 && F[first] == 0) ++first;
@@ -674,7 +676,7 @@ std::vector<Point_2> support_intersections(const Support_ptr& a, const Support_p
   // Parametrise a line if there is one (degree 2), else one of the conics (degree 4), chosen
   // independently of the argument order, so that a point found twice is P(tau) of one support
   // both times (equal points are then recognised by their parameters).
-  const bool use_b = b->linear != a->linear ? b->linear : std::less<const Support*>()(b.get(), a.get());
+  const bool use_b = b->linear != a->linear ? b->linear : b->serial < a->serial;
   const Support_ptr& P = use_b ? b : a;
   const Support& O = use_b ? *a : *b;
   const Poly1 g = homogenised(*P, O.F);

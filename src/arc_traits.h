@@ -36,6 +36,7 @@
 #include <boost/variant.hpp>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -52,6 +53,7 @@ using Conic = std::array<Rational, 6>;  // r, s, t, u, v, w
 const AK& kernel();
 
 struct Support {
+  std::uint64_t serial = 0;  // creation order in its thread (a deterministic tie-break)
   Conic F;            // as given
   Conic Fn;           // F divided by its first non-zero coefficient (equal supports <=> equal Fn)
   bool linear = false;

@@ -5,6 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
 #include <algorithm>
 #include <atomic>
 #include <thread>
@@ -351,38 +355,106 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
 
 namespace {
 
-nlohmann::json coordinate_json(const Exact_coordinate& c) {
-  return {{"polynomial", c.polynomial}, {"interval", {c.lo, c.hi}}, {"approx", c.approx}};
-}
-
-nlohmann::json ring_json(const Ring_2& ring) {
-  nlohmann::json r = nlohmann::json::array();
-  for (const auto& p : ring) r.push_back({p[0], p[1]});
-  if (!ring.empty()) r.push_back({ring.front()[0], ring.front()[1]});  // GeoJSON rings are closed
-  return r;
-}
-
-nlohmann::json curves_json(const std::vector<Shadow_boundary_curve>& cs) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& c : cs) {
-    nlohmann::json j;
-    j["type"] = c.conic ? "conic" : "segment";
-    // The side where the light is locally more visible: "+" where the polynomial is positive.
-    j["lit_side"] = c.lit_side > 0 ? nlohmann::json("+") : c.lit_side < 0 ? nlohmann::json("-") : nlohmann::json();
-    nlohmann::json co = nlohmann::json::array();
-    for (const Rational& q : c.coefficients) co.push_back(to_string(q));
-    j["conic"] = co;
-    j["source"] = {{"x", coordinate_json(c.source[0])}, {"y", coordinate_json(c.source[1])}};
-    j["target"] = {{"x", coordinate_json(c.target[0])}, {"y", coordinate_json(c.target[1])}};
-    j["source_approx"] = {c.source[0].approx, c.source[1].approx};
-    j["target_approx"] = {c.target[0].approx, c.target[1].approx};
-    nlohmann::json pl = nlohmann::json::array();
-    for (const auto& p : c.polyline) pl.push_back({p[0], p[1]});
-    j["polyline"] = pl;
-    out.push_back(std::move(j));
+// A streaming writer for the large parts of result.json (polylines, rings, exact end points):
+// building them as a JSON tree cost more than computing them. Doubles in the shortest form that
+// reads back exactly; strings escaped.
+class Json_out {
+ public:
+  std::string s;
+  void raw(const char* t) { s += t; }
+  void str(const std::string& t) {
+    s += '"';
+    for (char ch : t) {
+      const unsigned char c = static_cast<unsigned char>(ch);
+      if (c == '"' || c == '\\') {
+        s += '\\';
+        s += ch;
+      } else if (c < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+        s += buf;
+      } else {
+        s += ch;
+      }
+    }
+    s += '"';
   }
-  return out;
-}
+  void num(double v) {
+    if (!std::isfinite(v)) {
+      s += "null";
+      return;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, r.ptr);
+  }
+  void point(const std::array<double, 2>& p) {
+    s += '[';
+    num(p[0]);
+    s += ',';
+    num(p[1]);
+    s += ']';
+  }
+  void points(const Polyline_2& pl, bool close) {
+    s += '[';
+    for (std::size_t i = 0; i < pl.size(); ++i) {
+      if (i) s += ',';
+      point(pl[i]);
+    }
+    if (close && !pl.empty()) {
+      if (!pl.empty()) s += ',';
+      point(pl.front());  // GeoJSON rings are closed
+    }
+    s += ']';
+  }
+  void coordinate(const Exact_coordinate& c) {
+    raw("{\"polynomial\":[");
+    for (std::size_t i = 0; i < c.polynomial.size(); ++i) {
+      if (i) s += ',';
+      str(c.polynomial[i]);
+    }
+    raw("],\"interval\":[");
+    str(c.lo);
+    s += ',';
+    str(c.hi);
+    raw("],\"approx\":");
+    num(c.approx);
+    s += '}';
+  }
+  void curves(const std::vector<Shadow_boundary_curve>& cs) {
+    s += '[';
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      const Shadow_boundary_curve& c = cs[k];
+      raw(k ? ",\n{" : "\n{");
+      raw("\"type\":");
+      str(c.conic ? "conic" : "segment");
+      // The side where the light is locally more visible: "+" where the polynomial is positive.
+      raw(",\"lit_side\":");
+      raw(c.lit_side > 0 ? "\"+\"" : c.lit_side < 0 ? "\"-\"" : "null");
+      raw(",\"conic\":[");
+      for (int i = 0; i < 6; ++i) {
+        if (i) s += ',';
+        str(to_string(c.coefficients[i]));
+      }
+      raw("],\"source\":{\"x\":");
+      coordinate(c.source[0]);
+      raw(",\"y\":");
+      coordinate(c.source[1]);
+      raw("},\"target\":{\"x\":");
+      coordinate(c.target[0]);
+      raw(",\"y\":");
+      coordinate(c.target[1]);
+      raw("},\"source_approx\":");
+      point({c.source[0].approx, c.source[1].approx});
+      raw(",\"target_approx\":");
+      point({c.target[0].approx, c.target[1].approx});
+      raw(",\"polyline\":");
+      points(c.polyline, false);
+      s += '}';
+    }
+    s += ']';
+  }
+};
 
 nlohmann::json counts_json(const Arrangement_counts& c) {
   return {{"traces", c.traces}, {"vertices", c.vertices}, {"edges", c.edges}, {"faces", c.faces}, {"kept_edges", c.kept_edges}};
@@ -391,25 +463,59 @@ nlohmann::json counts_json(const Arrangement_counts& c) {
 }  // namespace
 
 std::string shadows_to_json(const Shadow_result& r) {
-  nlohmann::json j;
-  j["format"] = "penumbra-shadows-1";
-  j["window"] = {CGAL::to_double(r.window.x0), CGAL::to_double(r.window.y0), CGAL::to_double(r.window.x1), CGAL::to_double(r.window.y1)};
-  j["window_exact"] = {to_string(r.window.x0), to_string(r.window.y0), to_string(r.window.x1), to_string(r.window.y1)};
-  j["tolerance"] = r.tolerance;
-  nlohmann::json regions = nlohmann::json::array(), boundaries = nlohmann::json::array(), layers = nlohmann::json::array();
+  Json_out o;
+  o.raw("{\"format\":\"penumbra-shadows-1\",\n\"window\":[");
+  const Rational* w[4] = {&r.window.x0, &r.window.y0, &r.window.x1, &r.window.y1};
+  for (int i = 0; i < 4; ++i) {
+    if (i) o.raw(",");
+    o.num(CGAL::to_double(*w[i]));
+  }
+  o.raw("],\n\"window_exact\":[");
+  for (int i = 0; i < 4; ++i) {
+    if (i) o.raw(",");
+    o.str(to_string(*w[i]));
+  }
+  o.raw("],\n\"tolerance\":");
+  o.num(r.tolerance);
+  o.raw(",\n\"regions\":[");
+  bool first = true;
+  nlohmann::json layers = nlohmann::json::array();
   for (const Shadow_layer& L : r.layers) {
     for (const Shadow_region& reg : L.regions) {
-      nlohmann::json coords = nlohmann::json::array();
-      for (const Polygon_rings& poly : reg.polygons) {
-        nlohmann::json pj = nlohmann::json::array();
-        for (const Ring_2& ring : poly) pj.push_back(ring_json(ring));
-        coords.push_back(std::move(pj));
+      o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
+      first = false;
+      o.str(L.light);
+      o.raw(",\"kind\":");
+      o.str(label_name(reg.kind));
+      o.raw(",\"geometry\":{\"type\":\"MultiPolygon\",\"coordinates\":[");
+      for (std::size_t p = 0; p < reg.polygons.size(); ++p) {
+        if (p) o.raw(",");
+        o.raw("[");
+        for (std::size_t k = 0; k < reg.polygons[p].size(); ++k) {
+          if (k) o.raw(",");
+          o.points(reg.polygons[p][k], true);
+        }
+        o.raw("]");
       }
-      regions.push_back({{"light", L.light}, {"kind", label_name(reg.kind)}, {"geometry", {{"type", "MultiPolygon"}, {"coordinates", coords}}}});
+      o.raw("]}}");
     }
-    boundaries.push_back({{"light", L.light}, {"kind", "umbra-penumbra"}, {"curves", curves_json(L.umbra_penumbra)}});
-    boundaries.push_back({{"light", L.light}, {"kind", "penumbra-full"}, {"curves", curves_json(L.penumbra_full)}});
-    if (!L.umbra_full.empty()) boundaries.push_back({{"light", L.light}, {"kind", "umbra-full"}, {"curves", curves_json(L.umbra_full)}});
+  }
+  o.raw("],\n\"boundaries\":[");
+  first = true;
+  for (const Shadow_layer& L : r.layers) {
+    const std::pair<const char*, const std::vector<Shadow_boundary_curve>*> kinds[3] = {
+        {"umbra-penumbra", &L.umbra_penumbra}, {"penumbra-full", &L.penumbra_full}, {"umbra-full", &L.umbra_full}};
+    for (const auto& [kind, cs] : kinds) {
+      if (cs == &L.umbra_full && cs->empty()) continue;
+      o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
+      first = false;
+      o.str(L.light);
+      o.raw(",\"kind\":");
+      o.str(kind);
+      o.raw(",\"curves\":");
+      o.curves(*cs);
+      o.raw("}");
+    }
     nlohmann::json s;
     s["light"] = L.light;
     if (L.light != "*") {
@@ -431,13 +537,14 @@ std::string shadows_to_json(const Shadow_result& r) {
     s["boundary_curves"] = {{"umbra-penumbra", L.umbra_penumbra.size()}, {"penumbra-full", L.penumbra_full.size()}, {"umbra-full", L.umbra_full.size()}};
     layers.push_back(std::move(s));
   }
-  j["regions"] = regions;
-  j["boundaries"] = boundaries;
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [name, s] : r.timings) timings[name] = s;
-  j["stats"] = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs},
-                {"skeleton_scope", r.skeleton_full ? "full" : "shadows"}, {"layers", layers}, {"seconds", timings}};
-  return j.dump(1) + "\n";
+  const nlohmann::json stats = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs},
+                                {"skeleton_scope", r.skeleton_full ? "full" : "shadows"}, {"layers", layers}, {"seconds", timings}};
+  o.raw("],\n\"stats\":");
+  o.s += stats.dump(1);
+  o.raw("}\n");
+  return std::move(o.s);
 }
 
 Drawing shadows_drawing(const Shadow_result& r, const std::string& layer_name, bool curves) {
