@@ -243,9 +243,10 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
         const auto [f0, f1] = enclose(pc.t_from);
         const auto [g0, g1] = enclose(pc.t_to);
         // Outward: the lower end rounded down, the upper end rounded up, to short rationals
-        // at most 1e-12 (relative) beyond the exact ends.
+        // at most 1e-9 (relative) beyond the exact ends (short rationals; the overhanging stubs
+        // have the same label on both sides and leave the maps).
         const Rational lo = CGAL::min(f0, g0), hi = CGAL::max(f1, g1);
-        const auto slack = [](const Rational& x) { return (CGAL::abs(x) + 1) / (Rational(1000000000) * Rational(1000000)); };
+        const auto slack = [](const Rational& x) { return (CGAL::abs(x) + 1) / Rational(1000000000); };
         const Rational ta = simplest_rational(lo - slack(lo), lo), tb = simplest_rational(hi, hi + slack(hi));
         if (!(ta < tb)) continue;
         pieces.push_back({{pc.edges[0], pc.edges[1], pc.edges[2]}, X, Y, W, ta, tb});

@@ -473,7 +473,8 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
       else EXPECT_TRUE(tr.type == 1 || tr.type == 3 || tr.type == 0) << c.name << " trace " << i << " type " << tr.type;
     }
     // Tightness: each end of a trace's interval is the extreme end of a covered piece, rounded
-    // outward by less than 1e-12 (relative); ev ends are exact.
+    // outward by at most 1e-9 (|t| + 1) (traces.h; twice that is allowed for the enclosures of
+    // the exact ends); ev ends are exact.
     for (std::size_t i = 0; i < c.traces.size(); ++i) {
       const Trace& tr = c.traces[i];
       const std::string what = c.name + " trace " + std::to_string(i);
@@ -489,8 +490,8 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
         EXPECT_EQ(tr.t1, hi) << what;
         continue;
       }
-      const Rational eps0 = Rational(1e-12) * CGAL::max(Rational(1), CGAL::abs(tr.t0));
-      const Rational eps1 = Rational(1e-12) * CGAL::max(Rational(1), CGAL::abs(tr.t1));
+      const Rational eps0 = Rational(2, 1000000000) * (CGAL::abs(tr.t0) + 1);
+      const Rational eps1 = Rational(2, 1000000000) * (CGAL::abs(tr.t1) + 1);
       bool lo_reached = false, hi_reached = false;
       for (int a : tr.arcs)
         for (const Eee_piece& pc : c.sk.arcs[a].pieces) {
@@ -499,8 +500,8 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
           if (cmp_qr(lo, tr.t0 + eps0) <= 0) lo_reached = true;
           if (cmp_qr(hi, tr.t1 - eps1) >= 0) hi_reached = true;
         }
-      EXPECT_TRUE(lo_reached) << what << ": t0 = " << tr.t0 << " is more than 1e-12 below every covered piece";
-      EXPECT_TRUE(hi_reached) << what << ": t1 = " << tr.t1 << " is more than 1e-12 above every covered piece";
+      EXPECT_TRUE(lo_reached) << what << ": t0 = " << tr.t0 << " is more than 1e-9 (|t0| + 1) below every covered piece";
+      EXPECT_TRUE(hi_reached) << what << ": t1 = " << tr.t1 << " is more than 1e-9 (|t1| + 1) above every covered piece";
     }
   }
   std::cout << "[ coverage ] ev arcs " << ev_arcs << ", eee pieces " << eee_pieces << ", merged traces " << merged << "\n";

@@ -14,9 +14,10 @@
 //
 // Exact: all coefficients are rationals computed from the scene's coordinates. The parameter
 // interval is the arc's exact extent rounded outward to rationals (eeee node parameters lie in
-// Q(sqrt d)): a trace covers its arc's trace and may overhang it by a stub shorter than 1e-12 at
-// such ends. The arrangements label their faces exactly, so a stub, which has the same label on
-// both sides, never shows in a result. Arcs of one family (the same vertex and edge, or the same
+// Q(sqrt d)): a trace covers its arc's trace and may overhang it at such ends by a stub of
+// parameter length at most 1e-9 (|t| + 1) (short rationals keep the arithmetic cheap). The
+// arrangements label their faces exactly, so a stub, which has the same label on both sides,
+// never shows in a result. Arcs of one family (the same vertex and edge, or the same
 // three edges) that meet are merged into one trace.
 #pragma once
 
