@@ -353,6 +353,26 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       divide(base.W, g, q, r);
       base.W = q;
     }
+    {
+      // X, Y, W matter only up to a common factor: make them integer polynomials without a
+      // common content (a positive factor), which keeps all later arithmetic on short numbers.
+      Rational all[9];
+      for (int i = 0; i < 3; ++i) {
+        all[i] = base.X.c[i];
+        all[3 + i] = base.Y.c[i];
+        all[6 + i] = base.W.c[i];
+      }
+      const std::vector<CGAL::Gmpz> z = scaled_to_integers(all, 9);
+      CGAL::Gmpz content = 0;
+      for (const CGAL::Gmpz& v : z)
+        if (v != 0) content = content == 0 ? CGAL::abs(v) : CGAL::gcd(content, v);
+      if (content != 0)
+        for (int i = 0; i < 3; ++i) {
+          base.X.c[i] = Rational(z[i] / content);
+          base.Y.c[i] = Rational(z[3 + i] / content);
+          base.W.c[i] = Rational(z[6 + i] / content);
+        }
+    }
     const int deg = std::max({base.X.degree(), base.Y.degree(), base.W.degree()});
     if (deg <= 0)
       throw std::invalid_argument("traces: the family " + family_name(scene, base.family) +
