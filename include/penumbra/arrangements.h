@@ -14,12 +14,12 @@
 // root of an integer polynomial), and every predicate is the exact sign of a univariate
 // polynomial at such a root, filtered by interval arithmetic. (CGAL 5.5.1's Arr_conic_traits_2
 // builds wrong data for rotated hyperbolic arcs; Arr_algebraic_segment_traits_2, used before, is
-// exact but analyses each conic's topology, 2.6 ms per conic, three times slower in all.) Every
-// input point of a curve piece is rational or a vertical tangency point of its conic; window
-// crossings in Q(sqrt d) are rounded outward, which can only add edges that the labelling
-// removes. Face sample points are rational and checked exactly to lie in their face (CGAL's
-// batched point location, as for labels_at). Doubles appear only in polylines (drawing), in
-// interval filters and in choosing candidate sample points.
+// exact but analyses each whole conic's topology, about 2.6 ms per conic.) Every input point of a
+// curve piece is rational or a vertical tangency point of its conic; window crossings in
+// Q(sqrt d) are rounded outward, which can only add edges that the labelling removes. Face sample
+// points are rational and proved to lie in their face (the vertical segment from the face's edge
+// to the point meets no other edge, an exact test). Doubles appear only in polylines (drawing),
+// in interval filters and in choosing candidate sample points.
 //
 // Not thread-safe: points cache refinements of their algebraic numbers. Use an arrangement and
 // everything taken from it in one thread (parallelise around it, per scene or per process).
