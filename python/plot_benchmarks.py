@@ -108,8 +108,14 @@ def classify_header(fields):
     return None, "not a benchmark CSV header ('%s')" % shown
 
 
-def parse_value(text):
+# Columns that are names, never numbers (a commit like 5e19864 would read as a float).
+TEXT_COLUMNS = {"machine", "build", "commit", "family", "skeleton_scope", "algorithm"}
+
+
+def parse_value(text, column=None):
     t = text.strip()
+    if column in TEXT_COLUMNS:
+        return t
     try:
         v = float(t)
     except ValueError:
@@ -148,7 +154,7 @@ def parse_lines(lines, source, first_lineno=1):
             messages.append("%s:%d: ignored row with %d fields (header has %d)"
                             % (source, lineno, len(fields), len(table.columns)))
             continue
-        row = {c: parse_value(v) for c, v in zip(table.columns, fields)}
+        row = {c: parse_value(v, c) for c, v in zip(table.columns, fields)}
         bad = [c for c in ("k", "p") if not isinstance(row[c], (int, float))]
         if bad:
             messages.append("%s:%d: ignored row: %s not a number" % (source, lineno, ", ".join(bad)))

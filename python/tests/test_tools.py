@@ -170,6 +170,13 @@ class PlotBenchmarksTest(TempDirTest):
         self.assertIn("abc1234, def5678", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.dir, "none")))
 
+    def test_commit_that_looks_like_a_number(self):
+        # "5e19864" is a commit, not 5 x 10^19864: it must stay text and be selectable.
+        sh = self.write("shadows.csv", SHADOWS_CSV.replace("abc1234", "5e19864"))
+        rows = plot_benchmarks.read_inputs([sh])
+        self.assertEqual({r["commit"] for r in rows["shadows"]}, {"5e19864"})
+        self.assertEqual(len(plot_benchmarks.keep_commits(rows, ["5e19864"])["shadows"]), 2)
+
     def test_expected_pixel_sizes(self):
         # 150 dpi: e.g. the 8 x 5.5 in figures are 1200 x 825 pixels.
         self.assertEqual(plot_benchmarks.DPI, 150)
