@@ -12,6 +12,8 @@
 #include "penumbra/arrangements.h"
 #include "penumbra/traces.h"
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include <vector>
 
 using namespace penumbra;
+using penumbra::testing::random_points;
 
 namespace {
 
@@ -75,14 +78,6 @@ Trace segment(const Rational& ax, const Rational& ay, const Rational& bx, const 
   return tr;
 }
 
-std::vector<std::pair<Rational, Rational>> random_points(const Window& w, int n, std::mt19937& rng) {
-  std::uniform_int_distribution<int> u(0, 1000000);
-  std::vector<std::pair<Rational, Rational>> pts;
-  for (int k = 0; k < n; ++k)
-    pts.emplace_back(w.x0 + (w.x1 - w.x0) * Rational(2 * u(rng) + 1, 2000002),
-                     w.y0 + (w.y1 - w.y0) * Rational(2 * u(rng) + 1, 2000002));
-  return pts;
-}
 
 // The real points P(m) of trace `tr`'s parametrisation on conic c (roots of c(P(m)) = 0).
 std::vector<arc::Point_2> meets(const Trace& tr, const Conic& c) {

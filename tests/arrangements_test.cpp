@@ -9,6 +9,8 @@
 #include "penumbra/arrangements.h"
 #include "penumbra/traces.h"
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,6 +25,7 @@
 #include <vector>
 
 using namespace penumbra;
+using penumbra::testing::random_points;
 
 namespace {
 
@@ -229,14 +232,6 @@ bool on_some_curve(const std::vector<Conic>& curves, const Rational& x, const Ra
   return false;
 }
 
-std::vector<std::pair<Rational, Rational>> random_points(const Window& w, int n, std::mt19937& rng) {
-  std::uniform_int_distribution<int> u(0, 1000000);
-  std::vector<std::pair<Rational, Rational>> pts;
-  for (int k = 0; k < n; ++k)
-    pts.emplace_back(w.x0 + (w.x1 - w.x0) * Rational(2 * u(rng) + 1, 2000002),
-                     w.y0 + (w.y1 - w.y0) * Rational(2 * u(rng) + 1, 2000002));
-  return pts;
-}
 
 // labels_at against the direct bitmask at n random generic points: the number of disagreements
 // (the first few reported when `report`), and the labels seen.

@@ -160,4 +160,13 @@ std::string temp_dir() {
   return d;
 }
 
+std::vector<std::pair<Rational, Rational>> random_points(const Window& w, int n, std::mt19937& rng) {
+  std::uniform_int_distribution<int> u(0, 1000000);
+  std::vector<std::pair<Rational, Rational>> pts;
+  for (int k = 0; k < n; ++k)
+    pts.emplace_back(w.x0 + (w.x1 - w.x0) * Rational(2 * u(rng) + 1, 2000002),
+                     w.y0 + (w.y1 - w.y0) * Rational(2 * u(rng) + 1, 2000002));
+  return pts;
+}
+
 }  // namespace penumbra::testing

@@ -5,6 +5,7 @@
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 #include "penumbra/view.h"
+#include "penumbra/window.h"
 
 #include <cstdint>
 #include <random>
@@ -46,4 +47,8 @@ struct Run {
 Run run_cli(const std::string& args, const std::string& stdin_text = "");
 
 std::string temp_dir();  // a fresh directory under /tmp
+
+// n rational points drawn uniformly in the window (odd numerators over 2000002: off the grid of
+// short rationals that curves and window sides go through).
+std::vector<std::pair<Rational, Rational>> random_points(const Window& w, int n, std::mt19937& rng);
 }  // namespace penumbra::testing
