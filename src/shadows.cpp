@@ -3,6 +3,8 @@
 #include "penumbra/raster.h"
 #include "penumbra/regions.h"
 
+#include "parallel.h"
+
 #include <nlohmann/json.hpp>
 
 #include <charconv>
@@ -194,17 +196,20 @@ Window default_window(const View_classifier& vc) {
   // the far box is unbounded there and only its other vertices count.
   const Rational size = CGAL::max(x1 - x0, y1 - y0) + 1;
   const Window far{x0 - 1000 * size, y0 - 1000 * size, x1 + 1000 * size, y1 + 1000 * size};
-  std::vector<std::pair<Rational, Rational>> extra;
-  for (int li = 0; li < static_cast<int>(vc.lights().size()); ++li)
-    for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o) {
-      if (o == vc.lights()[li]) continue;
-      bool never = false;
-      const auto hp = vc.not_fully_lit_region(li, o, never);
-      if (never) continue;
-      for (const auto& p : clip_to_half_planes(far, hp))
-        if (p.x() != far.x0 && p.x() != far.x1 && p.y() != far.y0 && p.y() != far.y1) extra.emplace_back(p.x(), p.y());
-    }
-  for (const auto& [x, y] : extra) grow(x, y);
+  // Each (light, occluder) pair on its own (exact clipping, on all cores), merged in order.
+  const std::size_t nl = vc.lights().size(), no = scene.objects.size();
+  std::vector<std::vector<std::pair<Rational, Rational>>> extra(nl * no);
+  detail::parallel_for(nl * no, [&](std::size_t k) {
+    const int li = static_cast<int>(k / no), o = static_cast<int>(k % no);
+    if (o == vc.lights()[li]) return;
+    bool never = false;
+    const auto hp = vc.not_fully_lit_region(li, o, never);
+    if (never) return;
+    for (const auto& p : clip_to_half_planes(far, hp))
+      if (p.x() != far.x0 && p.x() != far.x1 && p.y() != far.y0 && p.y() != far.y1) extra[k].emplace_back(p.x(), p.y());
+  });
+  for (const auto& pts : extra)
+    for (const auto& [x, y] : pts) grow(x, y);
   const Rational margin = CGAL::max(x1 - x0, y1 - y0) / 10 + Rational(1, 64);
   return Window{floor_to(x0 - margin, 64), floor_to(y0 - margin, 64), ceil_to(x1 + margin, 64), ceil_to(y1 + margin, 64)};
 }

@@ -206,8 +206,16 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     Poly_t X, Y, W;
     Rational ta, tb;
   };
-  for (int ai = 0; ai < static_cast<int>(sk.arcs.size()); ++ai) {
+  // Per arc (independent, on all cores): its pieces and the (arrangement, light) pairs it goes to.
+  struct Arc_traces {
+    std::vector<Piece> pieces;
+    std::vector<std::pair<Trace_arrangement, int>> wanted;
+    int type_seen = 0;
+  };
+  std::vector<Arc_traces> per_arc(sk.arcs.size());
+  const auto analyse = [&](int ai) {
     const Skeleton_arc& arc = sk.arcs[ai];
+    Arc_traces& res = per_arc[ai];
     if (arc.germ_known) {
       // Cheap exit: neither orientation can put the arc into any arrangement.
       bool any = false;
@@ -216,7 +224,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
         const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
         any = any || type == 3 || ((type == 1 || type == 2) && scene.objects[last.object].light);
       }
-      if (!any) continue;
+      if (!any) return;
     }
     std::vector<Piece> pieces;
     if (arc.kind == Arc_kind::ev) {
@@ -225,7 +233,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       // q(tau) = e0 + tau d; X = qz vx - vz qx, Y = qz vy - vz qy, W = qz - vz.
       const Poly_t qx = linear(e0[0], d[0]), qy = linear(e0[1], d[1]), qz = linear(e0[2], d[2]);
       const Poly_t X = v[0] * qz - v[2] * qx, Y = v[1] * qz - v[2] * qy, W = qz - constant(v[2]);
-      if (arc.tau[0] == arc.tau[1]) continue;
+      if (arc.tau[0] == arc.tau[1]) return;
       pieces.push_back({{arc.features[0], arc.features[1]}, X, Y, W, CGAL::min(arc.tau[0], arc.tau[1]),
                         CGAL::max(arc.tau[0], arc.tau[1])});
     } else {
@@ -252,7 +260,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
         pieces.push_back({{pc.edges[0], pc.edges[1], pc.edges[2]}, X, Y, W, ta, tb});
       }
     }
-    if (pieces.empty()) continue;
+    if (pieces.empty()) return;
     // The orientation leaving the plane is `up` on the sample's side of every line of the family
     // parallel to the plane (a root of W) and the other one beyond: both are read when the
     // family has such a line. The arc then contributes its whole trace to every arrangement
@@ -313,7 +321,17 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     }
     std::sort(wanted.begin(), wanted.end());
     wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-    for (const auto& [which, li] : wanted) {
+    res.pieces = std::move(pieces);
+    res.wanted = std::move(wanted);
+    res.type_seen = type_seen;
+  };
+  detail::parallel_for(sk.arcs.size(), [&](std::size_t ai) { analyse(static_cast<int>(ai)); });
+  // Into the families, in arc order (the result does not depend on the thread count).
+  for (int ai = 0; ai < static_cast<int>(sk.arcs.size()); ++ai) {
+    const Arc_traces& res = per_arc[ai];
+    const std::vector<Piece>& pieces = res.pieces;
+    const int type_seen = res.type_seen;
+    for (const auto& [which, li] : res.wanted) {
       if (light >= 0 && li != light) continue;
       for (const Piece& p : pieces) {
         auto key = std::make_tuple(static_cast<int>(which), li, p.family);
@@ -569,12 +587,16 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
   }
   // Whether no point of the trace over [a, b] can be on a boundary of its arrangement (proved in
   // interval arithmetic; false when unsure).
-  const auto droppable = [&](const Trace& tr, const Rational& a, const Rational& b) {
+  // The trace's X, Y, W in intervals (converted once per trace).
+  struct Interval_trace {
+    std::array<Interval, 3> X, Y, W;
+  };
+  const auto droppable = [&](const Trace& tr, const Interval_trace& it, const Rational& a, const Rational& b) {
     const Interval t(to_interval(a).inf(), to_interval(b).sup());
-    const auto ev = [&](const Poly_t& p) { return to_interval(p.c[0]) + t * (to_interval(p.c[1]) + t * to_interval(p.c[2])); };
-    const Interval w = ev(tr.W);
+    const auto ev = [&](const std::array<Interval, 3>& p) { return p[0] + t * (p[1] + t * p[2]); };
+    const Interval w = ev(it.W);
     if (w.inf() <= 0 && w.sup() >= 0) return false;
-    const Interval x = ev(tr.X) / w, y = ev(tr.Y) / w;
+    const Interval x = ev(it.X) / w, y = ev(it.Y) / w;
     for (const Point_light_shadows& sh : shadows[tr.light]) {
       if (tr.arrangement == Trace_arrangement::a) {
         // Umbra boundary: in the closure of the umbra, where no point of the light is seen. A
@@ -601,8 +623,14 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
     const Trace& tr = traces[i];
     // Bisection down to 1/64 of the interval: the parts proved droppable go.
     std::vector<std::pair<Rational, Rational>>& keep = kept[i];
+    Interval_trace it;
+    for (int k = 0; k < 3; ++k) {
+      it.X[k] = to_interval(tr.X.c[k]);
+      it.Y[k] = to_interval(tr.Y.c[k]);
+      it.W[k] = to_interval(tr.W.c[k]);
+    }
     std::function<void(const Rational&, const Rational&, int)> visit = [&](const Rational& a, const Rational& b, int depth) {
-      if (droppable(tr, a, b)) return;
+      if (droppable(tr, it, a, b)) return;
       if (depth < 6) {
         const Rational m = (a + b) / 2;
         visit(a, m, depth + 1);
