@@ -2281,16 +2281,17 @@ std::string arc_descriptor(const Scene& s, const Skeleton& sk, const Skeleton_ar
 
 namespace {
 void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, const Skeleton& sk, Skeleton_arc& a,
-                  std::vector<Degeneracy>& degeneracies);
+                  std::vector<Degeneracy>& degeneracies, bool every_ray_end);
 }  // namespace
 
-void annotate_arcs(const Scene& scene, Skeleton& sk) {
+void annotate_arcs(const Scene& scene, Skeleton& sk, Skeleton_scope scope) {
+  const bool every_ray_end = scope == Skeleton_scope::full;
   const auto geo = detail::object_geometry(scene);
   const int nthreads = std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
   std::vector<std::vector<Degeneracy>> degs(nthreads);
   std::atomic<std::size_t> next{0};
   auto work = [&](int t) {
-    for (std::size_t i = next++; i < sk.arcs.size(); i = next++) annotate_arc(scene, geo, sk, sk.arcs[i], degs[t]);
+    for (std::size_t i = next++; i < sk.arcs.size(); i = next++) annotate_arc(scene, geo, sk, sk.arcs[i], degs[t], every_ray_end);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < nthreads; ++t) pool.emplace_back(work, t);
@@ -2304,7 +2305,7 @@ void annotate_arcs(const Scene& scene, Skeleton& sk) {
 
 namespace {
 void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, const Skeleton& sk, Skeleton_arc& a,
-                  std::vector<Degeneracy>& degeneracies) {
+                  std::vector<Degeneracy>& degeneracies, bool every_ray_end) {
   {
     const Oriented_line fwd = a.sample;
     try {
@@ -2332,6 +2333,15 @@ void annotate_arc(const Scene& scene, const std::vector<Object_geometry>& geo, c
     if (a.up == 1) std::reverse(order.begin(), order.end());
     for (const Feature& f : order) a.tangent_to_light = a.tangent_to_light || scene.objects[f.object].light;
     a.light_last = scene.objects[order.back().object].light;
+    // In the shadows scope the ray's end matters only for type 3 (relevant_a); other arcs skip
+    // the exact ray cast and keep ends_on_light false.
+    if (!every_ray_end && a.germ_known && germ_type(a.germ[a.up]) != 3) {
+      const int type = germ_type(a.germ[a.up]);
+      a.relevant_a = type == 1 && a.light_last;
+      a.relevant_b = type == 2 && a.light_last;
+      if (a.relevant_a || a.relevant_b) a.light = order.back().object;
+      return;
+    }
     // Past the farthest contact: the first object the ray enters (exact clipping).
     const V3<Rational> d = detail::v3(a.up == 0 ? a.sample.direction : -a.sample.direction);
     const V3<Rational> p = detail::v3(a.sample.point);
@@ -2709,7 +2719,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   main.eee_walk(nthreads);
   lap("eee arcs + eeee nodes", t0, timings);
   Skeleton sk = canonical(scene, std::move(main.out), true);
-  annotate_arcs(scene, sk);
+  annotate_arcs(scene, sk, opt.scope);
   lap("germs", t0, timings);
   if (opt.classical) {
     sk.classical = classical_counts(scene, geo, spheres, sk, nthreads);

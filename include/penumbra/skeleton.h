@@ -89,6 +89,7 @@ struct Skeleton_arc {
   bool tangent_to_light = false;  // some contact is a light
   bool light_last = false;        // the farthest contact is a light
   bool ends_on_light = false;     // past the farthest contact the ray first enters a light
+                                  // (shadows scope: computed for type 3 arcs only, else false)
   // Arrangement (a): type 1 with a light last, or type 3 ending on a light. Arrangement (b):
   // type 2 tangent to a light that is behind the occluder.
   bool relevant_a = false, relevant_b = false;
@@ -141,7 +142,9 @@ struct Skeleton {
 // Germs (both orientations) and light relevance of every arc, from its sample line (exact).
 // Both algorithms below call it; configurations the germ predicates reject are recorded as
 // degeneracies.
-void annotate_arcs(const Scene& scene, Skeleton& skeleton);
+// In the shadows scope, the exact ray cast past the farthest contact (ends_on_light) is done only
+// for arcs whose upward germ is type 3, the only ones whose relevance depends on it.
+void annotate_arcs(const Scene& scene, Skeleton& skeleton, Skeleton_scope scope = Skeleton_scope::full);
 
 // Reference algorithm: every feature tuple, exact. For tiny scenes only (test oracle).
 Skeleton brute_force_skeleton(const Scene& scene);
