@@ -74,6 +74,24 @@ struct Side_filter {
     }
     return sign_of(n * (P.vertices[i] - o));
   }
+  // The signs of every vertex of P: one interval pass under one rounding-mode switch (switching
+  // per vertex cost more than the arithmetic), then exact signs where the intervals are unsure.
+  std::vector<int> all(const Polytope& P) const {
+    const int nv = static_cast<int>(P.vertices.size());
+    std::vector<int> out(nv, 2);
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      for (int i = 0; i < nv; ++i) {
+        const auto& w = P.ivertices[i];
+        const Interval v = nx * w[0] + ny * w[1] + nz * w[2] + c;
+        if (v.inf() > 0) out[i] = 1;
+        else if (v.sup() < 0) out[i] = -1;
+      }
+    }
+    for (int i = 0; i < nv; ++i)
+      if (out[i] == 2) out[i] = sign_of(n * (P.vertices[i] - o));
+    return out;
+  }
 };
 
 
@@ -149,9 +167,9 @@ Edge_contact edge_contact(const char* fn, const Scene& scene, const Oriented_lin
   // the plane decides the orientation; all of them are checked.
   Vector_3 n = uxd;
   int side = 0;
-  const Side_filter plane_side(n, c.point);
+  const std::vector<int> vertex_sides = Side_filter(n, c.point).all(P);
   for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-    const int s = plane_side(P, i);
+    const int s = vertex_sides[i];
     if (s == 0) continue;
     if (side != 0 && s != side)
       fail(fn, "the plane through the line and " + describe(scene, f) + " does not support its object");
@@ -214,8 +232,9 @@ std::array<Germ, 2> ev_germs_of(const char* fn, const Scene& scene, const Orient
   const Side_filter plane_vs(m, e0);
   auto side_of = [&](const Polytope& P, const Feature& f, const char* role, auto on_plane_ok) {
     int side = 0;
+    const std::vector<int> vertex_sides = plane_vs.all(P);
     for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-      const int s = plane_vs(P, i);
+      const int s = vertex_sides[i];
       if (s == 0) {
         if (!on_plane_ok(i))
           fail(fn, std::string("degenerate: vertex ") + std::to_string(i) + " of the " + role + " object '" +

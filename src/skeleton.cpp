@@ -331,13 +331,40 @@ struct Builder {
     if (order) *order = idx;
     const V3<FT>& a = c[idx.front()].p;
     const V3<FT>& b = c[idx.back()].p;
+    const std::vector<char> near = spheres_meeting_segment_maybe(a, b);
     for (int o = 0; o < static_cast<int>(g.size()); ++o) {
       bool mine = false;
       for (const auto& x : c) mine = mine || x.object == o;
-      if (mine || !sphere_meets_segment_maybe(o, a, b)) continue;
+      if (mine || !near[o]) continue;
       if (detail::segment_meets(g, o, a, b)) return false;
     }
     return true;
+  }
+
+  // sphere_meets_segment_maybe for every object, under one rounding-mode switch.
+  template <class FT>
+  std::vector<char> spheres_meeting_segment_maybe(const V3<FT>& a, const V3<FT>& b) const {
+    std::vector<char> out(g.size(), 1);
+    CGAL::Protect_FPU_rounding<true> guard;
+    const V3<Interval> ia = to_iv(a), ib = to_iv(b);
+    const V3<Interval> u = detail::sub(ib, ia);
+    const Interval uu = detail::dot(u, u);
+    for (int o = 0; o < static_cast<int>(g.size()); ++o) {
+      try {
+        const V3<Interval> ca = detail::sub(spheres[o].c, ia);
+        const V3<Interval> x = detail::cross(ca, u);
+        if (detail::dot(x, x) > spheres[o].r2 * uu) out[o] = 0;  // the whole line misses
+        else {
+          const Interval t = detail::dot(ca, u);
+          const Interval t2 = detail::dot(detail::sub(spheres[o].c, ib), u);
+          if ((t < Interval(0) && t * t > spheres[o].r2 * uu) || (t2 > Interval(0) && t2 * t2 > spheres[o].r2 * uu))
+            out[o] = 0;  // before a, or beyond b
+        }
+      } catch (const CGAL::Uncertain_conversion_exception&) {
+        out[o] = 1;
+      }
+    }
+    return out;
   }
 
   void degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what) {
@@ -1878,8 +1905,21 @@ struct Builder {
   // (an edge with a face plane through p is kept too: the exact tests decide later).
   std::vector<int> silhouette(int B, const V3<Rational>& p, const V3<Interval>& ip) const {
     const Polytope& P = scene.objects[B].shape;
-    std::vector<int> side(P.faces.size());
-    for (int f = 0; f < static_cast<int>(P.faces.size()); ++f) side[f] = face_side(B, f, p, ip);
+    const int nf = static_cast<int>(P.faces.size());
+    // Interval signs of every face plane under one rounding-mode switch (switching per face cost
+    // more than the arithmetic), exact ones where unsure.
+    std::vector<int> side(nf, 2);
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      for (int f = 0; f < nf; ++f) {
+        const auto& [in, ic] = g[B].ihalfspaces[f];
+        const Interval v = detail::dot(ip, in) + ic;
+        if (v.inf() > 0) side[f] = 1;
+        else if (v.sup() < 0) side[f] = -1;
+      }
+    }
+    for (int f = 0; f < nf; ++f)
+      if (side[f] == 2) side[f] = face_side(B, f, p, ip);
     std::vector<int> sil;
     for (int e = 0; e < static_cast<int>(P.edges.size()); ++e) {
       const int a = side[P.edges[e].face_left], b = side[P.edges[e].face_right];
