@@ -1,8 +1,9 @@
 #include "arc_traits.h"
 
-#include <CGAL/Polynomial.h>
-#include <CGAL/Polynomial_traits_d.h>
+#include "penumbra/traces.h"
+
 #include <CGAL/FPU.h>
+#include <CGAL/Polynomial.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,22 +17,26 @@ const AK& kernel() {
   return k;
 }
 
-namespace {
-
-using Poly2 = CGAL::Polynomial<Poly1>;
-
-IV iv_of(const Rational& lo, const Rational& hi) { return IV(CGAL::to_interval(lo).first, CGAL::to_interval(hi).second); }
-IV iv_of(const Rational& r) { return IV(CGAL::to_interval(r)); }
-
-int sgn(const Rational& r) { return CGAL::sign(r); }
-
-// Integer polynomial proportional (by a positive factor) to c[0] + c[1] u + ... ; zero if all are.
 Poly1 integer_poly(const Rational* c, std::size_t n) {
   std::vector<Z> z = scaled_to_integers(c, n);
   while (!z.empty() && z.back() == 0) z.pop_back();
   if (z.empty()) return Poly1(0);
   return Poly1(z.begin(), z.end());
 }
+
+std::vector<std::pair<Alg, int>> real_roots(const Poly1& p) {
+  std::vector<std::pair<Alg, int>> r;
+  if (CGAL::degree(p) < 1) return r;
+  kernel().solve_1_object()(p, std::back_inserter(r));
+  return r;
+}
+
+namespace {
+
+IV iv_of(const Rational& lo, const Rational& hi) { return IV(CGAL::to_interval(lo).first, CGAL::to_interval(hi).second); }
+IV iv_of(const Rational& r) { return IV(CGAL::to_interval(r)); }
+
+int sgn(const Rational& r) { return CGAL::sign(r); }
 
 // G(X, Y, W) homogenised of degree 2 (W^2 G(X / W, Y / W)) on the support's integer polynomials:
 // its sign at tau is the sign of G at P(tau).
@@ -62,10 +67,6 @@ IV conic_at(const std::array<IV, 6>& g, const IV& x, const IV& y) {
   return g[0] * x * x + g[1] * y * y + g[2] * x * y + g[3] * x + g[4] * y + g[5];
 }
 
-Rational conic_at(const Conic& g, const Rational& x, const Rational& y) {
-  return g[0] * x * x + g[1] * y * y + g[2] * x * y + g[3] * x + g[4] * y + g[5];
-}
-
 // The linear forms dF/dx = 2 r x + t y + u and dF/dy = t x + 2 s y + v as conic coefficients.
 Conic d_dx(const Conic& F) { return {Rational(0), Rational(0), Rational(0), 2 * F[0], F[2], F[3]}; }
 Conic d_dy(const Conic& F) { return {Rational(0), Rational(0), Rational(0), F[2], 2 * F[1], F[4]}; }
@@ -80,13 +81,6 @@ Conic minus(const Conic& a, const Conic& b) {
 }
 
 int degree_of(const std::array<Rational, 3>& p) { return p[2] != 0 ? 2 : p[1] != 0 ? 1 : p[0] != 0 ? 0 : -1; }
-
-std::vector<std::pair<Alg, int>> real_roots(const Poly1& p) {
-  std::vector<std::pair<Alg, int>> r;
-  if (CGAL::degree(p) < 1) return r;
-  kernel().solve_1_object()(p, std::back_inserter(r));
-  return r;
-}
 
 // Certified enclosures (doubles) of the real roots of c0 + c1 t + c2 t^2: a sign change of the
 // exact value at the ends of each, the enclosures disjoint. False when not found (then the
@@ -143,7 +137,7 @@ Support_ptr make_support(const Conic& F, const std::array<Rational, 3>& X, const
   s->Y = Y;
   s->W = W;
   Rational all[9] = {X[0], X[1], X[2], Y[0], Y[1], Y[2], W[0], W[1], W[2]};
-  const std::vector<Z> z = scaled_to_integers(all, 9);
+  const std::vector<Z> z = scaled_to_integers(all, 9);  // one common positive factor
   const auto poly = [&](int o) {
     std::vector<Z> c{z[o], z[o + 1], z[o + 2]};
     while (!c.empty() && c.back() == 0) c.pop_back();
@@ -194,11 +188,10 @@ bool same_support(const Support& a, const Support& b) { return &a == &b || a.Fn 
 // ------------------------------------------------------------------------------------- points
 
 struct Point_rep {
-  int kind = 0;  // 0: rational; 1: x rational, y = a (a root of ypoly); 2: P(a) on support s
+  int kind = 0;  // 0: rational; 1: x rational, y = a (a root of F(x, .)); 2: P(a) on support s
   Rational x, y;
   bool has_xr = false, has_yr = false;  // kind 2: x (y) known rational
   Alg a;
-  Poly1 ypoly;
   Support_ptr s;
   IV ix, iy, it;
   int prec = 0;
@@ -238,6 +231,26 @@ void init_boxes(Point_rep& r) {
 
 Point_2::Point_2() : Point_2(Rational(0), Rational(0)) {}
 
+Point_2 Point_2::algebraic(int kind, const Alg& a, const Support_ptr& s, const std::optional<Rational>& x,
+                           const std::optional<Rational>& y) {
+  Point_2 q;
+  q.rep_ = std::make_shared<Point_rep>();
+  Point_rep& r = *q.rep_;
+  r.kind = kind;
+  r.a = a;
+  r.s = s;
+  if (x) {
+    r.has_xr = true;
+    r.x = *x;
+  }
+  if (y) {
+    r.has_yr = true;
+    r.y = *y;
+  }
+  init_boxes(r);
+  return q;
+}
+
 Point_2::Point_2(const Rational& x, const Rational& y) : rep_(std::make_shared<Point_rep>()) {
   rep_->kind = 0;
   rep_->x = x;
@@ -254,17 +267,7 @@ std::optional<Point_2> Point_2::on_branch(const Support_ptr& s, const Rational& 
   const bool upper = branch * sgn(F[1]) > 0;
   const Alg& y = roots.size() == 1 ? roots[0].first : (upper ? roots.back().first : roots.front().first);
   if (y.is_rational()) return Point_2(x, y.rational());
-  Point_2 q;
-  q.rep_ = std::make_shared<Point_rep>();
-  Point_rep& r = *q.rep_;
-  r.kind = 1;
-  r.x = x;
-  r.has_xr = true;
-  r.a = y;
-  r.ypoly = p;
-  r.s = s;
-  init_boxes(r);
-  return q;
+  return algebraic(1, y, s, x, std::nullopt);
 }
 
 Point_2 Point_2::at_parameter(const Support_ptr& s, const Alg& tau) {
@@ -274,23 +277,12 @@ Point_2 Point_2::at_parameter(const Support_ptr& s, const Alg& tau) {
     if (w == 0) throw std::logic_error("arc traits: a point at infinity");
     return Point_2((s->X[0] + t * (s->X[1] + t * s->X[2])) / w, (s->Y[0] + t * (s->Y[1] + t * s->Y[2])) / w);
   }
-  Point_2 q;
-  q.rep_ = std::make_shared<Point_rep>();
-  Point_rep& r = *q.rep_;
-  r.kind = 2;
-  r.a = tau;
-  r.s = s;
+  // On a vertical (horizontal) line the x (y) is rational.
   const Conic& F = s->F;
-  if (s->linear && F[4] == 0) {
-    r.has_xr = true;
-    r.x = -F[5] / F[3];
-  }
-  if (s->linear && F[3] == 0) {
-    r.has_yr = true;
-    r.y = -F[5] / F[4];
-  }
-  init_boxes(r);
-  return q;
+  std::optional<Rational> x, y;
+  if (s->linear && F[4] == 0) x = -F[5] / F[3];
+  if (s->linear && F[3] == 0) y = -F[5] / F[4];
+  return algebraic(2, tau, s, x, y);
 }
 
 bool Point_2::is_rational() const { return rep_->kind == 0; }
@@ -349,19 +341,20 @@ bool double_bracket(const Alg& a, double& lo, double& hi) {
 
 }  // namespace
 
-void Point_2::refine() const {
+bool Point_2::refine() const {
   Point_rep& r = *rep_;
-  if (r.kind == 0) return;
-  if (r.prec >= 112) return;  // doubles cannot get closer
+  if (r.kind == 0) return false;
+  if (r.prec >= 112) return false;  // doubles cannot get closer
   double lo, hi;
   if (double_bracket(r.a, lo, hi)) {
     r.prec = 112;
     set_boxes(r, Rational(lo), Rational(hi));
-    return;
+    return true;
   }
   r.prec = r.prec == 0 ? 56 : 2 * r.prec;
   const auto b = kernel().approximate_absolute_1_object()(r.a, r.prec);
   set_boxes(r, b.first, b.second);
+  return true;
 }
 
 std::array<double, 2> Point_2::approx() const {
@@ -386,7 +379,8 @@ std::pair<Rational, Rational> rational_range(const std::array<Rational, 3>& c, c
 }
 
 // The root of res (a polynomial in one coordinate) that is this point's coordinate C / W at
-// tau, selected by exact rational enclosures of C(tau) / W(tau) at growing precision.
+// tau: the only root whose certified double bracket meets the point's box, or else the one
+// selected by exact rational enclosures of C(tau) / W(tau) at growing precision.
 Alg select_root(const Point_2& pt, const Poly1& res, const std::array<Rational, 3>& C, int coordinate) {
   const Point_rep& p = pt.rep();
   if (CGAL::is_zero(res)) throw std::logic_error("arc traits: a zero resultant (a point at infinity)");
@@ -429,8 +423,6 @@ Alg select_root(const Point_2& pt, const Poly1& res, const std::array<Rational, 
   }
 }
 
-// Minimal-polynomial coordinate of P(tau): the resultant in t of tau's polynomial and
-// c W(t) - C(t), a polynomial in the coordinate c.
 // Res_t(m(t), q(t)) for q = a t^2 + b t + c with a, b, c in Z[x] (q of degree <= 2 in t), as a
 // polynomial in x with the same roots (up to a constant factor): m is reduced modulo q to
 // (U t + V) / a^(d-1) by pseudo-division, and m(r1) m(r2) over q's roots is symmetric in them:
@@ -467,10 +459,13 @@ Poly1 resultant_with_quadratic(const Poly1& m, const Poly1& a, const Poly1& b, c
   return r;
 }
 
-Alg parametric_coordinate(const Point_2& p, const Poly1& C) {
+// Coordinate `coordinate` (0: x, 1: y) of P(tau) as an algebraic number: a root of the
+// resultant in t of tau's polynomial and c W(t) - C(t), a polynomial in the coordinate c.
+Alg parametric_coordinate(const Point_2& p, int coordinate) {
   const Point_rep& r = p.rep();
   const Poly1& m = r.a.polynomial();
   const Poly1& W = r.s->Wz;
+  const Poly1& C = coordinate == 0 ? r.s->Xz : r.s->Yz;
   // q(t) = x W(t) - C(t), coefficients in Z[x].
   const auto coeff = [&](int k) {
     const Z wk = k <= CGAL::degree(W) ? W[k] : Z(0);
@@ -479,8 +474,7 @@ Alg parametric_coordinate(const Point_2& p, const Poly1& C) {
     return Poly1(e, e + 2);
   };
   const Poly1 res = resultant_with_quadratic(m, coeff(2), coeff(1), coeff(0));
-  const bool is_x = &C == &r.s->Xz;
-  return select_root(p, res, is_x ? r.s->X : r.s->Y, is_x ? 0 : 1);
+  return select_root(p, res, coordinate == 0 ? r.s->X : r.s->Y, coordinate);
 }
 
 }  // namespace
@@ -489,7 +483,7 @@ const Alg& Point_2::x() const {
   Point_rep& r = *rep_;
   if (!r.xa) {
     if (r.kind < 2 || r.has_xr) r.xa = Alg(r.x);
-    else r.xa = parametric_coordinate(*this, r.s->Xz);
+    else r.xa = parametric_coordinate(*this, 0);
   }
   return *r.xa;
 }
@@ -499,7 +493,7 @@ const Alg& Point_2::y() const {
   if (!r.ya) {
     if (r.kind == 0 || (r.kind == 2 && r.has_yr)) r.ya = Alg(r.y);
     else if (r.kind == 1) r.ya = r.a;
-    else r.ya = parametric_coordinate(*this, r.s->Yz);
+    else r.ya = parametric_coordinate(*this, 1);
   }
   return *r.ya;
 }
@@ -513,35 +507,29 @@ int Point_2::sign_at(const Conic& G) const {
       if (v.inf() > 0) return 1;
       if (v.sup() < 0) return -1;
     }
-    return sgn(conic_at(G, r.x, r.y));
+    return sgn(conic_value(G, r.x, r.y));
   }
   if (r.kind == 1) {
     const Rational& x = r.x;
     const Rational c[3] = {G[0] * x * x + G[3] * x + G[5], G[2] * x + G[4], G[1]};
     if (c[0] == 0 && c[1] == 0 && c[2] == 0) return 0;
-    for (int round = 0; round < 3; ++round) {
-      {
-        CGAL::Protect_FPU_rounding<true> guard;
-        const IV y = r.iy;
-        const IV v = iv_of(c[0]) + y * (iv_of(c[1]) + y * iv_of(c[2]));
-        if (v.inf() > 0) return 1;
-        if (v.sup() < 0) return -1;
-      }
-      if (round < 2) refine();
-    }
+    do {
+      CGAL::Protect_FPU_rounding<true> guard;
+      const IV y = r.iy;
+      const IV v = iv_of(c[0]) + y * (iv_of(c[1]) + y * iv_of(c[2]));
+      if (v.inf() > 0) return 1;
+      if (v.sup() < 0) return -1;
+    } while (refine());
     return static_cast<int>(kernel().sign_at_1_object()(integer_poly(c, 3), r.a));
   }
   const std::array<IV, 6> g = conic_iv(G);
-  for (int round = 0; round < 3; ++round) {
-    {
-      CGAL::Protect_FPU_rounding<true> guard;
-      const IV X = eval(r.s->Xi, r.it), Y = eval(r.s->Yi, r.it), W = eval(r.s->Wi, r.it);
-      const IV v = g[0] * X * X + g[1] * Y * Y + g[2] * X * Y + g[3] * X * W + g[4] * Y * W + g[5] * W * W;
-      if (v.inf() > 0) return 1;
-      if (v.sup() < 0) return -1;
-    }
-    if (round < 2) refine();
-  }
+  do {
+    CGAL::Protect_FPU_rounding<true> guard;
+    const IV X = eval(r.s->Xi, r.it), Y = eval(r.s->Yi, r.it), W = eval(r.s->Wi, r.it);
+    const IV v = g[0] * X * X + g[1] * Y * Y + g[2] * X * Y + g[3] * X * W + g[4] * Y * W + g[5] * W * W;
+    if (v.inf() > 0) return 1;
+    if (v.sup() < 0) return -1;
+  } while (refine());
   const Poly1 h = homogenised(*r.s, G);
   if (CGAL::is_zero(h)) return 0;
   return static_cast<int>(kernel().sign_at_1_object()(h, r.a));
@@ -559,14 +547,12 @@ int compare_coordinate(const Point_2& p, const Point_2& q, int c) {
   if (ra && rb) return CGAL::compare(c == 0 ? a.x : a.y, c == 0 ? b.x : b.y);
   // One parametrisation, equal parameters: the same point.
   if (a.kind == 2 && b.kind == 2 && a.s == b.s && kernel().compare_1_object()(a.a, b.a) == CGAL::EQUAL) return 0;
-  for (int round = 0; round < 3; ++round) {
+  for (;;) {
     const IV u = p.box()[c], v = q.box()[c];
     if (u.sup() < v.inf()) return -1;
     if (u.inf() > v.sup()) return 1;
-    if (round < 2) {
-      p.refine();
-      q.refine();
-    }
+    const bool pr = p.refine(), qr = q.refine();  // both, not short-circuited
+    if (!pr && !qr) break;
   }
   const Conic axis = c == 0 ? Conic{Rational(0), Rational(0), Rational(0), Rational(1), Rational(0), Rational(0)}
                             : Conic{Rational(0), Rational(0), Rational(0), Rational(0), Rational(1), Rational(0)};
@@ -600,15 +586,15 @@ Rational rational_between_x(const Point_2& p, const Point_2& q) {
     const Rational d = (b - a) / 4;
     return simplest_rational(a + d, b - d);
   }
-  for (int round = 0; round < 3; ++round) {
+  for (;;) {
     const IV u = p.box()[0], v = q.box()[0];
     if (u.sup() < v.inf()) {
       const Rational a(u.sup()), b(v.inf());
       const Rational d = (b - a) / 4;
       return simplest_rational(a + d, b - d);
     }
-    p.refine();
-    q.refine();
+    const bool pr = p.refine(), qr = q.refine();
+    if (!pr && !qr) break;
   }
   return kernel().bound_between_1_object()(p.x(), q.x());
 }
@@ -698,7 +684,7 @@ std::vector<Point_2> support_intersections(const Support_ptr& a, const Support_p
   const int dp = std::max({degree_of(P->X), degree_of(P->Y), degree_of(P->W)});
   if (dp >= 1 && degree_of(P->W) == dp) {
     const Rational x = P->X[dp] / P->W[dp], y = P->Y[dp] / P->W[dp];
-    if (conic_at(O.F, x, y) == 0) out.emplace_back(x, y);
+    if (conic_value(O.F, x, y) == 0) out.emplace_back(x, y);
   }
   return out;
 }

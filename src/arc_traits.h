@@ -52,6 +52,11 @@ using Conic = std::array<Rational, 6>;  // r, s, t, u, v, w
 
 const AK& kernel();
 
+// Integer polynomial proportional (by a positive factor) to c[0] + c[1] u + ...; zero if all are.
+Poly1 integer_poly(const Rational* c, std::size_t n);
+// Real roots with multiplicities, ascending (none for a constant or zero polynomial).
+std::vector<std::pair<Alg, int>> real_roots(const Poly1& p);
+
 struct Support {
   std::uint64_t serial = 0;  // creation order in its thread (a deterministic tie-break)
   Conic F;            // as given
@@ -94,7 +99,7 @@ class Point_2 {
   const Alg& y() const;
   // Enclosures, refined to width <= 2^-prec relative to the parameter (at least).
   std::array<IV, 2> box() const;
-  void refine() const;
+  bool refine() const;  // false when the box cannot get tighter (rational, or at double precision)
   std::array<double, 2> approx() const;  // within 2^-50 relative of the exact point
   // Sign of G(x, y) at the point, exactly.
   int sign_at(const Conic& G) const;
@@ -102,6 +107,9 @@ class Point_2 {
   const Point_rep& rep() const { return *rep_; }
 
  private:
+  // A point of kind 1 or 2 (Point_rep), with its coordinates known to be rational if given.
+  static Point_2 algebraic(int kind, const Alg& a, const Support_ptr& s, const std::optional<Rational>& x,
+                           const std::optional<Rational>& y);
   std::shared_ptr<Point_rep> rep_;
 };
 

@@ -38,14 +38,6 @@ const Base_traits& base_traits() {
   return t;
 }
 
-// Integer polynomial in t proportional to p (exactly zero when p is).
-Poly1 integer_poly(const Poly_t& p) {
-  std::vector<CGAL::Gmpz> coeffs = scaled_to_integers(p.c.data(), p.c.size());
-  while (!coeffs.empty() && coeffs.back() == 0) coeffs.pop_back();
-  if (coeffs.empty()) return Poly1(0);
-  return Poly1(coeffs.begin(), coeffs.end());
-}
-
 Poly_t minus(const Poly_t& a, const Poly_t& b) {
   Poly_t r;
   for (int i = 0; i < 3; ++i) r.c[i] = a.c[i] - b.c[i];
@@ -97,16 +89,19 @@ Rational rational_near(const Alg& a, const Alg& bound, bool above) {
   }
 }
 
-Exact_coordinate exact_coordinate(const Alg& a) {
+// A rational r as an exact coordinate: the root of den(r) u - num(r), in [r, r].
+Exact_coordinate rational_coordinate(const Rational& r) {
   Exact_coordinate e;
-  if (a.is_rational()) {
-    const Rational& r = a.rational();
-    const Rational c[2] = {-r, Rational(1)};
-    for (const CGAL::Gmpz& z : scaled_to_integers(c, 2)) e.polynomial.push_back(to_string(Rational(z)));
-    e.lo = e.hi = to_string(r);
-    e.approx = CGAL::to_double(r);
-    return e;
-  }
+  const Rational c[2] = {-r, Rational(1)};
+  for (const CGAL::Gmpz& z : scaled_to_integers(c, 2)) e.polynomial.push_back(to_string(Rational(z)));
+  e.lo = e.hi = to_string(r);
+  e.approx = CGAL::to_double(r);
+  return e;
+}
+
+Exact_coordinate exact_coordinate(const Alg& a) {
+  if (a.is_rational()) return rational_coordinate(a.rational());
+  Exact_coordinate e;
   const Poly1& p = a.polynomial();
   for (int i = 0; i <= CGAL::degree(p); ++i) {
     std::ostringstream os;
@@ -126,15 +121,8 @@ Exact_coordinate exact_coordinate(const Alg& a) {
 // roots). Exact, and cheaper than the point's own y (a resultant).
 Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational& v, const Rational& w) {
   const Rational alpha = -u / v, beta = -w / v;
+  if (x.is_rational() || alpha == 0) return rational_coordinate(alpha == 0 ? beta : alpha * x.rational() + beta);
   Exact_coordinate e;
-  if (x.is_rational() || alpha == 0) {
-    const Rational y = alpha == 0 ? beta : alpha * x.rational() + beta;
-    const Rational c[2] = {-y, Rational(1)};
-    for (const CGAL::Gmpz& z : scaled_to_integers(c, 2)) e.polynomial.push_back(to_string(Rational(z)));
-    e.lo = e.hi = to_string(y);
-    e.approx = CGAL::to_double(y);
-    return e;
-  }
   const Poly1& p = x.polynomial();
   const int d = CGAL::degree(p);
   // q(y) = sum_i p_i ((y - beta) / alpha)^i, coefficients constant term first.
@@ -159,7 +147,6 @@ Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational
   return e;
 }
 
-double approx_x(const Point& p) { return p.approx()[0]; }
 std::array<double, 2> approx(const Point& p) { return p.approx(); }
 
 // The branch (arc_traits.h) of the support's curve at a rational point inside a piece.
@@ -231,9 +218,7 @@ struct Plane_arrangement::Impl {
   }
 
   void add_trace(const Trace& tr, int trace_index, std::vector<Xcv>& out) {
-    const auto& ak = arc::kernel();
-    auto solve = ak.solve_1_object();
-    auto cmp = ak.compare_1_object();
+    auto cmp = arc::kernel().compare_1_object();
     Curve_info ci;
     ci.linear = tr.linear;
     ci.conic = tr.conic;
@@ -251,29 +236,11 @@ struct Plane_arrangement::Impl {
     // 4 = on a line of a window side.
     std::vector<std::pair<Alg, int>> br;
     const Alg lo(tr.t0), hi(tr.t1);
-    // Whether p (degree <= 2) may have a root strictly inside (t0, t1), from exact signs (a
-    // "maybe" when a root is at an end); only then are its roots isolated.
-    const auto may_have_root_inside = [&](const Poly_t& p) {
-      const int d = p.degree();
-      if (d < 1) return false;
-      if (d == 1) {
-        const Rational r = -p.c[0] / p.c[1];
-        return tr.t0 < r && r < tr.t1;
-      }
-      const int f0 = CGAL::sign(p(tr.t0)), f1 = CGAL::sign(p(tr.t1));
-      if (f0 == 0 || f1 == 0) return true;
-      if (f0 != f1) return true;
-      const Rational tv = -p.c[1] / (2 * p.c[2]);
-      if (!(tr.t0 < tv && tv < tr.t1)) return false;
-      return CGAL::sign(p(tv)) != f0;
-    };
+    // Roots are isolated only for polynomials that may vanish in [t0, t1] (exact signs).
     const auto add_roots = [&](const Poly_t& p, int kind) {
-      if (!may_have_root_inside(p)) return;
-      const Poly1 ip = integer_poly(p);
-      if (CGAL::degree(ip) < 1) return;  // constant (or zero: the whole trace is on that line)
-      std::vector<std::pair<Alg, int>> roots;
-      solve(ip, std::back_inserter(roots));
-      for (const auto& [r, m] : roots) {
+      if (!may_have_root_in(p, tr.t0, tr.t1)) return;
+      // (A constant or zero polynomial has no roots: zero means the whole trace is on that line.)
+      for (const auto& [r, m] : arc::real_roots(arc::integer_poly(p.c.data(), p.c.size()))) {
         (void)m;
         if (cmp(r, lo) == CGAL::LARGER && cmp(r, hi) == CGAL::SMALLER) br.emplace_back(r, kind);
       }
@@ -529,13 +496,8 @@ struct Plane_arrangement::Impl {
       j.size = std::max(1e-300, xmax - xmin);
       jobs.push_back(std::move(j));
     }
-    // Each round's candidates are located together by CGAL's batched point location (a sweep;
-    // CGAL's landmarks strategy hangs on curved arrangements, and building a trapezoidal map
-    // costs more than the two or three sweeps needed here).
     const auto t_jobs = std::chrono::steady_clock::now();
-    const auto t_pl = t_jobs;
-    double t_cand = 0, t_loc = 0;
-    int rounds = 0;
+    int tried = 0;
     // Each candidate (x, y) lies just above (below) a left-to-right (right-to-left) halfedge h of
     // the face, at a rational x inside h's x-range: it is in the face iff the vertical segment
     // from h's curve to it meets no other edge, which is checked exactly (edges whose boxes miss
@@ -569,7 +531,7 @@ struct Plane_arrangement::Impl {
               }
             y = l2r ? simplest_rational(up + delta / 2, up + delta) : simplest_rational(dn - delta, dn - delta / 2);
           }
-          ++rounds;
+          ++tried;
           if (segment_is_free(h, *on, Point(xm, y), l2r)) {
             j.done = true;
             j.point = {xm, y};
@@ -578,11 +540,10 @@ struct Plane_arrangement::Impl {
         }
       }
     }
-    t_cand = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_jobs).count();
     if (std::getenv("PENUMBRA_ARR_TIMES"))
-      std::fprintf(stderr, "  inside %.3f jobs %.3f pl %.3f candidates %.3f locate %.3f candidates tried %d\n",
-                   std::chrono::duration<double>(t_inside - t0).count(), std::chrono::duration<double>(t_jobs - t_inside).count(),
-                   std::chrono::duration<double>(t_pl - t_jobs).count(), t_cand, t_loc, rounds);
+      std::fprintf(stderr, "  inside %.3f jobs %.3f candidates %.3f (%d tried)\n", std::chrono::duration<double>(t_inside - t0).count(),
+                   std::chrono::duration<double>(t_jobs - t_inside).count(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t_jobs).count(), tried);
     for (const Job& j : jobs) {
       if (!j.done) {
         const double a = j.hs.empty() ? 0.0 : xapprox(j.hs[0]->source());

@@ -51,7 +51,7 @@ namespace {
 
 int sgn(const Rational& r) { return sign_of(r); }
 
-// Sign of n.(P.vertices[i] - o) for many i, filtered with the polytope's interval vertices.
+// Signs of n.(P.vertices[i] - o) for every vertex i, filtered with the polytope's interval vertices.
 struct Side_filter {
   Interval nx, ny, nz, c;
   const Vector_3& n;
@@ -63,16 +63,6 @@ struct Side_filter {
     const Interval ox = to_interval(o.x()), oy = to_interval(o.y()), oz = to_interval(o.z());
     CGAL::Protect_FPU_rounding<true> guard;
     c = -(nx * ox + ny * oy + nz * oz);
-  }
-  int operator()(const Polytope& P, int i) const {
-    {
-      CGAL::Protect_FPU_rounding<true> guard;
-      const auto& w = P.ivertices[i];
-      const Interval v = nx * w[0] + ny * w[1] + nz * w[2] + c;
-      if (v.inf() > 0) return 1;
-      if (v.sup() < 0) return -1;
-    }
-    return sign_of(n * (P.vertices[i] - o));
   }
   // The signs of every vertex of P: one interval pass under one rounding-mode switch (switching
   // per vertex cost more than the arithmetic), then exact signs where the intervals are unsure.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <iterator>
 #include <stdexcept>
 
@@ -162,6 +163,24 @@ Json_node parse_json(const std::string& text) {
   const bool ok = nlohmann::json::sax_parse(first, last, &b);
   if (!ok) throw std::runtime_error(b.error.empty() ? std::string("invalid JSON") : b.error);
   return std::move(b.root);
+}
+
+std::string json_string(const std::string& t) {
+  std::string s = "\"";
+  for (char ch : t) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += ch;
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      s += buf;
+    } else {
+      s += ch;
+    }
+  }
+  return s + '"';
 }
 
 }  // namespace penumbra::detail

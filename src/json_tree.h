@@ -25,4 +25,7 @@ const char* kind_name(Json_node::Kind k);
 // Parses `text`; throws std::runtime_error("LINE: message") on a syntax error or a duplicate key.
 Json_node parse_json(const std::string& text);
 
+// `s` as a JSON string literal (quotes and backslashes escaped, control characters as \u00XX).
+std::string json_string(const std::string& s);
+
 }  // namespace penumbra::detail

@@ -3,17 +3,14 @@
 #include "penumbra/raster.h"
 #include "penumbra/regions.h"
 
+#include "json_tree.h"
 #include "parallel.h"
 
 #include <nlohmann/json.hpp>
 
-#include <charconv>
-#include <cmath>
-#include <cstdio>
-
 #include <algorithm>
 #include <atomic>
-#include <thread>
+#include <charconv>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -21,6 +18,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace penumbra {
 
@@ -367,23 +365,7 @@ class Json_out {
  public:
   std::string s;
   void raw(const char* t) { s += t; }
-  void str(const std::string& t) {
-    s += '"';
-    for (char ch : t) {
-      const unsigned char c = static_cast<unsigned char>(ch);
-      if (c == '"' || c == '\\') {
-        s += '\\';
-        s += ch;
-      } else if (c < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", c);
-        s += buf;
-      } else {
-        s += ch;
-      }
-    }
-    s += '"';
-  }
+  void str(const std::string& t) { s += detail::json_string(t); }
   void num(double v) {
     if (!std::isfinite(v)) {
       s += "null";
@@ -407,7 +389,7 @@ class Json_out {
       point(pl[i]);
     }
     if (close && !pl.empty()) {
-      if (!pl.empty()) s += ',';
+      s += ',';
       point(pl.front());  // GeoJSON rings are closed
     }
     s += ']';

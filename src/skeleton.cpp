@@ -1,5 +1,6 @@
 #include "penumbra/skeleton.h"
 
+#include "json_tree.h"
 #include "reach.h"
 #include "skeleton_geometry.h"
 
@@ -285,27 +286,6 @@ struct Builder {
     return f(Rational());
   }
 
-  // Whether the closed segment [a, b] may meet object o's bounding sphere (false is certain).
-  template <class FT>
-  bool sphere_meets_segment_maybe(int o, const V3<FT>& a, const V3<FT>& b) const {
-    try {
-      CGAL::Protect_FPU_rounding<true> guard;
-      const V3<Interval> ia = to_iv(a), ib = to_iv(b);
-      const V3<Interval> u = detail::sub(ib, ia);
-      const V3<Interval> ca = detail::sub(spheres[o].c, ia);
-      const Interval uu = detail::dot(u, u);
-      const V3<Interval> x = detail::cross(ca, u);
-      if (detail::dot(x, x) > spheres[o].r2 * uu) return false;  // the whole line misses
-      const Interval t = detail::dot(ca, u);
-      if (t < Interval(0) && t * t > spheres[o].r2 * uu) return false;  // before a
-      const Interval t2 = detail::dot(detail::sub(spheres[o].c, ib), u);
-      if (t2 > Interval(0) && t2 * t2 > spheres[o].r2 * uu) return false;  // beyond b
-      return true;
-    } catch (const CGAL::Uncertain_conversion_exception&) {
-      return true;
-    }
-  }
-
   // Whether the plane n.(x - p) = 0 may meet object o's bounding sphere.
   bool sphere_meets_plane_maybe(int o, const V3<Rational>& n, const V3<Rational>& p) const {
     try {
@@ -341,7 +321,8 @@ struct Builder {
     return true;
   }
 
-  // sphere_meets_segment_maybe for every object, under one rounding-mode switch.
+  // For every object, whether the closed segment [a, b] may meet its bounding sphere (0 is
+  // certain), under one rounding-mode switch.
   template <class FT>
   std::vector<char> spheres_meeting_segment_maybe(const V3<FT>& a, const V3<FT>& b) const {
     std::vector<char> out(g.size(), 1);
@@ -1889,18 +1870,6 @@ struct Builder {
   }
 
   // ---- the product algorithm ---------------------------------------------------------------
-  // Sign of the face planes of object B at point p (interval filter, exact fallback).
-  int face_side(int B, int f, const V3<Rational>& p, const V3<Interval>& ip) const {
-    try {
-      CGAL::Protect_FPU_rounding<true> guard;
-      const auto& [in, ic] = g[B].ihalfspaces[f];
-      return detail::sgn(detail::dot(ip, in) + ic);
-    } catch (const CGAL::Uncertain_conversion_exception&) {
-      const auto& [n, c] = g[B].halfspaces[f];
-      return detail::sgn(detail::dot(p, n) + c);
-    }
-  }
-
   // Silhouette edges of object B seen from p: the two faces at the edge see p on opposite sides
   // (an edge with a face plane through p is kept too: the exact tests decide later).
   std::vector<int> silhouette(int B, const V3<Rational>& p, const V3<Interval>& ip) const {
@@ -1919,7 +1888,10 @@ struct Builder {
       }
     }
     for (int f = 0; f < nf; ++f)
-      if (side[f] == 2) side[f] = face_side(B, f, p, ip);
+      if (side[f] == 2) {
+        const auto& [n, c] = g[B].halfspaces[f];
+        side[f] = detail::sgn(detail::dot(p, n) + c);
+      }
     std::vector<int> sil;
     for (int e = 0; e < static_cast<int>(P.edges.size()); ++e) {
       const int a = side[P.edges[e].face_left], b = side[P.edges[e].face_right];
@@ -2530,14 +2502,7 @@ std::string dv(const std::array<double, 3>& a) {
 }
 std::array<double, 3> dbl(const Point_3& p) { return {to_double(p.x()), to_double(p.y()), to_double(p.z())}; }
 std::array<double, 3> dbl(const Vector_3& p) { return {to_double(p.x()), to_double(p.y()), to_double(p.z())}; }
-std::string json_text(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    o += c;
-  }
-  return o + "\"";
-}
+std::string json_text(const std::string& s) { return detail::json_string(s); }
 std::string features_json(const Scene& s, const std::vector<Feature>& fs) {
   std::string o = "[";
   for (std::size_t i = 0; i < fs.size(); ++i) o += (i ? ", " : "") + json_text(feature_text(s, fs[i]));

@@ -138,6 +138,14 @@ std::string family_name(const Scene& scene, const std::vector<Feature>& fam) {
 
 }  // namespace
 
+bool may_have_root_in(const Poly_t& p, const Rational& ta, const Rational& tb) {
+  const int sa = CGAL::sign(p(ta)), sb = CGAL::sign(p(tb));
+  if (sa == 0 || sb == 0 || sa != sb) return true;
+  if (p.c[2] == 0) return false;
+  const Rational tv = -p.c[1] / (2 * p.c[2]);
+  return ta < tv && tv < tb && CGAL::sign(p(tv)) != sa;
+}
+
 std::optional<std::pair<Rational, Rational>> trace_point(const Trace& tr, const Rational& t) {
   const Rational w = tr.W(t);
   if (w == 0) return std::nullopt;
@@ -189,15 +197,6 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     const Edge& e = P.edges[f.index];
     const V3 e0 = v3(P.vertices[e.v0]);
     return {e0, sub(v3(P.vertices[e.v1]), e0)};
-  };
-
-  // Does W have a root in [ta, tb]? (exact; W of degree <= 2)
-  const auto w_root_in = [](const Poly_t& W, const Rational& ta, const Rational& tb) {
-    const int sa = CGAL::sign(W(ta)), sb = CGAL::sign(W(tb));
-    if (sa == 0 || sb == 0 || sa != sb) return true;
-    if (W.c[2] == 0) return false;
-    const Rational tv = -W.c[1] / (2 * W.c[2]);
-    return ta < tv && tv < tb && CGAL::sign(W(tv)) != sa;
   };
 
   const std::vector<detail::Light_box> light_box = detail::light_boxes(scene);
@@ -267,7 +266,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     // either orientation asks for (a superset: the labelling removes what is not a boundary).
     std::vector<int> orientations;
     bool flips = arc.up < 0;
-    for (const Piece& p : pieces) flips = flips || w_root_in(p.W, p.ta, p.tb);
+    for (const Piece& p : pieces) flips = flips || may_have_root_in(p.W, p.ta, p.tb);
     if (arc.up >= 0) orientations.push_back(arc.up);
     if (flips) {
       if (arc.up < 0) orientations = {0, 1};

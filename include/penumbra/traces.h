@@ -60,6 +60,10 @@ struct Trace {
   int lit_side = 0;
 };
 
+// Whether p may vanish somewhere in [ta, tb] (ta < tb): false only when it certainly has no root
+// there (exact signs at the ends and at the vertex; true for the zero polynomial).
+bool may_have_root_in(const Poly_t& p, const Rational& ta, const Rational& tb);
+
 // The point P(t), or nothing when W(t) = 0 (the line of parameter t is parallel to the plane).
 std::optional<std::pair<Rational, Rational>> trace_point(const Trace& tr, const Rational& t);
 
