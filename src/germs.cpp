@@ -200,6 +200,57 @@ Vertex_contact vertex_contact(const char* fn, const Scene& scene, const Oriented
 }  // namespace
 
 namespace {
+using I3 = std::array<Interval, 3>;
+I3 isub(const I3& a, const I3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+I3 icross(const I3& a, const I3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Interval idot(const I3& a, const I3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+I3 iv(const Point_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
+I3 iv(const Vector_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
+// +1 / -1 when the interval is certainly positive / negative, 0 when it may contain 0.
+int certain_sign(const Interval& x) { return x.inf() > 0 ? 1 : x.sup() < 0 ? -1 : 0; }
+
+// An edge contact in interval arithmetic: position along the ray and the oriented plane normal.
+struct Interval_contact {
+  Interval t;
+  I3 n;
+};
+
+// What edge_contact computes, in intervals. False when a sign is uncertain or a check would fail:
+// the exact path then decides (and words the error). `d` and `p` enclose the ray's direction and
+// point. The line is known to meet the edge's line (checked exactly by the caller).
+bool interval_edge_contact(const Polytope& P, int edge, const I3& p, const I3& d, Interval_contact& out) {
+  const Edge& e = P.edges[edge];
+  const I3& e0 = P.ivertices[e.v0];
+  const I3 u = isub(P.ivertices[e.v1], e0);
+  const I3 uxd = icross(u, d);
+  const Interval uu = idot(uxd, uxd);
+  if (certain_sign(uu) <= 0) return false;
+  const Interval tau = idot(icross(isub(p, e0), d), uxd) / uu;
+  if (!(tau.inf() > 0 && tau.sup() < 1)) return false;
+  const I3 c{e0[0] + tau * u[0], e0[1] + tau * u[1], e0[2] + tau * u[2]};
+  out.t = idot(isub(c, p), d);
+  const int s1 = certain_sign(idot(iv(P.faces[e.face_left].plane.orthogonal_vector()), d));
+  const int s2 = certain_sign(idot(iv(P.faces[e.face_right].plane.orthogonal_vector()), d));
+  if (s1 == 0 || s2 == 0 || s1 == s2) return false;
+  // The side of the object: every vertex off the edge strictly on one side of the plane through
+  // the line and the edge (the edge's own ends lie in it exactly).
+  int side = 0;
+  for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
+    if (i == e.v0 || i == e.v1) continue;
+    const int s = certain_sign(idot(uxd, isub(P.ivertices[i], c)));
+    if (s == 0 || (side != 0 && s != side)) return false;
+    side = s;
+  }
+  if (side == 0) return false;
+  out.n = side > 0 ? uxd : I3{-uxd[0], -uxd[1], -uxd[2]};
+  return true;
+}
+
+}  // namespace
+
+namespace {
 // ev germs along the ray and against it (both from one computation of the contacts and sides).
 std::array<Germ, 2> ev_germs_of(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
   check_direction(fn, ray);
@@ -254,11 +305,82 @@ std::array<Germ, 2> ev_germs_of(const char* fn, const Scene& scene, const Orient
 }
 }  // namespace
 
+namespace {
+// Both ev germs by the interval filter; false when it cannot decide. The features were validated,
+// and the line passes through the vertex and meets the edge's line (both checked exactly).
+bool interval_ev_germs(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e, std::array<Germ, 2>& out) {
+  CGAL::Protect_FPU_rounding<true> guard;
+  const Polytope& V = scene.objects[v.object].shape;
+  const Polytope& E = scene.objects[e.object].shape;
+  const I3 p = iv(ray.point), d = iv(ray.direction);
+  // Tangency at the vertex: the faces at v see d with both strict signs.
+  bool pos = false, neg = false;
+  for (const Face& face : V.faces) {
+    if (std::find(face.vertices.begin(), face.vertices.end(), v.index) == face.vertices.end()) continue;
+    const int s = certain_sign(idot(iv(face.plane.orthogonal_vector()), d));
+    if (s == 0) return false;
+    (s > 0 ? pos : neg) = true;
+  }
+  if (!pos || !neg) return false;
+  Interval_contact ce;
+  if (!interval_edge_contact(E, e.index, p, d, ce)) return false;
+  const I3& pv = V.ivertices[v.index];
+  const Interval tv = idot(isub(pv, p), d);
+  if (!(tv.sup() < ce.t.inf() || ce.t.sup() < tv.inf())) return false;
+  // plane(v, e) and the strict sides of both objects (v and the edge's ends lie in it exactly).
+  const Edge& edge = E.edges[e.index];
+  const I3& e0 = E.ivertices[edge.v0];
+  const I3 m = icross(isub(E.ivertices[edge.v1], e0), isub(pv, e0));
+  const auto side_of = [&](const Polytope& P, int skip0, int skip1) {
+    int side = 0;
+    for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
+      if (i == skip0 || i == skip1) continue;
+      const int s = certain_sign(idot(m, isub(P.ivertices[i], e0)));
+      if (s == 0 || (side != 0 && s != side)) return 0;
+      side = s;
+    }
+    return side;
+  };
+  const int sV = side_of(V, v.index, -1);
+  const int sE = side_of(E, edge.v0, edge.v1);
+  if (sV == 0 || sE == 0) return false;
+  const bool same_side = sV == sE;
+  const auto germ = [&](bool v_in_front) {
+    if (same_side) return v_in_front ? Germ::ev1 : Germ::ev2;
+    return v_in_front ? Germ::ev3 : Germ::ev4;
+  };
+  const bool v_in_front = tv.sup() < ce.t.inf();
+  out = {germ(v_in_front), germ(!v_in_front)};
+  return true;
+}
+
+// The filtered ev germs: the exact equalities (the line passes through the vertex and meets the
+// edge's line), then the interval filter, then the exact path when it is unsure.
+std::array<Germ, 2> filtered_ev_germs(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
+  check_direction(fn, ray);
+  const Polytope& V = shape_of(fn, scene, v, true);
+  const Polytope& E = shape_of(fn, scene, e, false);
+  std::array<Germ, 2> g;
+  if (v.object != e.object) {
+    const Edge& edge = E.edges[e.index];
+    const Point_3& e0 = E.vertices[edge.v0];
+    const bool exact_ok = CGAL::cross_product(V.vertices[v.index] - ray.point, ray.direction) == CGAL::NULL_VECTOR &&
+                          det3(ray.direction, E.vertices[edge.v1] - e0, e0 - ray.point) == 0;
+    if (exact_ok && interval_ev_germs(scene, ray, v, e, g)) return g;
+  }
+  return ev_germs_of(fn, scene, ray, v, e);
+}
+}  // namespace
+
 Germ ev_germ(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
-  return ev_germs_of("ev_germ", scene, ray, v, e)[0];
+  return filtered_ev_germs("ev_germ", scene, ray, v, e)[0];
 }
 
 std::array<Germ, 2> ev_germs(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
+  return filtered_ev_germs("ev_germs", scene, ray, v, e);
+}
+
+std::array<Germ, 2> ev_germs_exact(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e) {
   return ev_germs_of("ev_germs", scene, ray, v, e);
 }
 
@@ -299,14 +421,85 @@ Germ eee_decide(const char* fn, std::array<Edge_contact, 3> k, const Vector_3& d
 }
 }  // namespace
 
+namespace {
+// eee_decide in intervals: false when the depth order or a sign D_XY is uncertain.
+bool interval_eee_decide(std::array<Interval_contact, 3> k, const I3& d, Germ& out) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (!(k[i].t.sup() < k[j].t.inf() || k[j].t.sup() < k[i].t.inf())) return false;
+  std::sort(k.begin(), k.end(), [](const Interval_contact& x, const Interval_contact& y) { return x.t.sup() < y.t.inf(); });
+  const int dAB = certain_sign(idot(d, icross(k[0].n, k[1].n)));
+  const int dBC = certain_sign(idot(d, icross(k[1].n, k[2].n)));
+  const int dCA = certain_sign(idot(d, icross(k[2].n, k[0].n)));
+  if (dAB == 0 || dBC == 0 || dCA == 0) return false;
+  // The same sign rule as eee_decide.
+  const int alA = dBC, alB = dCA, alC = dAB;
+  if (alA == alB && alB == alC) out = Germ::eee_W;
+  else if (alA == alB) out = Germ::eee_V;
+  else if (alB == alC) out = Germ::eee_F1;
+  else out = Germ::eee_F2;
+  return true;
+}
+
+// Both germs of a tritangent ray by the interval filter; false when it cannot decide. The
+// features were validated and the line meets the three edge lines (both checked exactly).
+bool interval_eee_germs(const Scene& scene, const Oriented_line& ray, const std::array<Feature, 3>& f, std::array<Germ, 2>& out) {
+  CGAL::Protect_FPU_rounding<true> guard;
+  const I3 p = iv(ray.point), d = iv(ray.direction);
+  std::array<Interval_contact, 3> k;
+  for (int i = 0; i < 3; ++i)
+    if (!interval_edge_contact(scene.objects[f[i].object].shape, f[i].index, p, d, k[i])) return false;
+  std::array<Interval_contact, 3> r = k;
+  for (Interval_contact& x : r) x.t = -x.t;
+  return interval_eee_decide(k, d, out[0]) && interval_eee_decide(r, {-d[0], -d[1], -d[2]}, out[1]);
+}
+
+// The filtered germs: the exact checks that the filter cannot make (valid features, a line that
+// meets each edge's line: an equality), then the interval filter, then the exact path when it is
+// unsure. Only `want` orientations are computed exactly on the fallback (1: along, 3: both).
+std::array<Germ, 2> filtered_eee_germs(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& a,
+                                       const Feature& b, const Feature& c, int want) {
+  check_direction(fn, ray);
+  const std::array<Feature, 3> f = {a, b, c};
+  for (const Feature& x : f) shape_of(fn, scene, x, false);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (f[i].object == f[j].object)
+        fail(fn, describe(scene, f[i]) + " and " + describe(scene, f[j]) +
+                     " are on the same object (three distinct objects required)");
+  bool meets = true;
+  for (const Feature& x : f) {
+    const Polytope& P = scene.objects[x.object].shape;
+    const Edge& e = P.edges[x.index];
+    const Vector_3 u = P.vertices[e.v1] - P.vertices[e.v0];
+    meets = meets && det3(ray.direction, u, P.vertices[e.v0] - ray.point) == 0;
+  }
+  std::array<Germ, 2> g;
+  if (meets && interval_eee_germs(scene, ray, f, g)) return g;
+  const std::array<Edge_contact, 3> k = eee_contacts(fn, scene, ray, a, b, c);
+  g[0] = eee_decide(fn, k, ray.direction);
+  if (want & 2) {
+    // Against the ray: the same contacts and normals (oriented towards their objects), positions
+    // negated, direction reversed.
+    std::array<Edge_contact, 3> r = k;
+    for (Edge_contact& x : r) x.t = -x.t;
+    g[1] = eee_decide(fn, r, -ray.direction);
+  }
+  return g;
+}
+}  // namespace
+
 Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c) {
-  return eee_decide("eee_germ", eee_contacts("eee_germ", scene, ray, a, b, c), ray.direction);
+  return filtered_eee_germs("eee_germ", scene, ray, a, b, c, 1)[0];
 }
 
 std::array<Germ, 2> eee_germs(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c) {
+  return filtered_eee_germs("eee_germs", scene, ray, a, b, c, 3);
+}
+
+std::array<Germ, 2> eee_germs_exact(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b,
+                                    const Feature& c) {
   const std::array<Edge_contact, 3> k = eee_contacts("eee_germs", scene, ray, a, b, c);
-  // Against the ray: the same contacts and normals (oriented towards their objects), positions
-  // negated, direction reversed.
   std::array<Edge_contact, 3> r = k;
   for (Edge_contact& x : r) x.t = -x.t;
   return {eee_decide("eee_germs", k, ray.direction), eee_decide("eee_germs", r, -ray.direction)};

@@ -748,6 +748,40 @@ TEST(Germs, BothOrientationsAtOnceEqualTwoCalls) {
   EXPECT_GT(eee, 20u);
 }
 
+// The interval filter of ev_germs / eee_germs never changes an answer: on the sample lines of
+// every arc of random scenes of the three families (both orientations, and lines through the
+// same contacts with the direction scaled by a large and a tiny factor, whose enclosures differ),
+// the filtered germs equal the germs computed with rationals only.
+TEST(Germs, IntervalFilterAgreesWithExactSigns) {
+  std::size_t ev = 0, eee = 0;
+  for (Scene_family fam : {Scene_family::cube, Scene_family::slices, Scene_family::cone})
+    for (int seed : {5, 6}) {
+      Generator_options o;
+      o.family = fam;
+      o.k = 7;
+      o.p = 8;
+      o.seed = seed;
+      const Scene s = generate_scene(o);
+      const Skeleton sk = compute_skeleton(s);
+      for (const Skeleton_arc& a : sk.arcs) {
+        if (!a.germ_known) continue;
+        for (const Rational& f : {Rational(1), Rational(-1), Rational(1000003), Rational(1, 999983)}) {
+          const Oriented_line ray{a.sample.point, a.sample.direction * f};
+          if (a.kind == Arc_kind::ev) {
+            EXPECT_EQ(ev_germs(s, ray, a.features[0], a.features[1]), ev_germs_exact(s, ray, a.features[0], a.features[1]));
+            ++ev;
+          } else {
+            EXPECT_EQ(eee_germs(s, ray, a.features[0], a.features[1], a.features[2]),
+                      eee_germs_exact(s, ray, a.features[0], a.features[1], a.features[2]));
+            ++eee;
+          }
+        }
+      }
+    }
+  EXPECT_GT(ev, 400u);
+  EXPECT_GT(eee, 80u);
+}
+
 namespace {
 // Expects fn() to throw std::invalid_argument whose message contains `part`.
 template <class F>

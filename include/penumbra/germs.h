@@ -12,7 +12,8 @@
 //       eee-V  sign D_AB = -sign D_BC = -sign D_CA -> type 1 (a visible piece of C appears)
 //       eee-W  sign D_AB =  sign D_BC =  sign D_CA -> type 3 (a window opens)
 //       eee-F1, eee-F2 the other sign patterns     -> type 4 (a T-junction jumps)
-// Exact: every germ is decided by signs of rational polynomials in the ray's rational data.
+// Exact: every germ is decided by signs of rational polynomials in the ray's rational data
+// (through an interval filter with exact fallback; see ev_germs_exact and eee_germs_exact).
 // Preconditions (checked, std::invalid_argument otherwise): the line is tangent to each named
 // object at the named feature, the features are on distinct objects, and the configuration is
 // generic (no sign is zero).
@@ -65,5 +66,14 @@ Germ eee_germ(const Scene& scene, const Oriented_line& ray, const Feature& a, co
 // their sides do not depend on the orientation; only the depth order does).
 std::array<Germ, 2> ev_germs(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e);
 std::array<Germ, 2> eee_germs(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b, const Feature& c);
+
+// All four functions above decide in interval arithmetic first (contacts, tangencies, planes,
+// sides, depth order and the signs D_XY as enclosures) and recompute exactly whenever an
+// enclosure contains zero; the equalities "the line passes through the vertex" and "the line
+// meets the edge's line" are always checked exactly. These are the same functions without the
+// filter, every sign computed in rationals: tests compare the two.
+std::array<Germ, 2> ev_germs_exact(const Scene& scene, const Oriented_line& ray, const Feature& v, const Feature& e);
+std::array<Germ, 2> eee_germs_exact(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b,
+                                    const Feature& c);
 
 }  // namespace penumbra
