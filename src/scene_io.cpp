@@ -1,6 +1,7 @@
 #include "penumbra/io.h"
 
 #include "json_tree.h"
+#include "parallel.h"
 
 #include <CGAL/IO/polygon_soup_io.h>
 
@@ -182,6 +183,9 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       r.fail(*pl, "plane: the axes u and v are parallel (or zero), they span no plane");
   }
   const Json_node& objs = r.need(root, "objects", Json_node::Kind::array, "scene");
+  std::vector<std::vector<Point_3>> points;  // per object, in canonical coordinates
+  std::vector<const Json_node*> nodes;
+  std::vector<std::string> whats;
   for (std::size_t i = 0; i < objs.items.size(); ++i) {
     const Json_node& o = objs.items[i];
     const std::string idx = "object #" + std::to_string(i + 1);
@@ -214,16 +218,28 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     std::vector<Point_3> pts;
     pts.reserve(world.size());
     for (const Point_3& p : world) pts.push_back(scene.plane.to_canonical(p));
-    try {
-      so.shape = make_polytope(pts);
-    } catch (const std::invalid_argument& e) {
-      r.fail(o, what + ": " + e.what() + " (an object needs at least 3 non-collinear points)");
-    }
-    if (so.shape.points_not_extreme > 0)
-      scene.warnings.push_back(so.origin + ": warning: " + what + ": " + std::to_string(so.shape.points_not_extreme) +
-                               " of its " + std::to_string(pts.size()) +
-                               " points are not in convex position (inside the hull, on a face or an edge, or repeated); using their convex hull");
+    points.push_back(std::move(pts));
+    nodes.push_back(&o);
+    whats.push_back(what);
     scene.objects.push_back(std::move(so));
+  }
+  // The exact hulls, one object per core; failures and warnings reported in the objects' order.
+  std::vector<std::string> hull_error(points.size());
+  detail::parallel_for(points.size(), [&](std::size_t i) {
+    try {
+      scene.objects[i].shape = make_polytope(points[i]);
+    } catch (const std::invalid_argument& e) {
+      hull_error[i] = e.what();
+    }
+  });
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!hull_error[i].empty())
+      r.fail(*nodes[i], whats[i] + ": " + hull_error[i] + " (an object needs at least 3 non-collinear points)");
+    const Scene_object& so = scene.objects[i];
+    if (so.shape.points_not_extreme > 0)
+      scene.warnings.push_back(so.origin + ": warning: " + whats[i] + ": " + std::to_string(so.shape.points_not_extreme) +
+                               " of its " + std::to_string(points[i].size()) +
+                               " points are not in convex position (inside the hull, on a face or an edge, or repeated); using their convex hull");
   }
   validate_scene(scene);
   return scene;
