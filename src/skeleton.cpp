@@ -422,7 +422,10 @@ struct Builder {
     return !(f.sup() < 0 || f.inf() > 1);
   }
 
-  bool family_maybe(const I3 a[3], const I3 u[3], const Interval* quad /* 3 coefficients or null */) {
+  // Bit i set: the parameters t in [i/8, (i+1)/8] may give both Moebius contacts in [0, 1]
+  // (all bits when the intervals cannot tell).
+  static constexpr int kParts = 8;
+  static unsigned moebius_parts(const I3 a[3], const I3 u[3]) {
     try {
       CGAL::Protect_FPU_rounding<true> guard;
       auto lin = [&](const I3& uu, const I3& ax, const I3& w, Interval c[2]) {
@@ -434,20 +437,34 @@ struct Builder {
       lin(u[1], a[1], u[2], rd);
       lin(u[2], a[2], detail::sub(a[2], a[1]), sn);
       lin(u[2], a[2], u[1], sd);
-      const int parts = 8;
-      for (int i = 0; i < parts; ++i) {
-        const Interval T(static_cast<double>(i) / parts, static_cast<double>(i + 1) / parts);
-        if (!moebius_maybe(sn, sd, T) || !moebius_maybe(rn, rd, T)) continue;
-        if (quad) {
-          const Interval q = (quad[0] * T + quad[1]) * T + quad[2];
-          if (q.inf() > 0 || q.sup() < 0) continue;
-        }
-        return true;
+      unsigned bits = 0;
+      for (int i = 0; i < kParts; ++i) {
+        const Interval T(static_cast<double>(i) / kParts, static_cast<double>(i + 1) / kParts);
+        if (moebius_maybe(sn, sd, T) && moebius_maybe(rn, rd, T)) bits |= 1u << i;
       }
-      return false;
+      return bits;
     } catch (const CGAL::Uncertain_conversion_exception&) {
-      return true;
+      return (1u << kParts) - 1;
     }
+  }
+
+  // Whether q(t) = quad[0] t^2 + quad[1] t + quad[2] may vanish on one of the parts of [0, 1]
+  // in `parts` (rounding mode: upwards, set by the caller).
+  static bool quadratic_maybe_on(unsigned parts, const Interval quad[3]) {
+    for (int i = 0; i < kParts; ++i) {
+      if (!(parts >> i & 1u)) continue;
+      const Interval T(static_cast<double>(i) / kParts, static_cast<double>(i + 1) / kParts);
+      const Interval q = (quad[0] * T + quad[1]) * T + quad[2];
+      if (!(q.inf() > 0 || q.sup() < 0)) return true;
+    }
+    return false;
+  }
+
+  bool family_maybe(const I3 a[3], const I3 u[3], const Interval* quad /* 3 coefficients or null */) {
+    const unsigned parts = moebius_parts(a, u);
+    if (!quad || !parts) return parts != 0;
+    CGAL::Protect_FPU_rounding<true> guard;
+    return quadratic_maybe_on(parts, quad);
   }
 
   bool triple_maybe(int A, int e1, int B, int e2, int C, int e3) {
@@ -1018,6 +1035,7 @@ struct Builder {
     Meet_products<Rational> meet;
     Meet_products<Interval> imeet;
     V3<Interval> ia[3], iu[3];
+    unsigned moebius_parts = 0;  // see moebius_parts()
   };
 
   Family make_family(int A, int e1, int B, int e2, int C, int e3) {
@@ -1050,6 +1068,7 @@ struct Builder {
       CGAL::Protect_FPU_rounding<true> guard;
       F.imeet.set(F.ia, F.iu);
     }
+    F.moebius_parts = moebius_parts(F.ia, F.iu);
     return F;
   }
 
@@ -1172,22 +1191,40 @@ struct Builder {
     throw std::logic_error("between: no rational found");
   }
 
-  // Whether some line of the family (t in [0, 1]) may pass through object X's bounding sphere.
-  bool sphere_meets_family_maybe(int X, const Family& F) const {
+  // The family's lines over the 8 parts of t in [0, 1], as interval points P(T) on the first edge
+  // and directions D(T) = rd(T) (a3 - P(T)) + rn(T) u3, with D.D: the same for every object.
+  struct Family_sweep {
+    bool known = false;  // false: the intervals could not be formed (every object "may" meet)
+    std::array<V3<Interval>, 8> P, D;
+    std::array<Interval, 8> DD;
+  };
+  static Family_sweep family_sweep(const Family& F) {
+    Family_sweep w;
     try {
       CGAL::Protect_FPU_rounding<true> guard;
       const V3<Interval> a1 = to_iv(F.a[0]), u1 = to_iv(F.u[0]), a3 = to_iv(F.a[2]), u3 = to_iv(F.u[2]);
       const Interval rn0 = to_interval(F.rn0), rn1 = to_interval(F.rn1), rd0 = to_interval(F.rd0), rd1 = to_interval(F.rd1);
-      const int parts = 8;
-      for (int i = 0; i < parts; ++i) {
-        const Interval T(static_cast<double>(i) / parts, static_cast<double>(i + 1) / parts);
-        const V3<Interval> P = detail::add(a1, detail::scale(u1, T));
-        // D~ = rd(T) (a3 - P) + rn(T) u3
-        const V3<Interval> D = detail::add(detail::scale(detail::sub(a3, P), rd0 + rd1 * T), detail::scale(u3, rn0 + rn1 * T));
-        const V3<Interval> x = detail::cross(detail::sub(spheres[X].c, P), D);
-        const Interval dd = detail::dot(D, D);
-        if (dd.inf() <= 0) return true;
-        if (!(detail::dot(x, x) > spheres[X].r2 * dd)) return true;
+      for (int i = 0; i < 8; ++i) {
+        const Interval T(static_cast<double>(i) / 8, static_cast<double>(i + 1) / 8);
+        w.P[i] = detail::add(a1, detail::scale(u1, T));
+        w.D[i] = detail::add(detail::scale(detail::sub(a3, w.P[i]), rd0 + rd1 * T), detail::scale(u3, rn0 + rn1 * T));
+        w.DD[i] = detail::dot(w.D[i], w.D[i]);
+        if (w.DD[i].inf() <= 0) return w;
+      }
+      w.known = true;
+    } catch (const CGAL::Uncertain_conversion_exception&) {
+    }
+    return w;
+  }
+
+  // Whether some line of the family (t in [0, 1]) may pass through object X's bounding sphere.
+  bool sphere_meets_family_maybe(int X, const Family_sweep& w) const {
+    if (!w.known) return true;
+    try {
+      CGAL::Protect_FPU_rounding<true> guard;
+      for (int i = 0; i < 8; ++i) {
+        const V3<Interval> x = detail::cross(detail::sub(spheres[X].c, w.P[i]), w.D[i]);
+        if (!(detail::dot(x, x) > spheres[X].r2 * w.DD[i])) return true;
       }
       return false;
     } catch (const CGAL::Uncertain_conversion_exception&) {
@@ -1323,8 +1360,9 @@ struct Builder {
       return;
     }
     // Meets with every other edge: q(t) = 0 as for eeee nodes.
+    const Family_sweep sweep = family_sweep(F);
     for (int X = 0; X < static_cast<int>(scene.objects.size()); ++X) {
-      if (X == A || X == B || X == C || !sphere_meets_family_maybe(X, F)) continue;
+      if (X == A || X == B || X == C || !sphere_meets_family_maybe(X, sweep)) continue;
       for (int ex = 0; ex < static_cast<int>(g[X].edges.size()); ++ex)
         if (meet_maybe(F, X, ex)) meet_cuts(F, X, ex, cuts, fs);
     }
@@ -1508,7 +1546,7 @@ struct Builder {
       const auto& [ad, ud] = g[X].iedges[ex];
       const auto L = F.imeet.lins(ad, ud);
       const Interval quad[3] = {L.qa, L.qb, L.qc};
-      if (!family_maybe(F.ia, F.iu, quad)) return false;
+      if (!quadratic_maybe_on(F.moebius_parts, quad)) return false;
       const Interval& qa = L.qa;
       const Interval& qb = L.qb;
       const Interval& qc = L.qc;
