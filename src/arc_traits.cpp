@@ -55,8 +55,6 @@ Poly1 homogenised(const Support& s, const Conic& G) {
 
 IV eval(const std::array<IV, 3>& p, const IV& t) { return p[0] + t * (p[1] + t * p[2]); }
 
-bool double_bracket(const Alg& a, double& lo, double& hi);
-
 std::array<IV, 6> conic_iv(const Conic& G) {
   std::array<IV, 6> r;
   for (int i = 0; i < 6; ++i) r[i] = iv_of(G[i]);
@@ -293,11 +291,7 @@ const Rational& Point_2::rational_y() const { return rep_->y; }
 
 std::array<IV, 2> Point_2::box() const { return {rep_->ix, rep_->iy}; }
 
-namespace {
-
-// Doubles lo < hi around the algebraic number a, a few ulps apart, certified by the exact signs
-// of a's (square-free) polynomial at them (a sign change inside a's isolating interval), or
-// false. Far cheaper than refining a to 2^-56 by the kernel.
+// Far cheaper than refining a to 2^-56 by the kernel.
 bool double_bracket(const Alg& a, double& lo, double& hi) {
   const Poly1& m = a.polynomial();
   const int d = CGAL::degree(m);
@@ -338,6 +332,9 @@ bool double_bracket(const Alg& a, double& lo, double& hi) {
   }
   return false;
 }
+
+namespace {
+
 
 }  // namespace
 

@@ -56,6 +56,9 @@ const AK& kernel();
 Poly1 integer_poly(const Rational* c, std::size_t n);
 // Real roots with multiplicities, ascending (none for a constant or zero polynomial).
 std::vector<std::pair<Alg, int>> real_roots(const Poly1& p);
+// Doubles lo < hi a few ulps apart inside a's isolating interval with a sign change of a's
+// polynomial between them (exact signs): an isolating interval of a. False when not found.
+bool double_bracket(const Alg& a, double& lo, double& hi);
 
 struct Support {
   std::uint64_t serial = 0;  // creation order in its thread (a deterministic tie-break)

@@ -99,6 +99,14 @@ Exact_coordinate rational_coordinate(const Rational& r) {
   return e;
 }
 
+// A narrow isolating interval of a: a certified bracket of doubles a few ulps apart, or the
+// kernel's refinement to width 2^-64 when there is none.
+std::pair<Rational, Rational> isolating_interval(const Alg& a) {
+  double lo, hi;
+  if (arc::double_bracket(a, lo, hi)) return {Rational(lo), Rational(hi)};
+  return arc::kernel().approximate_absolute_1_object()(a, 64);
+}
+
 Exact_coordinate exact_coordinate(const Alg& a) {
   if (a.is_rational()) return rational_coordinate(a.rational());
   Exact_coordinate e;
@@ -108,7 +116,7 @@ Exact_coordinate exact_coordinate(const Alg& a) {
     os << p[i];
     e.polynomial.push_back(os.str());
   }
-  const auto iv = arc::kernel().approximate_absolute_1_object()(a, 64);
+  const auto iv = isolating_interval(a);
   e.lo = to_string(iv.first);
   e.hi = to_string(iv.second);
   e.approx = CGAL::to_double((iv.first + iv.second) / 2);
@@ -138,7 +146,7 @@ Exact_coordinate exact_y_on_line(const Alg& x, const Rational& u, const Rational
     power = std::move(next);
   }
   for (const CGAL::Gmpz& z : scaled_to_integers(q.data(), q.size())) e.polynomial.push_back(to_string(Rational(z)));
-  const auto iv = arc::kernel().approximate_absolute_1_object()(x, 64);
+  const auto iv = isolating_interval(x);
   Rational lo = alpha * iv.first + beta, hi = alpha * iv.second + beta;
   if (hi < lo) std::swap(lo, hi);
   e.lo = to_string(lo);
