@@ -161,13 +161,26 @@ struct Contact_point {
   V3<FT> p;
 };
 
-// Parameter s of the point where the line p + l d meets the line a + s u (they must meet).
+// Parameter s of the point where the line p + l d meets the line a + s u (they must meet);
+// nothing when they are parallel. (p - a) x d = s (u x d) since a + s u - p is parallel to d:
+// exact numbers read s off one non-zero component of u x d; intervals use the projection onto
+// u x d, whose denominator |u x d|^2 is an enclosure away from zero more often.
 template <class FT>
 std::optional<FT> meet_parameter(const V3<FT>& p, const V3<FT>& d, const V3<FT>& a, const V3<FT>& u) {
-  const V3<FT> ud = cross(u, d);
-  const FT den = dot(ud, ud);
-  if (CGAL::is_zero(den)) return std::nullopt;
-  return dot(cross(sub(p, a), d), ud) / den;
+  if constexpr (std::is_same<FT, Interval>::value) {
+    const V3<FT> ud = cross(u, d);
+    const FT den = dot(ud, ud);
+    if (CGAL::is_zero(den)) return std::nullopt;
+    return dot(cross(sub(p, a), d), ud) / den;
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, k = (i + 2) % 3;
+      const FT udi = u[j] * d[k] - u[k] * d[j];
+      if (CGAL::is_zero(udi)) continue;
+      return ((p[j] - a[j]) * d[k] - (p[k] - a[k]) * d[j]) / udi;
+    }
+    return std::nullopt;
+  }
 }
 
 }  // namespace penumbra::detail
