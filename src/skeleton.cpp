@@ -1333,17 +1333,45 @@ struct Builder {
     }
     // Tangency zeros: N . D~(t) = 0, D~(t) = rd(t) (a3 - P(t)) + rn(t) u3, quadratic in t.
     {
-      // D~(t) = K0 + K1 t + K2 t^2
-      const V3<Rational> w = detail::sub(F.a[2], F.a[0]);
+      // D~(t) = K0 + K1 t + K2 t^2 (exactly: computed when a face needs it)
       V3<Rational> K0, K1, K2;
-      for (int i = 0; i < 3; ++i) {
-        K0[i] = F.rd0 * w[i] + F.rn0 * F.u[2][i];
-        K1[i] = F.rd1 * w[i] - F.rd0 * F.u[0][i] + F.rn1 * F.u[2][i];
-        K2[i] = -F.rd1 * F.u[0][i];
+      bool have_K = false;
+      const auto exact_K = [&] {
+        const V3<Rational> w = detail::sub(F.a[2], F.a[0]);
+        for (int i = 0; i < 3; ++i) {
+          K0[i] = F.rd0 * w[i] + F.rn0 * F.u[2][i];
+          K1[i] = F.rd1 * w[i] - F.rd0 * F.u[0][i] + F.rn1 * F.u[2][i];
+          K2[i] = -F.rd1 * F.u[0][i];
+        }
+        have_K = true;
+      };
+      // The same in intervals: a face whose quadratic certainly has no zero where the Moebius
+      // contacts may lie in their edges needs no exact roots (a cut where the family is not
+      // admissible bounds no valid stretch).
+      V3<Interval> iK0, iK1, iK2;
+      bool filter = true;
+      try {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const V3<Interval> iw = detail::sub(F.ia[2], F.ia[0]);
+        const Interval rd0 = to_interval(F.rd0), rd1 = to_interval(F.rd1), rn0 = to_interval(F.rn0), rn1 = to_interval(F.rn1);
+        for (int i = 0; i < 3; ++i) {
+          iK0[i] = rd0 * iw[i] + rn0 * F.iu[2][i];
+          iK1[i] = rd1 * iw[i] - rd0 * F.iu[0][i] + rn1 * F.iu[2][i];
+          iK2[i] = -rd1 * F.iu[0][i];
+        }
+      } catch (const CGAL::Uncertain_conversion_exception&) {
+        filter = false;
       }
       for (int slot = 0; slot < 3; ++slot) {
         const Edge& E = scene.objects[F.obj[slot]].shape.edges[F.edge[slot]];
         for (int face : {E.face_left, E.face_right}) {
+          if (filter) {
+            CGAL::Protect_FPU_rounding<true> guard;
+            const V3<Interval>& iN = g[F.obj[slot]].inormals[face];
+            const Interval quad[3] = {detail::dot(iK2, iN), detail::dot(iK1, iN), detail::dot(iK0, iN)};
+            if (!quadratic_maybe_on(F.moebius_parts, quad)) continue;
+          }
+          if (!have_K) exact_K();
           const V3<Rational>& N = g[F.obj[slot]].face_normals[face];
           const Rational qa = detail::dot(K2, N), qb = detail::dot(K1, N), qc = detail::dot(K0, N);
           Cut c;

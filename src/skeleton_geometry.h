@@ -6,6 +6,7 @@
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 
+#include <CGAL/FPU.h>
 #include <CGAL/Sqrt_extension.h>
 
 #include <array>
@@ -102,9 +103,17 @@ std::vector<Object_geometry> object_geometry(const Scene& scene);
 // Tangency of a line with direction d through an interior point of edge `e` of object `o`:
 // -1 tangent (the two face normals have strictly opposite signs along d), 0 degenerate (the line
 // lies in a face plane), +1 the line crosses the object there.
+// (Rational directions: decided on intervals when both signs are certain.)
 template <class FT>
 int edge_tangency(const Scene& scene, const std::vector<Object_geometry>& g, int o, int e, const V3<FT>& d) {
   const Edge& E = scene.objects[o].shape.edges[e];
+  if constexpr (std::is_same<FT, Rational>::value) {
+    CGAL::Protect_FPU_rounding<true> guard;
+    const V3<Interval> di{to_interval(d[0]), to_interval(d[1]), to_interval(d[2])};
+    const Interval l = dot(di, g[o].inormals[E.face_left]), r = dot(di, g[o].inormals[E.face_right]);
+    const int a = l.inf() > 0 ? 1 : l.sup() < 0 ? -1 : 0, b = r.inf() > 0 ? 1 : r.sup() < 0 ? -1 : 0;
+    if (a != 0 && b != 0) return a * b;
+  }
   const int a = sgn(dot(d, Data<FT>::normal(g[o], E.face_left)));
   const int b = sgn(dot(d, Data<FT>::normal(g[o], E.face_right)));
   return a * b;
