@@ -1191,12 +1191,12 @@ struct Builder {
     throw std::logic_error("between: no rational found");
   }
 
-  // The family's lines over the 8 parts of t in [0, 1], as interval points P(T) on the first edge
+  // The family's lines over the kParts parts of t in [0, 1], as interval points P(T) on the first edge
   // and directions D(T) = rd(T) (a3 - P(T)) + rn(T) u3, with D.D: the same for every object.
   struct Family_sweep {
     bool known = false;  // false: the intervals could not be formed (every object "may" meet)
-    std::array<V3<Interval>, 8> P, D;
-    std::array<Interval, 8> DD;
+    std::array<V3<Interval>, kParts> P, D;
+    std::array<Interval, kParts> DD;
   };
   static Family_sweep family_sweep(const Family& F) {
     Family_sweep w;
@@ -1204,8 +1204,8 @@ struct Builder {
       CGAL::Protect_FPU_rounding<true> guard;
       const V3<Interval> a1 = to_iv(F.a[0]), u1 = to_iv(F.u[0]), a3 = to_iv(F.a[2]), u3 = to_iv(F.u[2]);
       const Interval rn0 = to_interval(F.rn0), rn1 = to_interval(F.rn1), rd0 = to_interval(F.rd0), rd1 = to_interval(F.rd1);
-      for (int i = 0; i < 8; ++i) {
-        const Interval T(static_cast<double>(i) / 8, static_cast<double>(i + 1) / 8);
+      for (int i = 0; i < kParts; ++i) {
+        const Interval T(static_cast<double>(i) / kParts, static_cast<double>(i + 1) / kParts);
         w.P[i] = detail::add(a1, detail::scale(u1, T));
         w.D[i] = detail::add(detail::scale(detail::sub(a3, w.P[i]), rd0 + rd1 * T), detail::scale(u3, rn0 + rn1 * T));
         w.DD[i] = detail::dot(w.D[i], w.D[i]);
@@ -1222,7 +1222,7 @@ struct Builder {
     if (!w.known) return true;
     try {
       CGAL::Protect_FPU_rounding<true> guard;
-      for (int i = 0; i < 8; ++i) {
+      for (int i = 0; i < kParts; ++i) {
         const V3<Interval> x = detail::cross(detail::sub(spheres[X].c, w.P[i]), w.D[i]);
         if (!(detail::dot(x, x) > spheres[X].r2 * w.DD[i])) return true;
       }
