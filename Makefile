@@ -34,7 +34,7 @@ bench: build
 # Figures of docs/benchmarks.md from its CSV (matplotlib; python/requirements.txt).
 plots:
 	python3 -m pip install -q --break-system-packages -r python/requirements.txt || python3 -m pip install -q -r python/requirements.txt
-	python3 python/plot_benchmarks.py docs/benchmarks.md --out docs/figures --commits 8b39fbc,5e19864,afc3f4d,1465d18
+	python3 python/plot_benchmarks.py docs/benchmarks.md --out docs/figures --commits 8b39fbc,270f8d2,afc3f4d,1465d18
 
 clean:
 	rm -rf $(BUILD)

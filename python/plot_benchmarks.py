@@ -406,8 +406,10 @@ def plot_shadows_phases(rows, path):
     axf.set_title("share of each phase", fontsize=10)
     axf.set_xticks(xs)
     axf.set_xticklabels([b[1] for b in bars], fontsize=8)
-    axf.set_xlabel("p (points per sphere), grouped by k", labelpad=20)
+    axf.set_xlabel("p (points per sphere), grouped by k", labelpad=30)
     for centre, label in group_centres:
+        # "k = 30 (270f8d2, shadows)" on two lines, so that neighbouring groups do not overlap.
+        label = label.replace(" (", "\n(", 1)
         axf.annotate(label, xy=(centre, 0), xycoords=("data", "axes fraction"),
                      xytext=(0, -17), textcoords="offset points", ha="center", va="top",
                      fontsize=9, fontweight="bold")
