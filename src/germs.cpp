@@ -6,6 +6,8 @@
 // parameter tau of the contact point, which is itself an exact rational.
 #include "penumbra/germs.h"
 
+#include "skeleton_geometry.h"
+
 #include <CGAL/FPU.h>
 
 #include <algorithm>
@@ -200,12 +202,10 @@ Vertex_contact vertex_contact(const char* fn, const Scene& scene, const Oriented
 }  // namespace
 
 namespace {
-using I3 = std::array<Interval, 3>;
-I3 isub(const I3& a, const I3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-I3 icross(const I3& a, const I3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Interval idot(const I3& a, const I3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+using I3 = detail::V3<Interval>;
+using detail::cross;
+using detail::dot;
+using detail::sub;
 I3 iv(const Point_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
 I3 iv(const Vector_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
 // +1 / -1 when the interval is certainly positive / negative, 0 when it may contain 0.
@@ -223,23 +223,23 @@ struct Interval_contact {
 bool interval_edge_contact(const Polytope& P, int edge, const I3& p, const I3& d, Interval_contact& out) {
   const Edge& e = P.edges[edge];
   const I3& e0 = P.ivertices[e.v0];
-  const I3 u = isub(P.ivertices[e.v1], e0);
-  const I3 uxd = icross(u, d);
-  const Interval uu = idot(uxd, uxd);
+  const I3 u = sub(P.ivertices[e.v1], e0);
+  const I3 uxd = cross(u, d);
+  const Interval uu = dot(uxd, uxd);
   if (certain_sign(uu) <= 0) return false;
-  const Interval tau = idot(icross(isub(p, e0), d), uxd) / uu;
+  const Interval tau = dot(cross(sub(p, e0), d), uxd) / uu;
   if (!(tau.inf() > 0 && tau.sup() < 1)) return false;
   const I3 c{e0[0] + tau * u[0], e0[1] + tau * u[1], e0[2] + tau * u[2]};
-  out.t = idot(isub(c, p), d);
-  const int s1 = certain_sign(idot(iv(P.faces[e.face_left].plane.orthogonal_vector()), d));
-  const int s2 = certain_sign(idot(iv(P.faces[e.face_right].plane.orthogonal_vector()), d));
+  out.t = dot(sub(c, p), d);
+  const int s1 = certain_sign(dot(iv(P.faces[e.face_left].plane.orthogonal_vector()), d));
+  const int s2 = certain_sign(dot(iv(P.faces[e.face_right].plane.orthogonal_vector()), d));
   if (s1 == 0 || s2 == 0 || s1 == s2) return false;
   // The side of the object: every vertex off the edge strictly on one side of the plane through
   // the line and the edge (the edge's own ends lie in it exactly).
   int side = 0;
   for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
     if (i == e.v0 || i == e.v1) continue;
-    const int s = certain_sign(idot(uxd, isub(P.ivertices[i], c)));
+    const int s = certain_sign(dot(uxd, sub(P.ivertices[i], c)));
     if (s == 0 || (side != 0 && s != side)) return false;
     side = s;
   }
@@ -317,7 +317,7 @@ bool interval_ev_germs(const Scene& scene, const Oriented_line& ray, const Featu
   bool pos = false, neg = false;
   for (const Face& face : V.faces) {
     if (std::find(face.vertices.begin(), face.vertices.end(), v.index) == face.vertices.end()) continue;
-    const int s = certain_sign(idot(iv(face.plane.orthogonal_vector()), d));
+    const int s = certain_sign(dot(iv(face.plane.orthogonal_vector()), d));
     if (s == 0) return false;
     (s > 0 ? pos : neg) = true;
   }
@@ -325,17 +325,17 @@ bool interval_ev_germs(const Scene& scene, const Oriented_line& ray, const Featu
   Interval_contact ce;
   if (!interval_edge_contact(E, e.index, p, d, ce)) return false;
   const I3& pv = V.ivertices[v.index];
-  const Interval tv = idot(isub(pv, p), d);
+  const Interval tv = dot(sub(pv, p), d);
   if (!(tv.sup() < ce.t.inf() || ce.t.sup() < tv.inf())) return false;
   // plane(v, e) and the strict sides of both objects (v and the edge's ends lie in it exactly).
   const Edge& edge = E.edges[e.index];
   const I3& e0 = E.ivertices[edge.v0];
-  const I3 m = icross(isub(E.ivertices[edge.v1], e0), isub(pv, e0));
+  const I3 m = cross(sub(E.ivertices[edge.v1], e0), sub(pv, e0));
   const auto side_of = [&](const Polytope& P, int skip0, int skip1) {
     int side = 0;
     for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
       if (i == skip0 || i == skip1) continue;
-      const int s = certain_sign(idot(m, isub(P.ivertices[i], e0)));
+      const int s = certain_sign(dot(m, sub(P.ivertices[i], e0)));
       if (s == 0 || (side != 0 && s != side)) return 0;
       side = s;
     }
@@ -384,19 +384,21 @@ std::array<Germ, 2> ev_germs_exact(const Scene& scene, const Oriented_line& ray,
   return ev_germs_of("ev_germs", scene, ray, v, e);
 }
 
-
-
 namespace {
-std::array<Edge_contact, 3> eee_contacts(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& a,
-                                         const Feature& b, const Feature& c) {
+// A non-zero direction and three existing edges of three distinct objects.
+void check_eee_features(const char* fn, const Scene& scene, const Oriented_line& ray, const std::array<Feature, 3>& f) {
   check_direction(fn, ray);
-  const std::array<Feature, 3> f = {a, b, c};
   for (const Feature& x : f) shape_of(fn, scene, x, false);
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j)
       if (f[i].object == f[j].object)
         fail(fn, describe(scene, f[i]) + " and " + describe(scene, f[j]) +
                      " are on the same object (three distinct objects required)");
+}
+
+std::array<Edge_contact, 3> eee_contacts(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& a,
+                                         const Feature& b, const Feature& c) {
+  check_eee_features(fn, scene, ray, {a, b, c});
   return {edge_contact(fn, scene, ray, a), edge_contact(fn, scene, ray, b), edge_contact(fn, scene, ray, c)};
 }
 
@@ -428,9 +430,9 @@ bool interval_eee_decide(std::array<Interval_contact, 3> k, const I3& d, Germ& o
     for (int j = i + 1; j < 3; ++j)
       if (!(k[i].t.sup() < k[j].t.inf() || k[j].t.sup() < k[i].t.inf())) return false;
   std::sort(k.begin(), k.end(), [](const Interval_contact& x, const Interval_contact& y) { return x.t.sup() < y.t.inf(); });
-  const int dAB = certain_sign(idot(d, icross(k[0].n, k[1].n)));
-  const int dBC = certain_sign(idot(d, icross(k[1].n, k[2].n)));
-  const int dCA = certain_sign(idot(d, icross(k[2].n, k[0].n)));
+  const int dAB = certain_sign(dot(d, cross(k[0].n, k[1].n)));
+  const int dBC = certain_sign(dot(d, cross(k[1].n, k[2].n)));
+  const int dCA = certain_sign(dot(d, cross(k[2].n, k[0].n)));
   if (dAB == 0 || dBC == 0 || dCA == 0) return false;
   // The same sign rule as eee_decide.
   const int alA = dBC, alB = dCA, alC = dAB;
@@ -454,19 +456,28 @@ bool interval_eee_germs(const Scene& scene, const Oriented_line& ray, const std:
   return interval_eee_decide(k, d, out[0]) && interval_eee_decide(r, {-d[0], -d[1], -d[2]}, out[1]);
 }
 
+// The germs in rationals only: along the ray, and against it when `want` has bit 2.
+std::array<Germ, 2> exact_eee_germs(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& a,
+                                    const Feature& b, const Feature& c, int want) {
+  const std::array<Edge_contact, 3> k = eee_contacts(fn, scene, ray, a, b, c);
+  std::array<Germ, 2> g{eee_decide(fn, k, ray.direction), Germ::eee_V};
+  if (want & 2) {
+    // Against the ray: the same contacts and normals (oriented towards their objects), positions
+    // negated, direction reversed.
+    std::array<Edge_contact, 3> r = k;
+    for (Edge_contact& x : r) x.t = -x.t;
+    g[1] = eee_decide(fn, r, -ray.direction);
+  }
+  return g;
+}
+
 // The filtered germs: the exact checks that the filter cannot make (valid features, a line that
 // meets each edge's line: an equality), then the interval filter, then the exact path when it is
-// unsure. Only `want` orientations are computed exactly on the fallback (1: along, 3: both).
+// unsure. Only the `want` orientations are computed on the fallback (1: along, 3: both).
 std::array<Germ, 2> filtered_eee_germs(const char* fn, const Scene& scene, const Oriented_line& ray, const Feature& a,
                                        const Feature& b, const Feature& c, int want) {
-  check_direction(fn, ray);
   const std::array<Feature, 3> f = {a, b, c};
-  for (const Feature& x : f) shape_of(fn, scene, x, false);
-  for (int i = 0; i < 3; ++i)
-    for (int j = i + 1; j < 3; ++j)
-      if (f[i].object == f[j].object)
-        fail(fn, describe(scene, f[i]) + " and " + describe(scene, f[j]) +
-                     " are on the same object (three distinct objects required)");
+  check_eee_features(fn, scene, ray, f);
   bool meets = true;
   for (const Feature& x : f) {
     const Polytope& P = scene.objects[x.object].shape;
@@ -476,16 +487,7 @@ std::array<Germ, 2> filtered_eee_germs(const char* fn, const Scene& scene, const
   }
   std::array<Germ, 2> g;
   if (meets && interval_eee_germs(scene, ray, f, g)) return g;
-  const std::array<Edge_contact, 3> k = eee_contacts(fn, scene, ray, a, b, c);
-  g[0] = eee_decide(fn, k, ray.direction);
-  if (want & 2) {
-    // Against the ray: the same contacts and normals (oriented towards their objects), positions
-    // negated, direction reversed.
-    std::array<Edge_contact, 3> r = k;
-    for (Edge_contact& x : r) x.t = -x.t;
-    g[1] = eee_decide(fn, r, -ray.direction);
-  }
-  return g;
+  return exact_eee_germs(fn, scene, ray, a, b, c, want);
 }
 }  // namespace
 
@@ -499,10 +501,7 @@ std::array<Germ, 2> eee_germs(const Scene& scene, const Oriented_line& ray, cons
 
 std::array<Germ, 2> eee_germs_exact(const Scene& scene, const Oriented_line& ray, const Feature& a, const Feature& b,
                                     const Feature& c) {
-  const std::array<Edge_contact, 3> k = eee_contacts("eee_germs", scene, ray, a, b, c);
-  std::array<Edge_contact, 3> r = k;
-  for (Edge_contact& x : r) x.t = -x.t;
-  return {eee_decide("eee_germs", k, ray.direction), eee_decide("eee_germs", r, -ray.direction)};
+  return exact_eee_germs("eee_germs", scene, ray, a, b, c, 3);
 }
 
 }  // namespace penumbra
