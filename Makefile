@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES := cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libboost-dev libpng-dev \
                 nlohmann-json3-dev libgtest-dev ccache libmpfi-dev
 
-.PHONY: all deps configure build demo test bench plots clean
+.PHONY: all deps configure build demo test bench plots experiments clean
 
 all: build
 
@@ -35,6 +35,16 @@ bench: build
 plots:
 	python3 -m pip install -q --break-system-packages -r python/requirements.txt || python3 -m pip install -q -r python/requirements.txt
 	python3 python/plot_benchmarks.py docs/benchmarks.md --out docs/figures --commits 8b39fbc,270f8d2,afc3f4d,1465d18
+
+# The paper's experiments (docs/experiments.md): gain1, gain2, gain3 on the three random scene
+# families, k = 10, 30, 50, p = 4 ... MAX_P (ten cube scenes and one of each other family per
+# (k, p)); CSV into docs/experiments/, the figure into docs/figures/paper_gains.png.
+MAX_P ?= 16
+experiments: build
+	mkdir -p docs/experiments
+	bash bench/paper_sweep.sh $(BUILD) $(MAX_P) docs/experiments/paper
+	python3 -m pip install -q --break-system-packages -r python/requirements.txt || python3 -m pip install -q -r python/requirements.txt
+	python3 python/plot_experiments.py docs/experiments/paper-skeleton.csv docs/experiments/paper-shadows.csv --out docs/figures --table docs/experiments/gains.md
 
 clean:
 	rm -rf $(BUILD)

@@ -21,10 +21,12 @@ PYDIR = os.path.dirname(HERE)
 sys.path.insert(0, PYDIR)
 
 import plot_benchmarks  # noqa: E402
+import plot_experiments  # noqa: E402
 import show_result  # noqa: E402
 
 PLOT = os.path.join(PYDIR, "plot_benchmarks.py")
 SHOW = os.path.join(PYDIR, "show_result.py")
+EXPERIMENTS = os.path.join(PYDIR, "plot_experiments.py")
 
 SHADOWS_CSV = """\
 machine,cores,build,commit,family,k,p,seed,lights,threads,skeleton_s,traces_s,arrangement_a_s,filter_a_s,arrangement_b_s,filter_b_s,map_s,verify_s,combined_s,output_s,shadows_s,total_s,raster_px,raster_s,peak_mb,skeleton_arcs,traces_a,edges_a,kept_a,traces_b,edges_b,kept_b,boundary_curves,gain3_a,gain3_b
@@ -247,6 +249,66 @@ class PlotBenchmarksTest(TempDirTest):
         self.assertEqual([(t.kind, len(t.rows)) for t in tables], [("shadows", 2), ("skeleton", 2)])
         self.assertEqual(len(messages), 1)
         self.assertIn("x.csv:5: ignored row with 3 fields", messages[0])
+
+
+def experiment_csvs():
+    """Skeleton and shadows CSV rows of the paper's protocol in miniature: the cube family with two
+    seeds of (k=10, p=4) whose gains average by hand (gain1 0.2 and 0.4 -> 0.3; gain2 0.8 and 0.9
+    -> 0.85; gain3_a 0.6 and 0.8 -> 0.7; gain3_b 0.1 and 0.3 -> 0.2), one slices scene, and one
+    cone scene without the classical count (gain1 = -1: no value)."""
+    sk_head, sk_row = SKELETON_CSV.splitlines()[0], SKELETON_CSV.splitlines()[1].split(",")
+    sh_head, sh_row = SHADOWS_CSV.splitlines()[0], SHADOWS_CSV.splitlines()[1].split(",")
+    skc, shc = sk_head.split(","), sh_head.split(",")
+
+    def sk(family, k, p, seed, g1, g2):
+        r = list(sk_row)
+        for c, v in (("family", family), ("k", k), ("p", p), ("seed", seed), ("gain1", g1), ("gain2", g2)):
+            r[skc.index(c)] = str(v)
+        return ",".join(r)
+
+    def sh(family, k, p, seed, ga, gb):
+        r = list(sh_row)
+        for c, v in (("family", family), ("k", k), ("p", p), ("seed", seed), ("gain3_a", ga), ("gain3_b", gb)):
+            r[shc.index(c)] = str(v)
+        return ",".join(r)
+    skeleton = "\n".join([sk_head, sk("cube", 10, 4, 1, 0.2, 0.8), sk("cube", 10, 4, 2, 0.4, 0.9),
+                          sk("slices", 10, 4, 1, 0.5, 0.95), sk("cone", 10, 4, 1, -1, 0.9)]) + "\n"
+    shadows = "\n".join([sh_head, sh("cube", 10, 4, 1, 0.6, 0.1), sh("cube", 10, 4, 2, 0.8, 0.3),
+                         sh("slices", 10, 4, 1, 0.75, 0.25), sh("cone", 10, 4, 1, 0.7, 0.05)]) + "\n"
+    return skeleton, shadows
+
+
+class PlotExperimentsTest(TempDirTest):
+    def test_gains_averaged_per_family_k_p(self):
+        skeleton, shadows = experiment_csvs()
+        sk, sh = self.write("paper-skeleton.csv", skeleton), self.write("paper-shadows.csv", shadows)
+        table = os.path.join(self.dir, "gains.md")
+        r = run(EXPERIMENTS, sk, sh, "--out", self.dir, "--table", table)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        w, h = plot_experiments.FIGSIZE
+        self.assert_png(os.path.join(self.dir, "paper_gains.png"),
+                        (int(round(w * plot_benchmarks.DPI)), int(round(h * plot_benchmarks.DPI))))
+        with open(table, encoding="utf-8") as f:
+            lines = f.read().splitlines()
+        rows = {tuple(c.strip() for c in l.strip("|").split("|"))[:3]: [c.strip() for c in l.strip("|").split("|")]
+                for l in lines[2:]}
+        self.assertEqual(rows[("cube", "10", "4")][3:], ["2", "0.300", "0.850", "0.700", "0.200"])
+        self.assertEqual(rows[("slices", "10", "4")][3:], ["1", "0.500", "0.950", "0.750", "0.250"])
+        self.assertEqual(rows[("cone", "10", "4")][3:], ["1", "–", "0.900", "0.700", "0.050"])
+        self.assertEqual(len(lines), 2 + 3)  # families in the paper's order, one row each
+        self.assertEqual([l.split("|")[1].strip() for l in lines[2:]], ["cube", "slices", "cone"])
+        self.assert_no_temp_files(self.dir)
+
+    def test_wrong_csv_fails_without_output(self):
+        skeleton, shadows = experiment_csvs()
+        sk, sh = self.write("paper-skeleton.csv", skeleton), self.write("paper-shadows.csv", shadows)
+        r = run(EXPERIMENTS, sh, sk, "--out", self.dir)  # swapped
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no skeleton_bench table", r.stderr)
+        r = run(EXPERIMENTS, sk, os.path.join(self.dir, "missing.csv"), "--out", self.dir)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("missing.csv: no such file", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "paper_gains.png")))
 
 
 class ShowResultTest(TempDirTest):
