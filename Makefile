@@ -11,6 +11,8 @@ all: build
 
 deps:
 	@bash tools/install-deps.sh $(DEB_PACKAGES)
+	@python3 -c "import nanobind" 2>/dev/null || python3 -m pip install -q --break-system-packages nanobind 2>/dev/null || \
+	  python3 -m pip install -q nanobind || echo "penumbra: nanobind not installed: the Python module will not be built"
 
 $(BUILD)/CMakeCache.txt: CMakeLists.txt | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release

@@ -1,0 +1,196 @@
+// The Python module `penumbra` (nanobind): scenes, the exact point classifier, the skeleton and
+// the exact shadows, with what the CLI writes (result.json, the skeleton's JSON) returned as
+// Python dicts. Plane coordinates given to `classify` are converted to exact rationals: an int
+// or a fractions.Fraction exactly, a float as the exact binary value it holds, a str as the
+// decimal or fraction it spells ("0.1", "1/3"). Bad input raises ValueError with the message the
+// CLI prints (file, object, problem); the long computations release the GIL.
+#include "penumbra/generate.h"
+#include "penumbra/io.h"
+#include "penumbra/shadows.h"
+#include "penumbra/skeleton.h"
+#include "penumbra/view.h"
+
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+using penumbra::Rational;
+using penumbra::Scene;
+
+// str(v) of a Python object.
+std::string text_of(const nb::handle& v) {
+  const nb::str s = nb::steal<nb::str>(PyObject_Str(v.ptr()));
+  if (!s.is_valid()) throw nb::python_error();
+  return s.c_str();
+}
+
+// An exact rational from a Python int, Fraction, float or str (TypeError for anything else).
+Rational exact(const nb::handle& v, const char* what) {
+  if (nb::isinstance<nb::bool_>(v)) throw nb::type_error((std::string(what) + ": a number is required, not a bool").c_str());
+  if (nb::isinstance<nb::int_>(v)) return penumbra::parse_rational(text_of(v));
+  if (nb::isinstance<nb::float_>(v)) {
+    const double d = nb::cast<double>(v);
+    if (!std::isfinite(d)) throw std::invalid_argument(std::string(what) + ": not a finite number");
+    return Rational(d);  // exact: every double is a dyadic rational
+  }
+  if (nb::isinstance<nb::str>(v)) {
+    try {
+      return penumbra::parse_rational(text_of(v));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(what) + ": " + e.what());
+    }
+  }
+  if (nb::hasattr(v, "numerator") && nb::hasattr(v, "denominator")) {  // fractions.Fraction
+    const std::string n = text_of(v.attr("numerator"));
+    const std::string d = text_of(v.attr("denominator"));
+    return penumbra::parse_rational(n + "/" + d);
+  }
+  throw nb::type_error((std::string(what) + ": expected an int, float, str or fractions.Fraction").c_str());
+}
+
+nb::object json_loads(const std::string& text) { return nb::module_::import_("json").attr("loads")(text); }
+
+// A scene with its classifier, built on first use (the classifier keeps a reference to the scene,
+// so both live in one object).
+struct Py_scene {
+  Scene scene;
+  std::unique_ptr<penumbra::View_classifier> vc;
+  const penumbra::View_classifier& classifier() {
+    if (!vc) vc = std::make_unique<penumbra::View_classifier>(scene);
+    return *vc;
+  }
+};
+
+std::vector<std::string> light_names(const Scene& s) {
+  std::vector<std::string> out;
+  for (int i : s.light_indices()) out.push_back(s.objects[i].name);
+  return out;
+}
+
+int light_position(const Scene& s, const std::optional<std::string>& name) {
+  if (!name) return -1;
+  const auto lights = s.light_indices();
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    if (s.objects[lights[i]].name == *name) return static_cast<int>(i);
+  std::string known;
+  for (const std::string& n : light_names(s)) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument(s.source + ": no light named '" + *name + "' (lights: " + known + ")");
+}
+
+nb::dict classify(Py_scene& ps, const nb::handle& x, const nb::handle& y) {
+  const Rational rx = exact(x, "x"), ry = exact(y, "y");
+  const penumbra::Classification c = ps.classifier().classify(rx, ry);
+  nb::dict out;
+  const auto lights = ps.scene.light_indices();
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    out[nb::str(ps.scene.objects[lights[i]].name.c_str())] = nb::str(penumbra::label_name(c.per_light[i]));
+  out[nb::str("*")] = nb::str(penumbra::label_name(c.combined));
+  return out;
+}
+
+nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& window, double tolerance,
+                   const std::optional<std::string>& light, int threads, bool full_skeleton) {
+  const Scene& scene = ps.scene;
+  if (scene.light_indices().empty()) throw std::invalid_argument(scene.source + ": the scene has no light");
+  penumbra::Shadow_options so;
+  so.light = light_position(scene, light);
+  if (tolerance < 0) throw std::invalid_argument("tolerance: must be positive (0: the default)");
+  so.tolerance = tolerance;
+  if (window) {
+    if (window->size() != 4) throw std::invalid_argument("window: four numbers [x0, y0, x1, y1] are needed");
+    penumbra::Window w{exact((*window)[0], "window x0"), exact((*window)[1], "window y0"), exact((*window)[2], "window x1"),
+                       exact((*window)[3], "window y1")};
+    if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("window: need x0 < x1 and y0 < y1");
+    so.window = w;
+  }
+  const penumbra::View_classifier& vc = ps.classifier();
+  std::string text;
+  {
+    nb::gil_scoped_release release;
+    penumbra::Skeleton_options sko;
+    sko.threads = threads;
+    sko.scope = full_skeleton ? penumbra::Skeleton_scope::full : penumbra::Skeleton_scope::shadows;
+    sko.light = so.light;
+    const penumbra::Skeleton sk = penumbra::compute_skeleton(scene, sko);
+    text = penumbra::shadows_to_json(penumbra::compute_shadows(scene, sk, vc, so));
+  }
+  return json_loads(text);
+}
+
+nb::object skeleton(Py_scene& ps, int threads, bool classical) {
+  std::string text;
+  {
+    nb::gil_scoped_release release;
+    penumbra::Skeleton_options sko;
+    sko.threads = threads;
+    sko.classical = classical;
+    text = penumbra::skeleton_to_json(ps.scene, penumbra::compute_skeleton(ps.scene, sko));
+  }
+  return json_loads(text);
+}
+
+}  // namespace
+
+NB_MODULE(penumbra, m) {
+  m.doc() = "Exact umbra, penumbra and full-light regions cast on a plane by convex polyhedra (penumbra's C++ library).";
+  nb::register_exception_translator([](const std::exception_ptr& p, void*) {
+    try {
+      std::rethrow_exception(p);
+    } catch (const penumbra::Scene_error& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const penumbra::Inconsistent_shadows& e) {
+      PyErr_SetString(PyExc_RuntimeError, e.what());
+    }
+  });
+
+  nb::class_<Py_scene>(m, "Scene", "A validated scene: disjoint convex objects, some of them lights, and the receiving plane.")
+      .def_prop_ro("source", [](const Py_scene& s) { return s.scene.source; }, "Where the scene came from (a file name).")
+      .def_prop_ro("objects", [](const Py_scene& s) {
+            std::vector<std::string> out;
+            for (const auto& o : s.scene.objects) out.push_back(o.name);
+            return out;
+          }, "The objects' names, in the file's order.")
+      .def_prop_ro("lights", [](const Py_scene& s) { return light_names(s.scene); }, "The lights' names.")
+      .def_prop_ro("warnings", [](const Py_scene& s) { return s.scene.warnings; }, "Warnings of the reader (points not in convex position).")
+      .def("to_json", [](const Py_scene& s) { return penumbra::scene_to_json(s.scene); },
+           "The scene in penumbra's JSON format (docs/scene-format.md), exact rationals as strings.")
+      .def("classify", &classify, "x"_a, "y"_a,
+           "Exact labels of the plane point (x, y): {light name: label, '*': combined}, labels 'umbra', "
+           "'penumbra', 'full' or 'penumbra/full' (exactly on that boundary).")
+      .def("shadows", &shadows, "window"_a = nb::none(), "tolerance"_a = 0.0, "light"_a = nb::none(), "threads"_a = 0,
+           "full_skeleton"_a = false,
+           "The exact regions and boundaries, as the dict of result.json (docs/shadows.md). window: [x0, y0, x1, y1] "
+           "(default: every bounded feature with a margin); tolerance: of the polylines (0: 1/2000 of the window's "
+           "diagonal); light: one light's name, or all.")
+      .def("skeleton", &skeleton, "threads"_a = 0, "classical"_a = false,
+           "The topological visibility skeleton (full), as the dict `penumbra skeleton -o` writes.");
+
+  m.def("read_scene", [](const std::string& path) { return new Py_scene{penumbra::read_scene(path), nullptr}; }, "path"_a,
+        nb::rv_policy::take_ownership, "Reads and validates a scene file (JSON, docs/scene-format.md).");
+  m.def("parse_scene", [](const std::string& text, const std::string& source) {
+          return new Py_scene{penumbra::parse_scene(text, source), nullptr};
+        }, "text"_a, "source"_a = "<string>", nb::rv_policy::take_ownership, "Reads and validates a scene from JSON text.");
+  m.def("generate", [](const std::string& family, int k, int p, std::uint64_t seed, int lights) {
+          penumbra::Generator_options o;
+          o.family = penumbra::parse_family(family);
+          o.k = k;
+          o.p = p;
+          o.seed = seed;
+          o.lights = lights;
+          return new Py_scene{penumbra::generate_scene(o), nullptr};
+        }, "family"_a, "k"_a, "p"_a, "seed"_a = 1, "lights"_a = 1, nb::rv_policy::take_ownership,
+        "A random scene of the paper's experiments: family 'cube', 'slices' or 'cone', k spheres of p points.");
+}

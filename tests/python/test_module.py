@@ -1,0 +1,167 @@
+"""Tests of the Python module `penumbra` (src/python/module.cpp), run by ctest (python_module) with
+PYTHONPATH set to the built module, PENUMBRA_BINARY to the CLI and PENUMBRA_TEST_DATA to tests/data.
+"""
+
+import fractions
+import json
+import math
+import os
+import random
+import subprocess
+import tempfile
+import unittest
+
+import penumbra
+
+DATA = os.environ.get("PENUMBRA_TEST_DATA", os.path.join(os.path.dirname(__file__), "..", "data"))
+CLI = os.environ.get("PENUMBRA_BINARY", "penumbra")
+
+
+def data(name):
+    return os.path.join(DATA, name)
+
+
+def inside_ring(ring, x, y):
+    """Even-odd point in polygon (the ring closed or not)."""
+    c = False
+    n = len(ring)
+    for i in range(n):
+        (x0, y0), (x1, y1) = ring[i], ring[(i + 1) % n]
+        if (y0 > y) != (y1 > y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+            c = not c
+    return c
+
+
+def region_at(result, layer, x, y):
+    """The kind of the region of `layer` containing (x, y) in a result dict, or None."""
+    for r in result["regions"]:
+        if r["light"] != layer:
+            continue
+        for poly in r["geometry"]["coordinates"]:
+            if inside_ring(poly[0], x, y) and not any(inside_ring(h, x, y) for h in poly[1:]):
+                return r["kind"]
+    return None
+
+
+def distance_to_boundaries(result, layer, x, y):
+    best = math.inf
+    for b in result["boundaries"]:
+        if b["light"] != layer:
+            continue
+        for c in b["curves"]:
+            pl = c["polyline"]
+            for (x0, y0), (x1, y1) in zip(pl, pl[1:]):
+                dx, dy = x1 - x0, y1 - y0
+                L = dx * dx + dy * dy
+                t = 0 if L == 0 else max(0.0, min(1.0, ((x - x0) * dx + (y - y0) * dy) / L))
+                best = min(best, math.hypot(x - x0 - t * dx, y - y0 - t * dy))
+    return best
+
+
+class ClassifyTest(unittest.TestCase):
+    # single_occluder.json: umbra max(|x|, |y|) <= 1 (closed), penumbra up to 3, the penumbra/full
+    # boundary max(|x|, |y|) = 3, full light beyond.
+    def setUp(self):
+        self.scene = penumbra.read_scene(data("single_occluder.json"))
+
+    def test_scene(self):
+        self.assertEqual(self.scene.objects, ["L", "O"])
+        self.assertEqual(self.scene.lights, ["L"])
+        self.assertTrue(self.scene.source.endswith("single_occluder.json"))
+
+    def test_exact_coordinates(self):
+        c = self.scene.classify
+        for three in (3, "3", fractions.Fraction(6, 2), 3.0, "3/1", "0.3e1"):
+            self.assertEqual(c(three, 0), {"L": "penumbra/full", "*": "penumbra/full"}, repr(three))
+        # A decimal closer to 3 than any double other than 3.0 is still not 3.
+        self.assertEqual(c("2.99999999999999999999", 0)["L"], "penumbra")
+        self.assertEqual(float("2.99999999999999999999"), 3.0)
+        self.assertEqual(c("3.00000000000000000001", 0)["L"], "full")
+        # The next double above 3 is exactly what it holds, not 3.
+        self.assertEqual(c(math.nextafter(3.0, 4.0), 0)["L"], "full")
+        self.assertEqual(c(fractions.Fraction(2999999999999, 1000000000000), 0)["L"], "penumbra")
+        # The umbra is closed: its boundary is umbra, just outside is penumbra.
+        self.assertEqual(c(1, "-1/2")["L"], "umbra")
+        self.assertEqual(c("1.00000000000000000001", 0)["L"], "penumbra")
+        self.assertEqual(c(0, 0)["*"], "umbra")
+        self.assertEqual(c(-10, 7)["*"], "full")
+
+    def test_bad_coordinates(self):
+        with self.assertRaises(ValueError) as e:
+            self.scene.classify("three", 0)
+        self.assertIn("x: 'three'", str(e.exception))
+        with self.assertRaises(ValueError):
+            self.scene.classify(0, math.inf)
+        with self.assertRaises(TypeError):
+            self.scene.classify([1], 0)
+        with self.assertRaises(TypeError):
+            self.scene.classify(True, 0)
+
+
+class ShadowsTest(unittest.TestCase):
+    def test_same_result_as_the_cli(self):
+        # The module and `penumbra shadows` give the same regions and boundaries (the options are
+        # passed through: window, tolerance, light).
+        path = data("three_occluder_window.json")
+        scene = penumbra.read_scene(path)
+        light = scene.lights[0]
+        got = scene.shadows(window=["-6", -6, 6, "13/2"], tolerance=0.01, light=light)
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "r.json")
+            subprocess.run([CLI, "shadows", path, "--window", "-6", "-6", "6", "13/2", "--tolerance", "0.01",
+                            "--light", light, "-o", out], check=True, capture_output=True)
+            with open(out) as f:
+                want = json.load(f)
+        self.assertEqual(got["window_exact"], ["-6", "-6", "6", "13/2"])
+        for key in ("window", "tolerance", "regions", "boundaries"):
+            self.assertEqual(got[key], want[key], key)
+        self.assertEqual({layer["light"] for layer in got["stats"]["layers"]}, {light, "*"})
+
+    def test_regions_agree_with_the_classifier(self):
+        # Random points away from the boundaries: the region of result.json that contains the
+        # point has the classifier's label, for each light and combined.
+        scene = penumbra.generate("cube", k=6, p=6, seed=3, lights=2)
+        self.assertEqual(len(scene.lights), 2)
+        r = scene.shadows()
+        x0, y0, x1, y1 = r["window"]
+        rng = random.Random(7)
+        checked = 0
+        for _ in range(400):
+            x, y = rng.uniform(x0, x1), rng.uniform(y0, y1)
+            labels = scene.classify(x, y)
+            for layer in scene.lights + ["*"]:
+                if distance_to_boundaries(r, layer, x, y) < 3 * r["tolerance"]:
+                    continue
+                self.assertEqual(region_at(r, layer, x, y), labels[layer], (layer, x, y))
+                checked += 1
+        self.assertGreater(checked, 900)
+
+    def test_skeleton(self):
+        scene = penumbra.generate("cone", k=5, p=5, seed=2)
+        sk = scene.skeleton()
+        self.assertEqual(sk["stats"]["nodes"], len(sk["nodes"]))
+        self.assertEqual(sk["stats"]["arcs"], len(sk["arcs"]))
+        self.assertEqual(sk["stats"]["vv"] + sk["stats"]["vee"] + sk["stats"]["eeee"], sk["stats"]["nodes"])
+
+    def test_bad_input(self):
+        with self.assertRaises(ValueError) as e:
+            penumbra.read_scene(data(os.path.join("invalid", "no_such_file.json")))
+        self.assertIn("no_such_file.json", str(e.exception))
+        text = '{"objects": [{"name": "A", "vertices": [[0, 0, 1], [1, 0, 1], [2, 0, 1]]}]}'
+        with self.assertRaises(ValueError) as e:
+            penumbra.parse_scene(text, "flat.json")
+        self.assertIn("flat.json:1: object 'A'", str(e.exception))
+        with self.assertRaises(ValueError):
+            penumbra.generate("sphere", 5, 4)
+        scene = penumbra.read_scene(data("single_occluder.json"))
+        with self.assertRaises(ValueError) as e:
+            scene.shadows(light="nope")
+        self.assertIn("no light named 'nope'", str(e.exception))
+        with self.assertRaises(ValueError):
+            scene.shadows(window=[1, 0, 0, 1])
+        with self.assertRaises(ValueError):
+            scene.shadows(window=[0, 0, 1])
+
+
+if __name__ == "__main__":
+    unittest.main()
