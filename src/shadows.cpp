@@ -60,7 +60,7 @@ Arrangement_counts counts(const Plane_arrangement& arr, std::size_t traces) {
   Arrangement_counts c;
   c.traces = traces;
   c.vertices = s.vertices;
-  c.edges = s.edges;
+  c.edges = arr.edge_count();  // the curves' edges: the window's sides are not part of the arrangement
   c.faces = s.faces;
   return c;
 }

@@ -358,6 +358,25 @@ TEST(Shadows, WindowBetweenThreeOccluders) {
   for (const auto& cv : c->result.layers.back().umbra_penumbra) conic = conic || cv.conic;
   EXPECT_TRUE(conic) << "the window between three occluders has a curved umbra boundary";
 }
+// With one occluder the penumbra/full boundary is one convex loop made of all the traces of (b),
+// so the filter keeps every edge of (b) and gain3_b is 0 (the window's sides are no edges of the
+// arrangement: counting them would make gain3 positive here); two_triangles.json has no umbra,
+// hence no traces in (a) and nothing to count there.
+TEST(Shadows, Gain3CountsTheTracesEdgesOnly) {
+  for (const char* name : {"two_triangles.json", "triangle_light_generic.json"}) {
+    const auto c = compute(load(name));
+    const Shadow_layer& l = c->result.layers.front();
+    ASSERT_GT(l.b.traces, 0u) << name;
+    EXPECT_EQ(l.b.kept_edges, l.b.edges) << name;
+    EXPECT_GE(l.b.edges, l.b.traces) << name;
+    EXPECT_EQ(c->json["stats"]["layers"][0]["gain3_b"], 0.0) << name;
+  }
+  const auto c = compute(load("two_triangles.json"));
+  EXPECT_EQ(c->result.layers.front().a.traces, 0u);
+  EXPECT_EQ(c->result.layers.front().a.edges, 0u);
+  EXPECT_EQ(c->json["stats"]["layers"][0]["gain3_a"], 0.0);
+}
+
 TEST(Shadows, FlatTriangleLight) { check_all(load("triangle_light_generic.json"), "triangle_light_generic", 3000, 4); }
 TEST(Shadows, OccluderReachingAboveTheLight) {
   check_all(load("high_occluder_generic.json"), "high_occluder_generic", 3000, 5);
