@@ -32,6 +32,19 @@ std::vector<int> Scene::light_indices() const {
   return out;
 }
 
+int Scene::light_position(const std::string& name) const {
+  const std::vector<int> lights = light_indices();
+  for (std::size_t i = 0; i < lights.size(); ++i)
+    if (objects[lights[i]].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::string Scene::light_names() const {
+  std::string out;
+  for (int l : light_indices()) out += (out.empty() ? "" : ", ") + objects[l].name;
+  return out;
+}
+
 int Scene::find(const std::string& name) const {
   for (int i = 0; i < static_cast<int>(objects.size()); ++i)
     if (objects[i].name == name) return i;

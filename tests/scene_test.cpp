@@ -1,4 +1,5 @@
 // Convex hulls, scene validation (exact), general-position reports, the receiving-plane map.
+#include "penumbra/generate.h"
 #include "penumbra/io.h"
 #include "penumbra/polytope.h"
 #include "penumbra/scene.h"
@@ -139,4 +140,21 @@ TEST(GeneralPosition, GenericSceneHasNoDefect) {
   const General_position_report r = general_position_report(s);
   EXPECT_TRUE(r.defects.empty()) << r.defects[0].description;
   EXPECT_TRUE(r.complete);
+}
+
+// Lights are found by name among the lights only, at their position in light_indices().
+TEST(Scene, LightPositionByName) {
+  Generator_options g;
+  g.k = 5;
+  g.p = 4;
+  g.lights = 2;
+  const Scene s = generate_scene(g);
+  const std::vector<int> lights = s.light_indices();
+  ASSERT_EQ(lights.size(), 2u);
+  ASSERT_EQ(s.objects.size(), 5u);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(s.light_position(s.objects[lights[i]].name), i);
+  for (int o = 0; o < static_cast<int>(s.objects.size()); ++o)
+    if (!s.objects[o].light) EXPECT_EQ(s.light_position(s.objects[o].name), -1) << s.objects[o].name;
+  EXPECT_EQ(s.light_position("no such object"), -1);
+  EXPECT_EQ(s.light_names(), s.objects[lights[0]].name + ", " + s.objects[lights[1]].name);
 }

@@ -48,6 +48,10 @@ struct Scene {
 
   std::vector<int> light_indices() const;
   int find(const std::string& name) const;  // index of the object called `name`, or -1
+  // Position in light_indices() of the light called `name`, or -1 when no light has that name.
+  int light_position(const std::string& name) const;
+  // The lights' names, in the order of light_indices(), comma-separated (for messages).
+  std::string light_names() const;
 };
 
 // A scene that breaks an invariant. `what()` is the whole message; it names the file, the

@@ -114,12 +114,9 @@ void print_warnings(const Scene& s) {
 }
 
 int light_position(const Scene& scene, const std::string& name) {
-  const auto lights = scene.light_indices();
-  for (std::size_t i = 0; i < lights.size(); ++i)
-    if (scene.objects[lights[i]].name == name) return static_cast<int>(i);
-  std::string names;
-  for (int l : lights) names += (names.empty() ? "" : ", ") + scene.objects[l].name;
-  throw Usage_error("--light: '" + name + "' is not a light of " + scene.source + " (lights: " + names + ")");
+  const int i = scene.light_position(name);
+  if (i < 0) throw Usage_error("--light: '" + name + "' is not a light of " + scene.source + " (lights: " + scene.light_names() + ")");
+  return i;
 }
 
 std::string classify_lines(const View_classifier& vc, std::istream& in, const std::string& src) {

@@ -82,12 +82,9 @@ std::vector<std::string> light_names(const Scene& s) {
 
 int light_position(const Scene& s, const std::optional<std::string>& name) {
   if (!name) return -1;
-  const auto lights = s.light_indices();
-  for (std::size_t i = 0; i < lights.size(); ++i)
-    if (s.objects[lights[i]].name == *name) return static_cast<int>(i);
-  std::string known;
-  for (const std::string& n : light_names(s)) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument(s.source + ": no light named '" + *name + "' (lights: " + known + ")");
+  const int i = s.light_position(*name);
+  if (i < 0) throw std::invalid_argument(s.source + ": no light named '" + *name + "' (lights: " + s.light_names() + ")");
+  return i;
 }
 
 nb::dict classify(Py_scene& ps, const nb::handle& x, const nb::handle& y) {
