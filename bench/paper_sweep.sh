@@ -8,13 +8,15 @@
 # gain1 and gain2 come from skeleton_bench --classical (the full skeleton), gain3 from
 # shadows_bench (the shadows-scope skeleton; the arrangements are the same). Both binaries
 # print their own CSV; python/plot_experiments.py draws them.
-# usage: bench/paper_sweep.sh [BUILD_DIR] [MAX_P] [OUT_PREFIX]
+# usage: bench/paper_sweep.sh [BUILD_DIR] [MAX_P] [OUT_PREFIX] [MIN_P]
 #   writes OUT_PREFIX-skeleton.csv and OUT_PREFIX-shadows.csv (default prefix: paper), and shows
-#   one progress line per scene on stderr.
+#   one progress line per scene on stderr. MIN_P (default 4) skips the smaller p, to extend an
+#   earlier run (the CSVs of two runs concatenate: drop the second header).
 set -euo pipefail
 build=${1:-build}
 maxp=${2:-32}
 out=${3:-paper}
+minp=${4:-4}
 sk=$build/bench/skeleton_bench
 sh=$build/bench/shadows_bench
 for b in "$sk" "$sh"; do
@@ -29,7 +31,8 @@ tmp_sk=$(mktemp "$sk_csv.XXXXXX")
 tmp_sh=$(mktemp "$sh_csv.XXXXXX")
 trap 'rm -f "$tmp_sk" "$tmp_sh"' EXIT
 ps=()
-for p in 4 8 16 32 64 128 256; do [ "$p" -le "$maxp" ] && ps+=("$p"); done
+for p in 4 8 16 32 64 128 256; do [ "$p" -le "$maxp" ] && [ "$p" -ge "$minp" ] && ps+=("$p"); done
+[ ${#ps[@]} -gt 0 ] || { echo "paper_sweep.sh: no p in [$minp, $maxp] among 4, 8, ..., 256" >&2; exit 2; }
 total=0
 for fam in cube slices cone; do
   seeds=1; [ "$fam" = cube ] && seeds=10
