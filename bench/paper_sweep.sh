@@ -61,6 +61,9 @@ for fam in cube slices cone; do
 done
 [ -t 2 ] && printf '\r\033[K' >&2
 printf '%d scenes in %d s\n' "$n" $(( $(date +%s) - start )) >&2
+# mktemp makes 0600 files; give the CSVs the mode of any new file (0666 minus the umask).
+mode=$(printf '%o' $(( 0666 & ~0$(umask) )))
+chmod "$mode" "$tmp_sk" "$tmp_sh"
 mv "$tmp_sk" "$sk_csv"
 mv "$tmp_sh" "$sh_csv"
 trap - EXIT
