@@ -212,6 +212,18 @@ Window default_window(const View_classifier& vc) {
   return Window{floor_to(x0 - margin, 64), floor_to(y0 - margin, 64), ceil_to(x1 + margin, 64), ceil_to(y1 + margin, 64)};
 }
 
+std::string inconsistency_message(const Scene& scene, const Skeleton& sk, const Inconsistent_shadows& e) {
+  std::string msg = scene.source + ": " + e.what();
+  if (!sk.degeneracies.empty())
+    msg += "; the skeleton skipped " + std::to_string(sk.degeneracies.size()) +
+           " degenerate configuration(s), first: " + sk.degeneracies[0].kind + ": " + sk.degeneracies[0].description;
+  const auto defects = general_position_report(scene).defects;
+  if (!defects.empty())
+    msg += "; the scene is not in general position: " + defects[0].kind + ": " + defects[0].description +
+           (defects.size() > 1 ? " (and " + std::to_string(defects.size() - 1) + " more)" : "");
+  return msg;
+}
+
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View_classifier& vc, const Shadow_options& opt) {
   Shadow_result res;
   res.window = opt.window ? *opt.window : default_window(vc);

@@ -115,6 +115,11 @@ Window default_window(const View_classifier& classifier);
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& skeleton, const View_classifier& classifier,
                               const Shadow_options& options);
 
+// The message for an Inconsistent_shadows `e` that compute_shadows threw on `scene` with
+// `skeleton`: its text, then what causes it: the configurations the skeleton skipped as
+// degenerate and the scene's defects of general position (first one of each, and how many).
+std::string inconsistency_message(const Scene& scene, const Skeleton& skeleton, const Inconsistent_shadows& e);
+
 // result.json (docs/shadows.md). `exact` adds the exact curve data (coefficients, algebraic end points).
 std::string shadows_to_json(const Shadow_result& result);
 

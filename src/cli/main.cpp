@@ -345,15 +345,7 @@ Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, co
   } catch (const std::invalid_argument& e) {
     throw Scene_error(scene.source + ": " + e.what());
   } catch (const Inconsistent_shadows& e) {
-    // Name what the skeleton skipped, or the defects of general position: what causes it.
-    std::string msg = scene.source + ": " + e.what();
-    if (!sk.degeneracies.empty())
-      msg += "; the skeleton skipped " + std::to_string(sk.degeneracies.size()) +
-             " degenerate configuration(s), first: " + sk.degeneracies[0].kind + ": " + sk.degeneracies[0].description;
-    const auto defects = general_position_report(scene).defects;
-    if (!defects.empty()) msg += "; the scene is not in general position: " + defects[0].kind + ": " + defects[0].description +
-                                 (defects.size() > 1 ? " (and " + std::to_string(defects.size() - 1) + " more)" : "");
-    throw Scene_error(msg);
+    throw Scene_error(inconsistency_message(scene, sk, e));  // names what causes it
   }
   if (!sk.degeneracies.empty())
     std::cerr << scene.source << ": warning: the skeleton skipped " << sk.degeneracies.size()

@@ -3,7 +3,8 @@
 // Python dicts. Plane coordinates given to `classify` are converted to exact rationals: an int
 // or a fractions.Fraction exactly, a float as the exact binary value it holds, a str as the
 // decimal or fraction it spells ("0.1", "1/3"). Bad input raises ValueError with the message the
-// CLI prints (file, object, problem); the long computations release the GIL.
+// CLI prints (file, object, problem; for a scene out of general position, what the skeleton
+// skipped and the first defect); the long computations release the GIL.
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
 #include "penumbra/shadows.h"
@@ -122,7 +123,11 @@ nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& w
     sko.scope = full_skeleton ? penumbra::Skeleton_scope::full : penumbra::Skeleton_scope::shadows;
     sko.light = so.light;
     const penumbra::Skeleton sk = penumbra::compute_skeleton(scene, sko);
-    text = penumbra::shadows_to_json(penumbra::compute_shadows(scene, sk, vc, so));
+    try {
+      text = penumbra::shadows_to_json(penumbra::compute_shadows(scene, sk, vc, so));
+    } catch (const penumbra::Inconsistent_shadows& e) {
+      throw penumbra::Scene_error(penumbra::inconsistency_message(scene, sk, e));  // names what causes it
+    }
   }
   return json_loads(text);
 }
@@ -148,8 +153,6 @@ NB_MODULE(penumbra, m) {
       std::rethrow_exception(p);
     } catch (const penumbra::Scene_error& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const penumbra::Inconsistent_shadows& e) {
-      PyErr_SetString(PyExc_RuntimeError, e.what());
     }
   });
 

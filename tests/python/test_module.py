@@ -162,6 +162,17 @@ class ShadowsTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             scene.shadows(window=[0, 0, 1])
 
+    def test_scene_out_of_general_position_names_the_cause(self):
+        # boxes.json: coplanar edges of two boxes; refused like `penumbra shadows` does, naming
+        # what the skeleton skipped and the first defect of general position.
+        scene = penumbra.read_scene(data("boxes.json"))
+        with self.assertRaises(ValueError) as e:
+            scene.shadows()
+        msg = str(e.exception)
+        self.assertIn("boxes.json", msg)
+        self.assertIn("the skeleton skipped", msg)
+        self.assertIn("not in general position", msg)
+
 
 if __name__ == "__main__":
     unittest.main()
