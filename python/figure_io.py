@@ -1,5 +1,6 @@
-"""Writing matplotlib figures as PNG files atomically (a temporary file in the same directory,
-then a rename), so a failed run never leaves a partial picture. Shared by the tools in python/."""
+"""Writing matplotlib figures as PNG files, and text files, atomically (a temporary file in the
+same directory, then a rename), so a failed run never leaves a partial output. Shared by the
+tools in python/."""
 import os
 import tempfile
 
@@ -30,4 +31,20 @@ def save_png(fig, path, dpi):
         raise
     finally:
         plt.close(fig)
+    return path
+
+
+def write_text(path, text):
+    """Write `text` to `path` through a temporary file and a rename (the usual file mode)."""
+    d = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=d)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
     return path

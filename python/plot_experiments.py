@@ -21,7 +21,6 @@ import argparse
 import math
 import os
 import sys
-import tempfile
 from collections import OrderedDict
 
 import matplotlib
@@ -30,7 +29,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import plot_benchmarks as pb  # noqa: E402
-from figure_io import save_png  # noqa: E402
+from figure_io import save_png, write_text  # noqa: E402
 
 FAMILIES = ["cube", "slices", "cone"]
 FAMILY_TITLES = {"cube": "(i) centres in a cube", "slices": "(ii) centres on slices of a cube",
@@ -131,19 +130,6 @@ def table(stats):
                 n = max(n, v[3])
         lines.append("| %s | %s | %s | %d | %s |" % (key[0], key[1], key[2], n, " | ".join(cells)))
     return "\n".join(lines) + "\n"
-
-
-def write_text(path, text):
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=d)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def main(argv=None):

@@ -211,6 +211,20 @@ I3 iv(const Vector_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_in
 // +1 / -1 when the interval is certainly positive / negative, 0 when it may contain 0.
 int certain_sign(const Interval& x) { return x.inf() > 0 ? 1 : x.sup() < 0 ? -1 : 0; }
 
+// The side (+1 / -1) of the plane through o with normal n on which every vertex of P except
+// skip0 and skip1 (which lie in it exactly) certainly is; 0 when one is uncertain, the vertices
+// are on both sides, or there is none.
+int strict_side(const Polytope& P, const I3& n, const I3& o, int skip0, int skip1) {
+  int side = 0;
+  for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
+    if (i == skip0 || i == skip1) continue;
+    const int s = certain_sign(dot(n, sub(P.ivertices[i], o)));
+    if (s == 0 || (side != 0 && s != side)) return 0;
+    side = s;
+  }
+  return side;
+}
+
 // An edge contact in interval arithmetic: position along the ray and the oriented plane normal.
 struct Interval_contact {
   Interval t;
@@ -236,13 +250,7 @@ bool interval_edge_contact(const Polytope& P, int edge, const I3& p, const I3& d
   if (s1 == 0 || s2 == 0 || s1 == s2) return false;
   // The side of the object: every vertex off the edge strictly on one side of the plane through
   // the line and the edge (the edge's own ends lie in it exactly).
-  int side = 0;
-  for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-    if (i == e.v0 || i == e.v1) continue;
-    const int s = certain_sign(dot(uxd, sub(P.ivertices[i], c)));
-    if (s == 0 || (side != 0 && s != side)) return false;
-    side = s;
-  }
+  const int side = strict_side(P, uxd, c, e.v0, e.v1);
   if (side == 0) return false;
   out.n = side > 0 ? uxd : I3{-uxd[0], -uxd[1], -uxd[2]};
   return true;
@@ -331,18 +339,8 @@ bool interval_ev_germs(const Scene& scene, const Oriented_line& ray, const Featu
   const Edge& edge = E.edges[e.index];
   const I3& e0 = E.ivertices[edge.v0];
   const I3 m = cross(sub(E.ivertices[edge.v1], e0), sub(pv, e0));
-  const auto side_of = [&](const Polytope& P, int skip0, int skip1) {
-    int side = 0;
-    for (int i = 0; i < static_cast<int>(P.vertices.size()); ++i) {
-      if (i == skip0 || i == skip1) continue;
-      const int s = certain_sign(dot(m, sub(P.ivertices[i], e0)));
-      if (s == 0 || (side != 0 && s != side)) return 0;
-      side = s;
-    }
-    return side;
-  };
-  const int sV = side_of(V, v.index, -1);
-  const int sE = side_of(E, edge.v0, edge.v1);
+  const int sV = strict_side(V, m, e0, v.index, -1);
+  const int sE = strict_side(E, m, e0, edge.v0, edge.v1);
   if (sV == 0 || sE == 0) return false;
   const bool same_side = sV == sE;
   const auto germ = [&](bool v_in_front) {
