@@ -145,7 +145,7 @@ Edge_contact edge_contact(const char* fn, const Scene& scene, const Oriented_lin
   Edge_contact c;
   c.point = e0 + tau * u;
   c.t = position(ray, c.point);
-  // Tangency (method.md section 3), strict for genericity.
+  // Tangency (docs/method.md section 3), strict for genericity.
   const int s1 = sgn(P.faces[e.face_left].plane.orthogonal_vector() * d);
   const int s2 = sgn(P.faces[e.face_right].plane.orthogonal_vector() * d);
   if (s1 == 0 || s2 == 0)

@@ -327,7 +327,7 @@ TEST(SkeletonProduct, OutputDoesNotDependOnThreads) {
 }
 
 // A light and one occluder: an ev arc whose plane has both triangles on one side (a supporting
-// plane) has type 1 or 4, one whose plane separates them has type 2 (method.md section 5);
+// plane) has type 1 or 4, one whose plane separates them has type 2 (docs/method.md section 5);
 // light relevance follows: (a) takes the type-1 arcs with the light last, (b) the type-2 arcs
 // with the light behind.
 TEST(Skeleton, GermTypesOfALightAndOneOccluder) {

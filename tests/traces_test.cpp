@@ -468,7 +468,7 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
         EXPECT_EQ(tr.type, *types.begin()) << c.name << " trace " << i;
       }
       EXPECT_TRUE(tr.type >= 0 && tr.type <= 3) << c.name << " trace " << i;
-      // (a) holds type 1 and type 3 arcs, (b) type 2 arcs (method.md 5); 0: germ unknown.
+      // (a) holds type 1 and type 3 arcs, (b) type 2 arcs (docs/method.md 5); 0: germ unknown.
       if (tr.arrangement == Trace_arrangement::b) EXPECT_TRUE(tr.type == 2 || tr.type == 0) << c.name << " trace " << i << " type " << tr.type;
       else EXPECT_TRUE(tr.type == 1 || tr.type == 3 || tr.type == 0) << c.name << " trace " << i << " type " << tr.type;
     }

@@ -5,7 +5,7 @@
 // edges of other arrangements. Its faces inside the window are labelled by a caller-given exact
 // point function (the classifier); `remove_unlabelled_edges` then deletes every edge whose two
 // sides carry the same label. What remains are the boundaries between differently labelled
-// regions, and each face is one connected region of one label (method.md section 7: the exact
+// regions, and each face is one connected region of one label (docs/method.md section 7: the exact
 // counterpart of the crossing filter and of the loop test, one classifier point per face).
 //
 // Exact: CGAL's Arrangement_2 with our traits for parametrised arcs (src/arc_traits.h): every

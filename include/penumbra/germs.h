@@ -1,6 +1,6 @@
 // penumbra/germs.h -- the germ of a tritangent or limiting bitangent ray, and its type.
 //
-// Concept (method.md section 5, derived): look from the ray's origin along the ray; each object
+// Concept (docs/method.md section 5, derived): look from the ray's origin along the ray; each object
 // seen tangentially projects, near the ray's direction, to a half-plane (tangent along an edge)
 // or a convex wedge (through a vertex). The germ is this local picture up to homeomorphism, with
 // the objects' depth order along the ray. Eight germs, four types:

@@ -2,7 +2,7 @@
 //
 // Concept: a region is a CGAL::Polygon_set_2 over the exact rational kernel, clipped to a
 // rectangular window of the plane (plane coordinates). This file holds the second, independent
-// path to the penumbra/full-light boundary (method.md section 2): for one light, the region that
+// path to the penumbra/full-light boundary (docs/method.md section 2): for one light, the region that
 // is not fully lit is the union over the other objects of the convex regions from which each
 // hides part of the light. Its boundary, inside the window, is the penumbra/full-light boundary.
 // Exact: the convex pieces are intersections of rational half-planes, the union is CGAL's exact

@@ -1,6 +1,6 @@
 // penumbra/shadows.h -- the exact umbra, penumbra and fully lit regions of the plane (steps 2, 3).
 //
-// Concept (method.md sections 5-7): for each light L, arrangement (a) holds the traces of the
+// Concept (docs/method.md sections 5-7): for each light L, arrangement (a) holds the traces of the
 // arcs that can bound the umbra of L (type 1 with L last, type 3 ending on L) and arrangement (b)
 // those that can bound its penumbra (type 2 tangent to L, L behind). Each face of (a) is labelled
 // umbra / not umbra and each face of (b) full / not full by the exact classifier at one rational

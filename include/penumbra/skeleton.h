@@ -1,6 +1,6 @@
 // penumbra/skeleton.h -- the topological visibility skeleton of a scene (nodes, arcs, adjacency).
 //
-// Concept (method.md section 4; docs/skeleton.md says exactly what is counted): features come from
+// Concept (docs/method.md section 4; docs/skeleton.md says exactly what is counted): features come from
 // distinct objects, lines are tangent to their objects, and the contacts of a node or an arc lie on
 // one maximal free segment (the closed segment spanning the contacts meets no object except at
 // the contacts).
@@ -118,7 +118,7 @@ struct Classical_counts {
 };
 
 // What compute_skeleton computes.
-//   full     every node and arc (the skeleton of method.md section 4; what gain1 and gain2 count);
+//   full     every node and arc (the skeleton of docs/method.md section 4; what gain1 and gain2 count);
 //   shadows  the arcs step 2 can use, and the nodes that end them: arcs with a light feature,
 //            and type 3 (eee-W) arcs of three occluders whose lines may, past the farthest
 //            contact, reach a light's bounding box. Families of three occluders that are certainly

@@ -1,4 +1,4 @@
-// penumbra/traces.h -- the traces on the receiving plane of the arcs used by step 2 (method.md 6).
+// penumbra/traces.h -- the traces on the receiving plane of the arcs used by step 2 (docs/method.md 6).
 //
 // Concept: a Trace is the image on the plane z = 0 of a one-parameter family of lines of the
 // skeleton, P(t) = (X(t) / W(t), Y(t) / W(t)) for t in a rational interval [t0, t1], where X, Y, W
@@ -72,7 +72,7 @@ Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const 
 
 // The traces of the arcs that can bound the shadows of light `light` (a position in
 // Scene::light_indices(), or -1 for every light), for arrangement (a) and (b), merged by family.
-// Selection (a superset of method.md section 5's rule; the labelling removes what is not a
+// Selection (a superset of docs/method.md section 5's rule; the labelling removes what is not a
 // boundary): an arc is read in the orientation leaving the plane, and in the other one too when
 // its family contains a line parallel to the plane (its trace passes through infinity and the
 // orientation flips there); type 1 with the light last goes to (a) of that light, type 2 with the

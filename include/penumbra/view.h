@@ -1,6 +1,6 @@
 // penumbra/view.h -- the exact view of the lights from a point of the receiving plane.
 //
-// Concept (method.md section 2): from q in the plane, central projection maps every object to a
+// Concept (docs/method.md section 2): from q in the plane, central projection maps every object to a
 // convex polygon. An object O is in front of a light L where their projections overlap iff q lies
 // on O's side of a plane strictly separating O and L. For each light L:
 //   full      no object in front of L meets proj(L) (q sees all of L);
@@ -63,7 +63,7 @@ class View_classifier {
 
   // The closed region of the plane from which object `object` hides part of light `light` (a
   // position in lights()): the intersection of the half-planes a x + b y + c <= 0 returned, or the
-  // empty set when `never` is set. Exact (method.md section 2); used by the classifier's filter
+  // empty set when `never` is set. Exact (docs/method.md section 2); used by the classifier's filter
   // and as the independent second path to the penumbra/full-light boundary (regions.h).
   struct Half_plane_2 {
     Rational a, b, c;
