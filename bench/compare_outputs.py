@@ -117,8 +117,8 @@ def main() -> int:
     work.mkdir(parents=True, exist_ok=True)
     base = build_base(a.base, work)
     scenes = scene_set(base, work / ("scenes-quick" if a.quick else "scenes"), a.quick)
-    outs = work / "out"
-    outs.mkdir(exist_ok=True)
+    import tempfile
+    outs = Path(tempfile.mkdtemp(prefix="out-", dir=work))  # one per run: several runs may share `work`
     print(f"# base {base}\n# new  {new}\n# {len(scenes)} scenes", file=sys.stderr)
     print("scene,command,base_exit,new_exit,verdict,base_s,new_s")
     diffs, notes, same = [], [], 0
@@ -135,7 +135,7 @@ def main() -> int:
                     b, n = SECONDS.sub(b'"seconds": {}', b), SECONDS.sub(b'"seconds": {}', n)
                 if b != n:
                     verdict = "output-differs"
-                    keep = work / "differ" / f"{scene.stem}.{command}"
+                    keep = outs / "differ" / f"{scene.stem}.{command}"
                     keep.mkdir(parents=True, exist_ok=True)
                     (keep / "base.json").write_bytes(b)
                     (keep / "new.json").write_bytes(n)
@@ -155,7 +155,7 @@ def main() -> int:
     for n in notes:
         print("# note: " + n, file=sys.stderr)
     for d in diffs:
-        print("# DIFFERENT: " + d + (f" (kept in {work / 'differ'})" if "output" in d else ""), file=sys.stderr)
+        print("# DIFFERENT: " + d + (f" (kept in {outs / 'differ'})" if "output" in d else ""), file=sys.stderr)
     return 1 if diffs else 0
 
 
