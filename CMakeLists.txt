@@ -42,6 +42,10 @@ add_library(penumbra_lib
   src/separation.cpp
   src/view.cpp
   src/raster.cpp
+  src/png.cpp
+  src/files.cpp
+  src/points_io.cpp
+  src/half_planes.cpp
   src/generate.cpp
   src/progress.cpp
   src/skeleton.cpp
@@ -52,6 +56,9 @@ add_library(penumbra_lib
   src/arc_traits.cpp
   src/arrangements.cpp
   src/shadows.cpp
+  src/shadows_json.cpp
+  src/shadows_drawing.cpp
+  src/pipeline.cpp
   src/drawing.cpp
 )
 target_include_directories(penumbra_lib PUBLIC include PRIVATE src)
@@ -94,7 +101,7 @@ if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test traces_test arc_traits_test arrangements_test shadows_test drawing_test cli_test)
+  set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test traces_test arc_traits_test arrangements_test shadows_test drawing_test cli_test pipeline_test)
   foreach(t ${PENUMBRA_TESTS})
     add_executable(${t} tests/${t}.cpp tests/test_support.cpp)
     target_link_libraries(${t} PRIVATE penumbra_lib GTest::gtest_main)

@@ -4,9 +4,9 @@
 // One CSV line per run: machine, build, commit, scene, seconds per phase, peak memory, sizes.
 #include "bench_common.h"
 #include "penumbra/generate.h"
+#include "penumbra/pipeline.h"
 #include "penumbra/raster.h"
 #include "penumbra/shadows.h"
-#include "penumbra/skeleton.h"
 
 #include <chrono>
 #include <cstdio>
@@ -36,19 +36,23 @@ int main(int argc, char** argv) {
   const bool header = args.header;
   const std::string &family = args.family, &commit = args.commit;
   const Scene scene = generate_scene(g);
-  Skeleton_options so;
-  so.threads = threads;
-  so.scope = full_skeleton ? Skeleton_scope::full : Skeleton_scope::shadows;
+  Pipeline_options po;
+  po.threads = threads;
+  po.full_skeleton = full_skeleton;
   const auto t0 = std::chrono::steady_clock::now();
-  const Skeleton sk = compute_skeleton(scene, so);
-  const double t_skeleton = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  View_classifier vc(scene);
-  const auto t1 = std::chrono::steady_clock::now();
-  const Shadow_result res = compute_shadows(scene, sk, vc, Shadow_options());
+  Shadow_result res;
+  try {
+    res = shadows_of_scene(scene, po);
+  } catch (const Error& e) {
+    std::cerr << "shadows_bench: " << e.what() << "\n";
+    return exit_status(e.kind());
+  }
   const std::string json = shadows_to_json(res);
-  const double t_shadows = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   std::map<std::string, double> ph;
   for (const auto& [name, s] : res.timings) ph[name] += s;
+  // The skeleton's seconds come first in the timings (shadows_of_scene); the rest is step 2 and 3.
+  const double t_skeleton = ph["skeleton"];
+  const double t_shadows = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - t_skeleton;
   double t_raster = 0;
   if (raster > 0) {
     Raster_options ro;
@@ -58,6 +62,7 @@ int main(int argc, char** argv) {
     ro.y1 = res.window.y1;
     ro.width = ro.height = raster;
     ro.threads = threads;
+    const View_classifier vc(scene);
     const auto t2 = std::chrono::steady_clock::now();
     const Raster r = rasterize(vc, ro);
     t_raster = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
@@ -87,7 +92,6 @@ int main(int argc, char** argv) {
               family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), g.lights, threads, full_skeleton ? "full" : "shadows", t_skeleton, ph["traces"], ph["trim"],
               ph["arrangement_a"], ph["filter_a"], ph["arrangement_b"], ph["filter_b"], ph["map"], ph["verify"],
               ph["combined"], ph["output"], t_shadows, t_skeleton + t_shadows, raster, t_raster, bench::peak_memory_mb(),
-              sk.arcs.size(), ta, ea, ka, tb, eb, kb, curves, ea ? double(ea - ka) / double(ea) : 0.0,
-              eb ? double(eb - kb) / double(eb) : 0.0);
+              res.skeleton_arcs, ta, ea, ka, tb, eb, kb, curves, res.gain3_a(), res.gain3_b());
   return 0;
 }

@@ -1,5 +1,8 @@
 #include "penumbra/arrangements.h"
 
+#include "penumbra/error.h"
+#include "penumbra/traces.h"
+
 #include "arc_traits.h"
 
 #include <CGAL/Arr_batched_point_location.h>
@@ -8,9 +11,6 @@
 #include <CGAL/Arrangement_2.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -85,7 +85,7 @@ Rational rational_near(const Alg& a, const Alg& bound, bool above) {
     const Rational slack = (CGAL::abs(ia.first) + 1) / (Rational(1000000) * Rational(1000000));
     if (above && ia.second < ib.first) return simplest_rational(ia.second, CGAL::min(ia.second + slack, (ia.second + ib.first) / 2));
     if (!above && ib.second < ia.first) return simplest_rational(CGAL::max(ia.first - slack, (ib.second + ia.first) / 2), ia.first);
-    if (prec > 1 << 16) throw std::logic_error("arrangement: cannot separate two break points");
+    if (prec > 1 << 16) throw Error(Error_kind::internal, "arrangement: cannot separate two break points");
   }
 }
 
@@ -174,7 +174,7 @@ struct Plane_arrangement::Impl {
   std::size_t inserted = 0;
 
   explicit Impl(const Window& w) : window(w) {
-    if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("arrangement: empty window");
+    if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw Error(Error_kind::bad_input, "arrangement: empty window");
     const std::pair<Rational, Rational> c[4] = {{w.x0, w.y0}, {w.x1, w.y0}, {w.x1, w.y1}, {w.x0, w.y1}};
     std::vector<Xcv> sides;
     for (int i = 0; i < 4; ++i) {
@@ -270,7 +270,7 @@ struct Plane_arrangement::Impl {
 
     const auto point_at = [&](const Rational& t) {
       const auto p = trace_point(tr, t);
-      if (!p) throw std::logic_error("arrangement: trace point at infinity");
+      if (!p) throw Error(Error_kind::internal, "arrangement: trace point at infinity");
       return *p;
     };
     const arc::Support_ptr support =
@@ -283,13 +283,13 @@ struct Plane_arrangement::Impl {
       // Ends: rational, rounded outward (a crossing of a window side), or critical.
       const auto& A = nodes[i];
       const auto& B = nodes[i + 1];
-      if ((A.second & 1) || (B.second & 1)) throw std::logic_error("arrangement: a piece inside the window reaches infinity");
+      if ((A.second & 1) || (B.second & 1)) throw Error(Error_kind::internal, "arrangement: a piece inside the window reaches infinity");
       if (tr.linear) {
         if ((A.second & 2) || (B.second & 2)) {
           std::ostringstream os;
           os << "trace " << trace_index << " (arc " << (tr.arcs.empty() ? -1 : tr.arcs[0])
              << ") folds back on its line: a degenerate eee section the arrangement cannot represent";
-          throw std::invalid_argument(os.str());
+          throw Error(Error_kind::not_supported, os.str());
         }
       }
       // The end point at node k: a vertical tangency point (exact, P(tau)), or the point of a
@@ -311,14 +311,14 @@ struct Plane_arrangement::Impl {
         continue;
       }
       const int branch = branch_at(*support, pm->first, pm->second);
-      if (branch == 0) throw std::logic_error("arrangement: a vertical tangent inside an x-monotone piece");
+      if (branch == 0) throw Error(Error_kind::internal, "arrangement: a vertical tangent inside an x-monotone piece");
       out.emplace_back(Base_xcv(support, pa, pb, branch), id);
       ++inserted;
     }
   }
 
   static Rational point_at_rational_y(const Point& p) {
-    if (!p.is_rational()) throw std::logic_error("arrangement: an irrational end point of a segment");
+    if (!p.is_rational()) throw Error(Error_kind::internal, "arrangement: an irrational end point of a segment");
     return p.rational_y();
   }
 
@@ -358,7 +358,7 @@ struct Plane_arrangement::Impl {
         continue;
       }
       const auto a = trace_point(tr, ts[i]), b = trace_point(tr, ts[i + 1]);
-      if (!a || !b) throw std::logic_error("arrangement: a piece inside the window reaches infinity");
+      if (!a || !b) throw Error(Error_kind::internal, "arrangement: a piece inside the window reaches infinity");
       if (!start) start = *a;
       end = *b;
     }
@@ -465,9 +465,7 @@ struct Plane_arrangement::Impl {
   }
 
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
-    const auto t0 = std::chrono::steady_clock::now();
     std::vector<Arr::Face_handle> inside = inside_faces();
-    const auto t_inside = std::chrono::steady_clock::now();
     // Candidate halfedges per face: those of its outer boundary, longest x-extent first.
     struct Job {
       Arr::Face_handle f;
@@ -504,8 +502,6 @@ struct Plane_arrangement::Impl {
       j.size = std::max(1e-300, xmax - xmin);
       jobs.push_back(std::move(j));
     }
-    const auto t_jobs = std::chrono::steady_clock::now();
-    int tried = 0;
     // Each candidate (x, y) lies just above (below) a left-to-right (right-to-left) halfedge h of
     // the face, at a rational x inside h's x-range: it is in the face iff the vertical segment
     // from h's curve to it meets no other edge, which is checked exactly (edges whose boxes miss
@@ -539,7 +535,6 @@ struct Plane_arrangement::Impl {
               }
             y = l2r ? simplest_rational(up + delta / 2, up + delta) : simplest_rational(dn - delta, dn - delta / 2);
           }
-          ++tried;
           if (segment_is_free(h, *on, Point(xm, y), l2r)) {
             j.done = true;
             j.point = {xm, y};
@@ -548,29 +543,20 @@ struct Plane_arrangement::Impl {
         }
       }
     }
-    if (std::getenv("PENUMBRA_ARR_TIMES"))
-      std::fprintf(stderr, "  inside %.3f jobs %.3f candidates %.3f (%d tried)\n", std::chrono::duration<double>(t_inside - t0).count(),
-                   std::chrono::duration<double>(t_jobs - t_inside).count(),
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t_jobs).count(), tried);
     for (const Job& j : jobs) {
       if (!j.done) {
         const double a = j.hs.empty() ? 0.0 : xapprox(j.hs[0]->source());
         std::ostringstream os;
         os << "arrangement: no interior sample point found for a face near x = " << a
            << ": the face is thinner than the sampling reaches";
-        throw std::runtime_error(os.str());
+        throw Error(Error_kind::internal, os.str());
       }
     }
-    const auto t1 = std::chrono::steady_clock::now();
     for (Job& j : jobs) {
       const int l = label(j.point.first, j.point.second);
-      if (l < 0) throw std::logic_error("arrangement: negative face label");
+      if (l < 0) throw Error(Error_kind::internal, "arrangement: negative face label");
       j.f->set_data(l);
     }
-    const auto t2 = std::chrono::steady_clock::now();
-    if (std::getenv("PENUMBRA_ARR_TIMES"))
-      std::fprintf(stderr, "label_faces: %zu faces: sample points %.3f s, labels %.3f s\n", jobs.size(),
-                   std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
   }
 
   std::size_t remove_unlabelled_edges() {
@@ -659,14 +645,8 @@ const Window& Plane_arrangement::window() const { return impl_->window; }
 
 void Plane_arrangement::insert_traces(const std::vector<Trace>& traces) {
   std::vector<Xcv> xs;
-  const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < traces.size(); ++i) impl_->add_trace(traces[i], static_cast<int>(i), xs);
-  const auto t1 = std::chrono::steady_clock::now();
   CGAL::insert(impl_->arr, xs.begin(), xs.end());
-  const auto t2 = std::chrono::steady_clock::now();
-  if (std::getenv("PENUMBRA_ARR_TIMES"))
-    std::fprintf(stderr, "insert_traces: %zu traces, %zu pieces: pieces %.3f s, sweep %.3f s\n", traces.size(), xs.size(),
-                 std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
 }
 
 void Plane_arrangement::insert_edges_of(const Plane_arrangement& other) {

@@ -1,13 +1,13 @@
 // Drawings as SVG text and RGB rasters (doubles only; nothing exact is decided here).
 #include "penumbra/drawing.h"
 
-#include "penumbra/io.h"
-#include "penumbra/raster.h"
+#include "penumbra/error.h"
+#include "penumbra/files.h"
+#include "penumbra/png.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 namespace penumbra {
 namespace {
@@ -21,10 +21,10 @@ struct Pixel_map {
 
   std::array<double, 2> operator()(const std::array<double, 2>& p, const char* what) const {
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]))
-      throw std::invalid_argument(std::string("drawing: non-finite coordinate in ") + what);
+      throw Error(Error_kind::bad_input, std::string("drawing: non-finite coordinate in ") + what);
     const std::array<double, 2> q{(p[0] - x0) * su, (y1 - p[1]) * sv};
     if (!std::isfinite(q[0]) || !std::isfinite(q[1]))
-      throw std::invalid_argument(std::string("drawing: coordinate too large for the window in ") + what);
+      throw Error(Error_kind::bad_input, std::string("drawing: coordinate too large for the window in ") + what);
     return q;
   }
 };
@@ -197,7 +197,7 @@ P2 lerp(const P2& a, const P2& b, double t) {
 
 void draw_curve(const Drawing_curve& cv, const Pixel_map& m, std::vector<std::uint8_t>& rgb) {
   if (cv.polyline.empty()) return;
-  if (!std::isfinite(cv.width_px)) throw std::invalid_argument("drawing: non-finite curve width");
+  if (!std::isfinite(cv.width_px)) throw Error(Error_kind::bad_input, "drawing: non-finite curve width");
   const double r = std::max(cv.width_px, 1.0) / 2;
   std::vector<P2> pts;
   pts.reserve(cv.polyline.size());
@@ -329,12 +329,12 @@ std::size_t utf8_chars(const std::string& s) {
 int drawing_height_px(const Drawing& d, int width_px) {
   if (!std::isfinite(d.x0) || !std::isfinite(d.y0) || !std::isfinite(d.x1) || !std::isfinite(d.y1) ||
       !(d.x0 < d.x1) || !(d.y0 < d.y1) || !std::isfinite(d.x1 - d.x0) || !std::isfinite(d.y1 - d.y0))
-    throw std::invalid_argument("drawing: the window must be finite with x0 < x1 and y0 < y1");
+    throw Error(Error_kind::bad_input, "drawing: the window must be finite with x0 < x1 and y0 < y1");
   if (width_px < 1 || width_px > kMaxSide)
-    throw std::invalid_argument("drawing: the width must be between 1 and " + std::to_string(kMaxSide) + " pixels");
+    throw Error(Error_kind::bad_input, "drawing: the width must be between 1 and " + std::to_string(kMaxSide) + " pixels");
   const double h = std::round(width_px * ((d.y1 - d.y0) / (d.x1 - d.x0)));
   if (!(h <= kMaxSide))
-    throw std::invalid_argument("drawing: the window's aspect ratio makes the picture taller than " +
+    throw Error(Error_kind::bad_input, "drawing: the window's aspect ratio makes the picture taller than " +
                                 std::to_string(kMaxSide) + " pixels");
   return std::max(1, static_cast<int>(h));
 }
@@ -375,7 +375,7 @@ std::string drawing_to_svg(const Drawing& d, int width_px) {
   }
 
   for (const Drawing_curve& c : d.curves) {
-    if (!std::isfinite(c.width_px)) throw std::invalid_argument("drawing: non-finite curve width");
+    if (!std::isfinite(c.width_px)) throw Error(Error_kind::bad_input, "drawing: non-finite curve width");
     out += "<polyline fill=\"none\" stroke=\"" + hex_colour(c.rgb) + "\" stroke-width=\"";
     append_number(out, std::max(c.width_px, 0.0));
     out += "\" stroke-linecap=\"round\" stroke-linejoin=\"round\"";
@@ -463,14 +463,16 @@ std::vector<std::uint8_t> drawing_to_rgb(const Drawing& d, int width_px, int& he
   return rgb;
 }
 
+std::string drawing_to_png(const Drawing& d, int width_px) {
+  int h = 0;
+  const std::vector<std::uint8_t> rgb = drawing_to_rgb(d, width_px, h);
+  return encode_png(width_px, h, rgb);
+}
+
 void write_svg(const Drawing& d, const std::string& path, int width_px) {
   write_file_atomically(path, drawing_to_svg(d, width_px));
 }
 
-void write_png(const Drawing& d, const std::string& path, int width_px) {
-  int h = 0;
-  const std::vector<std::uint8_t> rgb = drawing_to_rgb(d, width_px, h);
-  write_file_atomically(path, encode_png(width_px, h, rgb));
-}
+void write_png(const Drawing& d, const std::string& path, int width_px) { write_file_atomically(path, drawing_to_png(d, width_px)); }
 
 }  // namespace penumbra

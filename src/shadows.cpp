@@ -1,26 +1,36 @@
+// compute_shadows (shadows.h): steps 2 and 3 as named stages, each a function below, called in
+// this order by compute_shadows at the end of the file (docs/architecture.md):
+//
+//   traces        traces_stage        the skeleton's arcs as plane curves, split by light (traces.h)
+//   trim          trim_stage          per light: split into (a) and (b), cut by the light's vertices
+//   side marks    side_marks_stage    (--curves only) which side of each trace is lit
+//   arrangements  arrangement_stage   the exact arrangements (a) and (b) of the traces (arrangements.h)
+//   filter        crossing_filter     the one crossing filter: label faces, drop same-label edges
+//   map           map_stage           the light's map: kept edges of (a) and (b), filtered again
+//   verify        verify_stage        the self-check of a map against the classifier on a grid
+//   output        output_stage        regions and boundary curves of a layer, as polylines
+//   combine       combine_stage       the combined map "*" of every light's map
+//
+// Each stage's seconds are recorded by a detail::Phase_timer under the names result.json's
+// "seconds" has always used ("traces", "trim", "side_marks", "arrangement_a", "filter_a",
+// "arrangement_b", "filter_b", "map", "verify", "output", "combined"), in the order they first run.
+// result.json: src/shadows_json.cpp; pictures: src/shadows_drawing.cpp.
 #include "penumbra/shadows.h"
 
-#include "penumbra/raster.h"
-#include "penumbra/regions.h"
+#include "penumbra/error.h"
+#include "penumbra/half_planes.h"
+#include "penumbra/traces.h"
 
-#include "json_tree.h"
 #include "parallel.h"
-
-#include <nlohmann/json.hpp>
+#include "phase_timer.h"
 
 #include <algorithm>
-#include <atomic>
-#include <charconv>
-#include <chrono>
-#include <functional>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <functional>
 #include <sstream>
-#include <stdexcept>
-#include <thread>
 
 namespace penumbra {
+
 
 namespace {
 
@@ -50,7 +60,7 @@ std::string point_text(const Rational& x, const Rational& y) {
 // A face sample must not lie on a boundary the arrangement lacks.
 int checked(Label l, const Rational& x, const Rational& y, const char* what) {
   if (l == Label::penumbra_full)
-    throw std::logic_error(std::string("shadows: the sample point ") + point_text(x, y) + " of a face of " + what +
+    throw Error(Error_kind::internal, std::string("shadows: the sample point ") + point_text(x, y) + " of a face of " + what +
                            " lies on a penumbra/full-light boundary that is not in the arrangement");
   return static_cast<int>(l);
 }
@@ -105,22 +115,111 @@ void mark_sides(const Skeleton& sk, const View_classifier& vc, int li, std::vect
       return;
     }
   };
-  // The classifier is thread-safe and each trace is written by one thread: all cores.
-  std::atomic<std::size_t> next{0};
-  const auto work = [&]() {
-    for (std::size_t i = next++; i < traces.size(); i = next++) mark(traces[i]);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
+  // The classifier is thread-safe and each trace is written by one call: all cores.
+  detail::parallel_for(traces.size(), [&](std::size_t i) { mark(traces[i]); });
 }
 
-void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
+// A face labelling: the label of the face containing the rational point (x, y).
+using Face_label = std::function<int(const Rational&, const Rational&)>;
+
+// What every stage reads: the inputs, the window and tolerance, progress reporting.
+struct Stage_context {
+  const Scene& scene;
+  const Skeleton& sk;
+  const View_classifier& vc;
+  const Shadow_options& opt;
+  const Window& w;
+  double tol = 0, diag = 0;
+  void say(const std::string& what) const {
+    if (opt.progress) opt.progress(what);
+  }
+};
+
+// The traces of one light, split between arrangements (a) and (b).
+struct Light_traces {
+  std::vector<Trace> a, b;
+};
+
+// Stage "traces": the traces of every light at once (one pass over the skeleton's arcs,
+// traces_on_plane), then split by light position. Relies on: the skeleton was computed for
+// the same scene (and light, when opt.light >= 0).
+std::vector<std::vector<Trace>> traces_stage(const Stage_context& c, std::size_t lights) {
+  std::vector<std::vector<Trace>> by_light(lights);
+  for (Trace& t : traces_on_plane(c.scene, c.sk, c.opt.light)) by_light.at(t.light).push_back(std::move(t));
+  return by_light;
+}
+
+// Stage "trim": the light's traces split into (a) and (b) (Trace::arrangement), the arc counts
+// of the layer, then what the light's vertices, as point lights, prove cannot be on a boundary
+// is cut away first (trim_by_light_vertices).
+Light_traces trim_stage(const Stage_context& c, std::vector<Trace>& traces, Shadow_layer& layer) {
+  Light_traces t;
+  for (Trace& tr : traces) (tr.arrangement == Trace_arrangement::a ? t.a : t.b).push_back(std::move(tr));
+  for (const Trace& tr : t.a) layer.arcs_a += tr.arcs.size();
+  for (const Trace& tr : t.b) layer.arcs_b += tr.arcs.size();
+  layer.traces_before_trim_a = t.a.size();
+  layer.traces_before_trim_b = t.b.size();
+  t.a = trim_by_light_vertices(c.scene, t.a);
+  t.b = trim_by_light_vertices(c.scene, t.b);
+  return t;
+}
+
+// Stage "side marks" (keep_arrangement_curves only): Trace::lit_side of every trace of the light,
+// from two exact local views at 1e-9 of the window's diagonal on either side.
+void side_marks_stage(const Stage_context& c, int li, const std::string& name, Light_traces& t) {
+  c.say("light " + name + ": side marks of " + std::to_string(t.a.size() + t.b.size()) + " traces");
+  const Rational delta = simplest_rational(Rational(c.diag) / Rational(2000000000), Rational(c.diag) / Rational(1000000000));
+  mark_sides(c.sk, c.vc, li, t.a, delta);
+  mark_sides(c.sk, c.vc, li, t.b, delta);
+}
+
+// Stage "arrangement": the exact arrangement of `traces` inside the window, with its counts
+// (Arrangement_counts::kept_edges is set by the filter).
+Plane_arrangement arrangement_stage(const Stage_context& c, const std::vector<Trace>& traces, Arrangement_counts& n) {
+  Plane_arrangement arr(c.w);
+  arr.insert_traces(traces);
+  n = counts(arr, traces.size());
+  return arr;
+}
+
+// THE CROSSING FILTER (docs/method.md section 7: the exact counterpart of the paper's crossing
+// filter and loop test), used for arrangements (a) and (b), for each light's map and for the
+// combined map.
+//
+// Contract. Input: an arrangement of the window whose edges are candidate boundaries, and a
+// labelling `label` that is constant on each connected region of the plane the candidates do
+// not cross (a function of the exact classifier: for (a) umbra / not umbra, for (b) full / not
+// full, for a map the light's label, for "*" the combined label).
+//   - Each face inside the window gets label(x, y) at ONE rational point strictly inside it
+//     (Plane_arrangement::label_faces); the labelling may throw (e.g. `checked`: a sample on a
+//     penumbra/full boundary the arrangement lacks is an internal error).
+//   - It MUST drop every edge with the same label on both sides (an edge inside one region,
+//     or a trace piece that does not separate anything: the paper's loop test), and every
+//     edge left dangling inside a face by those removals goes with it.
+//   - It MUST keep every edge whose two faces carry different labels: those are exactly the
+//     boundaries between regions; it never adds, moves or re-splits an edge, and it may only
+//     join two kept edges of one curve at a vertex of degree 2 (same curve data).
+//   - Window sides are never edges of the result (edge_count() excludes them).
+// Output: the filtered arrangement, whose faces are each one connected region of one label and
+// whose edges each separate two different labels. `unfiltered` (when not null) receives the
+// edges before the filter as polylines with their side marks (for pictures). Returns the number
+// of edges kept.
+std::size_t crossing_filter(Plane_arrangement& arr, const Face_label& label, double tol,
+                            std::vector<Shadow_layer::Marked_curve>* unfiltered) {
+  arr.label_faces(label);
+  if (unfiltered) *unfiltered = edge_polylines(arr, tol);
+  arr.remove_unlabelled_edges();
+  return arr.edge_count();
+}
+
+// Stage "output": the regions (faces by label) and boundary curves (kept edges by the labels on
+// their two sides) of a filtered map, as polylines within `tol`. Relies on the filter's contract:
+// every kept edge separates two different labels among umbra, penumbra, full.
+void output_stage(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
   Shadow_region regions[3];
   for (int k = 0; k < 3; ++k) regions[k].kind = static_cast<Label>(k);
   for (auto& [label, rings] : map.faces(tol)) {
-    if (label < 0 || label > 2) throw std::logic_error("shadows: bad face label");
+    if (label < 0 || label > 2) throw Error(Error_kind::internal, "shadows: bad face label");
     regions[label].polygons.push_back(std::move(rings));
   }
   for (auto& r : regions) layer.regions.push_back(std::move(r));
@@ -137,12 +236,14 @@ void fill_layer(Shadow_layer& layer, const Plane_arrangement& map, double tol) {
     if (lo == kUmbra && hi == kPenumbra) layer.umbra_penumbra.push_back(std::move(c));
     else if (lo == kPenumbra && hi == kFull) layer.penumbra_full.push_back(std::move(c));
     else if (lo == kUmbra && hi == kFull) layer.umbra_full.push_back(std::move(c));
-    else throw std::logic_error("shadows: a kept edge between equal labels");
+    else throw Error(Error_kind::internal, "shadows: a kept edge between equal labels");
   }
 }
 
 // Locates a grid of the window in `map` (one point per cell, see below) and compares with `truth`.
-void verify(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
+// Stage "verify" (verify_grid > 0): the map's labels at a grid of points must equal the
+// classifier's; a mismatch throws Inconsistent_shadows (a boundary is missing).
+void verify_stage(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
             const std::function<Label(const Rational&, const Rational&)>& truth) {
   if (n <= 0) return;
   std::vector<std::pair<Rational, Rational>> pts;
@@ -167,6 +268,43 @@ void verify(const Plane_arrangement& map, const Window& w, int n, const std::str
                                  " but the classifier says " + label_name(want) +
                                  ": a boundary is missing (is the scene in general position? see `penumbra check`)");
   }
+}
+
+
+// Stage "map": the light's map, the kept edges of (a) and (b) in one arrangement, filtered
+// again with the light's exact labels (umbra, penumbra, full).
+Plane_arrangement map_stage(const Stage_context& c, int li, const Plane_arrangement& arr_a, const Plane_arrangement& arr_b,
+                            Shadow_layer& layer) {
+  Plane_arrangement map(c.w);
+  map.insert_edges_of(arr_a);
+  map.insert_edges_of(arr_b);
+  layer.map = counts(map, 0);
+  layer.map.kept_edges = crossing_filter(
+      map, [&](const Rational& x, const Rational& y) { return checked(c.vc.classify_light(li, x, y), x, y, "the light's map"); },
+      c.tol, nullptr);
+  return map;
+}
+
+// Stage "combine": the combined map "*", every light's map in one arrangement, filtered with
+// the combined label (umbra where every light is in umbra, full where every light is full).
+// With one light (or opt.light), the labels are that light's.
+Plane_arrangement combine_stage(const Stage_context& c, const std::vector<Plane_arrangement>& maps, bool single,
+                                Shadow_layer& all) {
+  c.say("the combined map");
+  Plane_arrangement combined(c.w);
+  for (const Plane_arrangement& m : maps) combined.insert_edges_of(m);
+  all.map = counts(combined, 0);
+  all.map.kept_edges = crossing_filter(
+      combined,
+      [&](const Rational& x, const Rational& y) {
+        if (single) {
+          const int li = c.opt.light >= 0 ? c.opt.light : 0;
+          return checked(c.vc.classify_light(li, x, y), x, y, "the combined map");
+        }
+        return checked(c.vc.classify(x, y).combined, x, y, "the combined map");
+      },
+      c.tol, nullptr);
+  return combined;
 }
 
 }  // namespace
@@ -228,126 +366,71 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   Shadow_result res;
   res.window = opt.window ? *opt.window : default_window(vc);
   const Window& w = res.window;
-  if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("shadows: the window is empty (x0 < x1 and y0 < y1 are needed)");
+  if (!(w.x0 < w.x1) || !(w.y0 < w.y1))
+    throw Error(Error_kind::bad_input, "shadows: the window is empty (x0 < x1 and y0 < y1 are needed)");
   const double diag = std::hypot(CGAL::to_double(w.x1 - w.x0), CGAL::to_double(w.y1 - w.y0));
   res.tolerance = opt.tolerance > 0 ? opt.tolerance : diag / 2000;
   res.skeleton_arcs = sk.arcs.size();
   res.skeleton_nodes = sk.nodes.size();
   res.skeleton_full = sk.scope == Skeleton_scope::full;
-  const double tol = res.tolerance;
-  auto t0 = std::chrono::steady_clock::now();
-  const auto say = [&](const std::string& what) {
-    if (opt.progress) opt.progress(what);
-  };
-  const auto lap = [&](const std::string& what) {
-    const auto t1 = std::chrono::steady_clock::now();
-    bool found = false;
-    for (auto& [name, s] : res.timings)
-      if (name == what) {
-        s += std::chrono::duration<double>(t1 - t0).count();
-        found = true;
-      }
-    if (!found) res.timings.emplace_back(what, std::chrono::duration<double>(t1 - t0).count());
-    t0 = t1;
-  };
+  const Stage_context c{scene, sk, vc, opt, w, res.tolerance, diag};
+  detail::Phase_timer timer;
 
   const std::vector<int> lights = scene.light_indices();
-  if (opt.light >= static_cast<int>(lights.size())) throw std::invalid_argument("shadows: no such light");
+  if (opt.light >= static_cast<int>(lights.size())) throw Error(Error_kind::bad_input, "shadows: no such light");
+  std::vector<std::vector<Trace>> by_light = traces_stage(c, lights.size());
+  timer.lap("traces");
+
   std::vector<Plane_arrangement> maps;
-  // Traces of every light at once (one pass over the arcs), then split by light.
-  std::vector<std::vector<Trace>> by_light(lights.size());
-  for (Trace& t : traces_on_plane(scene, sk, opt.light)) by_light.at(t.light).push_back(std::move(t));
-  lap("traces");
   for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
     if (opt.light >= 0 && li != opt.light) continue;
     Shadow_layer layer;
     layer.light = scene.objects[lights[li]].name;
-    std::vector<Trace> ta, tb;
-    for (Trace& t : by_light[li]) (t.arrangement == Trace_arrangement::a ? ta : tb).push_back(std::move(t));
-    for (const Trace& t : ta) layer.arcs_a += t.arcs.size();
-    if (std::getenv("PENUMBRA_ARR_TIMES")) {
-      std::size_t n[2][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}};
-      for (const Trace& t : ta) ++n[t.linear ? 0 : 1][t.type];
-      std::fprintf(stderr, "(a) traces: linear type1 %zu type3 %zu; conic type1 %zu type3 %zu\n", n[0][1], n[0][3], n[1][1], n[1][3]);
-    }
-    for (const Trace& t : tb) layer.arcs_b += t.arcs.size();
-    // What the light's vertices, as point lights, prove cannot be on a boundary goes first.
-    layer.traces_before_trim_a = ta.size();
-    layer.traces_before_trim_b = tb.size();
-    ta = trim_by_light_vertices(scene, ta);
-    tb = trim_by_light_vertices(scene, tb);
-    lap("trim");
-
+    Light_traces t = trim_stage(c, by_light[li], layer);
+    timer.lap("trim");
     if (opt.keep_arrangement_curves) {
-      say("light " + layer.light + ": side marks of " + std::to_string(ta.size() + tb.size()) + " traces");
-      const Rational delta = simplest_rational(Rational(diag) / Rational(2000000000), Rational(diag) / Rational(1000000000));
-      mark_sides(sk, vc, li, ta, delta);
-      mark_sides(sk, vc, li, tb, delta);
-      lap("side_marks");
+      side_marks_stage(c, li, layer.light, t);
+      timer.lap("side_marks");
     }
-    Plane_arrangement arr_a(w), arr_b(w);
-    say("light " + layer.light + ": arrangement (a) of " + std::to_string(ta.size()) + " traces");
-    arr_a.insert_traces(ta);
-    layer.a = counts(arr_a, ta.size());
-    lap("arrangement_a");
-    say("light " + layer.light + ": labelling the faces of (a)");
-    arr_a.label_faces([&](const Rational& x, const Rational& y) {
-      return vc.classify_light(li, x, y) == Label::umbra ? kUmbra : kPenumbra;
-    });
-    if (opt.keep_arrangement_curves) layer.curves_a = edge_polylines(arr_a, tol);
-    arr_a.remove_unlabelled_edges();
-    layer.a.kept_edges = arr_a.edge_count();
-    lap("filter_a");
 
-    say("light " + layer.light + ": arrangement (b) of " + std::to_string(tb.size()) + " traces");
-    arr_b.insert_traces(tb);
-    layer.b = counts(arr_b, tb.size());
-    lap("arrangement_b");
-    arr_b.label_faces([&](const Rational& x, const Rational& y) {
-      const Label l = vc.classify_light(li, x, y);
-      return checked(l, x, y, "arrangement (b)") == kFull ? kFull : kPenumbra;
-    });
-    if (opt.keep_arrangement_curves) layer.curves_b = edge_polylines(arr_b, tol);
-    arr_b.remove_unlabelled_edges();
-    layer.b.kept_edges = arr_b.edge_count();
-    lap("filter_b");
+    // (a): umbra / not umbra.
+    c.say("light " + layer.light + ": arrangement (a) of " + std::to_string(t.a.size()) + " traces");
+    Plane_arrangement arr_a = arrangement_stage(c, t.a, layer.a);
+    timer.lap("arrangement_a");
+    c.say("light " + layer.light + ": labelling the faces of (a)");
+    layer.a.kept_edges = crossing_filter(
+        arr_a, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y) == Label::umbra ? kUmbra : kPenumbra; },
+        c.tol, opt.keep_arrangement_curves ? &layer.curves_a : nullptr);
+    timer.lap("filter_a");
 
-    say("light " + layer.light + ": its map");
-    Plane_arrangement map(w);
-    map.insert_edges_of(arr_a);
-    map.insert_edges_of(arr_b);
-    layer.map = counts(map, 0);
-    map.label_faces([&](const Rational& x, const Rational& y) { return checked(vc.classify_light(li, x, y), x, y, "the light's map"); });
-    map.remove_unlabelled_edges();
-    layer.map.kept_edges = map.edge_count();
-    lap("map");
-    verify(map, w, opt.verify_grid, layer.light, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
-    lap("verify");
-    fill_layer(layer, map, tol);
-    lap("output");
+    // (b): full / not full.
+    c.say("light " + layer.light + ": arrangement (b) of " + std::to_string(t.b.size()) + " traces");
+    Plane_arrangement arr_b = arrangement_stage(c, t.b, layer.b);
+    timer.lap("arrangement_b");
+    layer.b.kept_edges = crossing_filter(
+        arr_b,
+        [&](const Rational& x, const Rational& y) {
+          return checked(vc.classify_light(li, x, y), x, y, "arrangement (b)") == kFull ? kFull : kPenumbra;
+        },
+        c.tol, opt.keep_arrangement_curves ? &layer.curves_b : nullptr);
+    timer.lap("filter_b");
+
+    c.say("light " + layer.light + ": its map");
+    Plane_arrangement map = map_stage(c, li, arr_a, arr_b, layer);
+    timer.lap("map");
+    verify_stage(map, w, opt.verify_grid, layer.light, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
+    timer.lap("verify");
+    output_stage(layer, map, c.tol);
+    timer.lap("output");
     res.layers.push_back(std::move(layer));
     maps.push_back(std::move(map));
   }
 
-
-  // The combined map.
   Shadow_layer all;
   all.light = "*";
-  say("the combined map");
-  Plane_arrangement combined(w);
-  for (const Plane_arrangement& m : maps) combined.insert_edges_of(m);
-  all.map = counts(combined, 0);
   const bool single = opt.light >= 0 || lights.size() == 1;
-  combined.label_faces([&](const Rational& x, const Rational& y) {
-    if (single) {
-      const int li = opt.light >= 0 ? opt.light : 0;
-      return checked(vc.classify_light(li, x, y), x, y, "the combined map");
-    }
-    return checked(vc.classify(x, y).combined, x, y, "the combined map");
-  });
-  combined.remove_unlabelled_edges();
-  all.map.kept_edges = combined.edge_count();
-  lap("combined");
+  Plane_arrangement combined = combine_stage(c, maps, single, all);
+  timer.lap("combined");
   if (single) {
     // One light: the combined map has the light's map's edges and labels, checked and drawn
     // already; its regions and boundaries are the light's.
@@ -357,251 +440,33 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     all.penumbra_full = only.penumbra_full;
     all.umbra_full = only.umbra_full;
   } else {
-    verify(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) { return vc.classify(x, y).combined; });
-    lap("verify");
-    fill_layer(all, combined, tol);
-    lap("output");
+    verify_stage(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) { return vc.classify(x, y).combined; });
+    timer.lap("verify");
+    output_stage(all, combined, c.tol);
+    timer.lap("output");
   }
   res.layers.push_back(std::move(all));
   res.maps = std::move(maps);
   res.maps.push_back(std::move(combined));
+  res.timings = timer.take();
   return res;
 }
 
 namespace {
 
-// A streaming writer for the large parts of result.json (polylines, rings, exact end points):
-// building them as a JSON tree cost more than computing them. Doubles in the shortest form that
-// reads back exactly; strings escaped.
-class Json_out {
- public:
-  std::string s;
-  void raw(const char* t) { s += t; }
-  void str(const std::string& t) { s += detail::json_string(t); }
-  void num(double v) {
-    if (!std::isfinite(v)) {
-      s += "null";
-      return;
-    }
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    s.append(buf, r.ptr);
+double gain3_over_lights(const Shadow_result& r, Arrangement_counts Shadow_layer::*which) {
+  std::size_t edges = 0, kept = 0;
+  for (const Shadow_layer& L : r.layers) {
+    if (L.light == "*") continue;
+    edges += (L.*which).edges;
+    kept += (L.*which).kept_edges;
   }
-  void point(const std::array<double, 2>& p) {
-    s += '[';
-    num(p[0]);
-    s += ',';
-    num(p[1]);
-    s += ']';
-  }
-  void points(const Polyline_2& pl, bool close) {
-    s += '[';
-    for (std::size_t i = 0; i < pl.size(); ++i) {
-      if (i) s += ',';
-      point(pl[i]);
-    }
-    if (close && !pl.empty()) {
-      s += ',';
-      point(pl.front());  // GeoJSON rings are closed
-    }
-    s += ']';
-  }
-  void coordinate(const Exact_coordinate& c) {
-    raw("{\"polynomial\":[");
-    for (std::size_t i = 0; i < c.polynomial.size(); ++i) {
-      if (i) s += ',';
-      str(c.polynomial[i]);
-    }
-    raw("],\"interval\":[");
-    str(c.lo);
-    s += ',';
-    str(c.hi);
-    raw("],\"approx\":");
-    num(c.approx);
-    s += '}';
-  }
-  void curves(const std::vector<Shadow_boundary_curve>& cs) {
-    s += '[';
-    for (std::size_t k = 0; k < cs.size(); ++k) {
-      const Shadow_boundary_curve& c = cs[k];
-      raw(k ? ",\n{" : "\n{");
-      raw("\"type\":");
-      str(c.conic ? "conic" : "segment");
-      // The side where the light is locally more visible: "+" where the polynomial is positive.
-      raw(",\"lit_side\":");
-      raw(c.lit_side > 0 ? "\"+\"" : c.lit_side < 0 ? "\"-\"" : "null");
-      raw(",\"conic\":[");
-      for (int i = 0; i < 6; ++i) {
-        if (i) s += ',';
-        str(to_string(c.coefficients[i]));
-      }
-      raw("],\"source\":{\"x\":");
-      coordinate(c.source[0]);
-      raw(",\"y\":");
-      coordinate(c.source[1]);
-      raw("},\"target\":{\"x\":");
-      coordinate(c.target[0]);
-      raw(",\"y\":");
-      coordinate(c.target[1]);
-      raw("},\"source_approx\":");
-      point({c.source[0].approx, c.source[1].approx});
-      raw(",\"target_approx\":");
-      point({c.target[0].approx, c.target[1].approx});
-      raw(",\"polyline\":");
-      points(c.polyline, false);
-      s += '}';
-    }
-    s += ']';
-  }
-};
-
-nlohmann::json counts_json(const Arrangement_counts& c) {
-  return {{"traces", c.traces}, {"vertices", c.vertices}, {"edges", c.edges}, {"faces", c.faces}, {"kept_edges", c.kept_edges}};
+  return edges ? double(edges - kept) / double(edges) : 0.0;
 }
 
 }  // namespace
 
-std::string shadows_to_json(const Shadow_result& r) {
-  Json_out o;
-  o.raw("{\"format\":\"penumbra-shadows-1\",\n\"window\":[");
-  const Rational* w[4] = {&r.window.x0, &r.window.y0, &r.window.x1, &r.window.y1};
-  for (int i = 0; i < 4; ++i) {
-    if (i) o.raw(",");
-    o.num(CGAL::to_double(*w[i]));
-  }
-  o.raw("],\n\"window_exact\":[");
-  for (int i = 0; i < 4; ++i) {
-    if (i) o.raw(",");
-    o.str(to_string(*w[i]));
-  }
-  o.raw("],\n\"tolerance\":");
-  o.num(r.tolerance);
-  o.raw(",\n\"regions\":[");
-  bool first = true;
-  nlohmann::json layers = nlohmann::json::array();
-  for (const Shadow_layer& L : r.layers) {
-    for (const Shadow_region& reg : L.regions) {
-      o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
-      first = false;
-      o.str(L.light);
-      o.raw(",\"kind\":");
-      o.str(label_name(reg.kind));
-      o.raw(",\"geometry\":{\"type\":\"MultiPolygon\",\"coordinates\":[");
-      for (std::size_t p = 0; p < reg.polygons.size(); ++p) {
-        if (p) o.raw(",");
-        o.raw("[");
-        for (std::size_t k = 0; k < reg.polygons[p].size(); ++k) {
-          if (k) o.raw(",");
-          o.points(reg.polygons[p][k], true);
-        }
-        o.raw("]");
-      }
-      o.raw("]}}");
-    }
-  }
-  o.raw("],\n\"boundaries\":[");
-  first = true;
-  for (const Shadow_layer& L : r.layers) {
-    const std::pair<const char*, const std::vector<Shadow_boundary_curve>*> kinds[3] = {
-        {"umbra-penumbra", &L.umbra_penumbra}, {"penumbra-full", &L.penumbra_full}, {"umbra-full", &L.umbra_full}};
-    for (const auto& [kind, cs] : kinds) {
-      if (cs == &L.umbra_full && cs->empty()) continue;
-      o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
-      first = false;
-      o.str(L.light);
-      o.raw(",\"kind\":");
-      o.str(kind);
-      o.raw(",\"curves\":");
-      o.curves(*cs);
-      o.raw("}");
-    }
-    nlohmann::json s;
-    s["light"] = L.light;
-    if (L.light != "*") {
-      s["arcs_a"] = L.arcs_a;
-      s["arcs_b"] = L.arcs_b;
-      s["traces_before_trim_a"] = L.traces_before_trim_a;
-      s["traces_before_trim_b"] = L.traces_before_trim_b;
-      s["arrangement_a"] = counts_json(L.a);
-      s["arrangement_b"] = counts_json(L.b);
-      // gain3 = (e - f) / e: edges of the arrangement vs edges kept after the filter.
-      s["gain3_a"] = L.a.edges ? double(L.a.edges - L.a.kept_edges) / double(L.a.edges) : 0.0;
-      s["gain3_b"] = L.b.edges ? double(L.b.edges - L.b.kept_edges) / double(L.b.edges) : 0.0;
-      if (r.skeleton_arcs && r.skeleton_full) {
-        s["gain2_a"] = double(r.skeleton_arcs - L.arcs_a) / double(r.skeleton_arcs);
-        s["gain2_b"] = double(r.skeleton_arcs - L.arcs_b) / double(r.skeleton_arcs);
-      }
-    }
-    s["map"] = counts_json(L.map);
-    s["boundary_curves"] = {{"umbra-penumbra", L.umbra_penumbra.size()}, {"penumbra-full", L.penumbra_full.size()}, {"umbra-full", L.umbra_full.size()}};
-    layers.push_back(std::move(s));
-  }
-  nlohmann::json timings = nlohmann::json::object();
-  for (const auto& [name, s] : r.timings) timings[name] = s;
-  const nlohmann::json stats = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs},
-                                {"skeleton_scope", r.skeleton_full ? "full" : "shadows"}, {"layers", layers}, {"seconds", timings}};
-  o.raw("],\n\"stats\":");
-  o.s += stats.dump(1);
-  o.raw("}\n");
-  return std::move(o.s);
-}
-
-Drawing shadows_drawing(const Shadow_result& r, const std::string& layer_name, bool curves) {
-  const Shadow_layer* L = nullptr;
-  for (const Shadow_layer& l : r.layers)
-    if (l.light == layer_name) L = &l;
-  if (!L) throw std::invalid_argument("shadows: no layer called '" + layer_name + "'");
-  Drawing d;
-  d.x0 = CGAL::to_double(r.window.x0);
-  d.y0 = CGAL::to_double(r.window.y0);
-  d.x1 = CGAL::to_double(r.window.x1);
-  d.y1 = CGAL::to_double(r.window.y1);
-  d.title = "penumbra: exact shadows, light " + L->light;
-  for (const Shadow_region& reg : L->regions) {
-    Drawing_region dr;
-    dr.rgb = label_colour(reg.kind);
-    dr.name = label_name(reg.kind);
-    dr.polygons = reg.polygons;
-    d.regions.push_back(std::move(dr));
-  }
-  if (curves) {
-    // The unfiltered arrangements of the light (or of every light for "*").
-    for (const Shadow_layer& l : r.layers) {
-      if (l.light == "*" || (L->light != "*" && &l != L)) continue;
-      // Each curve with short ticks on its lit side (the paper's shading), every ~1/80 of the window.
-      const double tick = 0.004 * std::hypot(d.x1 - d.x0, d.y1 - d.y0), every = 3 * tick;
-      const auto draw = [&](const Shadow_layer::Marked_curve& m, std::array<std::uint8_t, 3> rgb) {
-        d.curves.push_back({rgb, 1.0, false, m.polyline});
-        if (m.lit_side == 0) return;
-        const auto& c = m.conic;
-        double acc = 0, next_at = every / 2;
-        for (std::size_t k = 0; k + 1 < m.polyline.size(); ++k) {
-          const auto& p = m.polyline[k];
-          const auto& q = m.polyline[k + 1];
-          const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
-          for (; len > 0 && next_at <= acc + len; next_at += every) {
-            const double f = (next_at - acc) / len;
-            const double x = p[0] + (q[0] - p[0]) * f, y = p[1] + (q[1] - p[1]) * f;
-            double gx = 2 * c[0] * x + c[2] * y + c[3], gy = 2 * c[1] * y + c[2] * x + c[4];
-            const double gl = std::hypot(gx, gy);
-            if (!(gl > 0)) continue;
-            gx *= m.lit_side * tick / gl;
-            gy *= m.lit_side * tick / gl;
-            d.curves.push_back({rgb, 1.0, false, {{x, y}, {x + gx, y + gy}}});
-          }
-          acc += len;
-        }
-      };
-      for (const auto& m : l.curves_a) draw(m, {220, 40, 40});
-      for (const auto& m : l.curves_b) draw(m, {40, 90, 230});
-    }
-    d.legend.push_back({"arrangement (a), ticks on the lit side", {220, 40, 40}});
-    d.legend.push_back({"arrangement (b), ticks on the lit side", {40, 90, 230}});
-  }
-  for (const auto* cs : {&L->umbra_penumbra, &L->penumbra_full, &L->umbra_full})
-    for (const Shadow_boundary_curve& c : *cs) d.curves.push_back({{0, 0, 0}, curves ? 2.5 : 1.5, false, c.polyline});
-  d.legend.push_back({"boundary", {0, 0, 0}});
-  return d;
-}
+double Shadow_result::gain3_a() const { return gain3_over_lights(*this, &Shadow_layer::a); }
+double Shadow_result::gain3_b() const { return gain3_over_lights(*this, &Shadow_layer::b); }
 
 }  // namespace penumbra

@@ -2,6 +2,8 @@
 // structure and coordinates, atomic writers, bad windows.
 #include "penumbra/drawing.h"
 #include "penumbra/io.h"
+#include "penumbra/colour.h"
+#include "penumbra/png.h"
 #include "penumbra/raster.h"  // both write_png overloads must coexist
 #include "test_support.h"
 
@@ -348,27 +350,27 @@ TEST(Drawing, BadWindowOrWidthThrows) {
   int h = 0;
   Drawing d = square_with_hole();
   d.x1 = d.x0;  // x0 >= x1
-  EXPECT_THROW(drawing_to_svg(d), std::invalid_argument);
-  EXPECT_THROW(drawing_to_rgb(d, 100, h), std::invalid_argument);
+  EXPECT_THROW(drawing_to_svg(d), penumbra::Error);
+  EXPECT_THROW(drawing_to_rgb(d, 100, h), penumbra::Error);
   d.x1 = -1;
-  EXPECT_THROW(drawing_to_svg(d), std::invalid_argument);
+  EXPECT_THROW(drawing_to_svg(d), penumbra::Error);
   d = square_with_hole();
   d.y0 = 10;  // y0 >= y1
-  EXPECT_THROW(drawing_to_rgb(d, 100, h), std::invalid_argument);
+  EXPECT_THROW(drawing_to_rgb(d, 100, h), penumbra::Error);
   d = square_with_hole();
   d.x1 = NAN;
-  EXPECT_THROW(drawing_to_rgb(d, 100, h), std::invalid_argument);
+  EXPECT_THROW(drawing_to_rgb(d, 100, h), penumbra::Error);
   d = square_with_hole();
-  EXPECT_THROW(drawing_to_rgb(d, 0, h), std::invalid_argument);
-  EXPECT_THROW(drawing_to_svg(d, -5), std::invalid_argument);
+  EXPECT_THROW(drawing_to_rgb(d, 0, h), penumbra::Error);
+  EXPECT_THROW(drawing_to_svg(d, -5), penumbra::Error);
   d.y1 = 1e9;  // far too tall
-  EXPECT_THROW(drawing_to_rgb(d, 100, h), std::invalid_argument);
+  EXPECT_THROW(drawing_to_rgb(d, 100, h), penumbra::Error);
   // A bad window is reported before any file is touched.
   const std::string dir = penumbra::testing::temp_dir();
   d = square_with_hole();
   d.x0 = 20;
-  EXPECT_THROW(write_svg(d, dir + "/a.svg"), std::invalid_argument);
-  EXPECT_THROW(write_png(d, dir + "/a.png"), std::invalid_argument);
+  EXPECT_THROW(write_svg(d, dir + "/a.svg"), penumbra::Error);
+  EXPECT_THROW(write_png(d, dir + "/a.png"), penumbra::Error);
   EXPECT_TRUE(std::filesystem::is_empty(dir));
   std::filesystem::remove_all(dir);
 }
@@ -377,10 +379,10 @@ TEST(Drawing, NonFiniteCoordinatesThrow) {
   int h = 0;
   Drawing d = window(0, 0, 10, 10);
   d.regions.push_back({kFill, "r", {{Ring{{0, 0}, {NAN, 1}, {1, 1}}}}});
-  EXPECT_THROW(drawing_to_rgb(d, 10, h), std::invalid_argument);
-  EXPECT_THROW(drawing_to_svg(d, 10), std::invalid_argument);
+  EXPECT_THROW(drawing_to_rgb(d, 10, h), penumbra::Error);
+  EXPECT_THROW(drawing_to_svg(d, 10), penumbra::Error);
   d.regions.clear();
   d.curves.push_back({kCurve, 1.5, false, {{0, 0}, {INFINITY, 1}}});
-  EXPECT_THROW(drawing_to_rgb(d, 10, h), std::invalid_argument);
-  EXPECT_THROW(drawing_to_svg(d, 10), std::invalid_argument);
+  EXPECT_THROW(drawing_to_rgb(d, 10, h), penumbra::Error);
+  EXPECT_THROW(drawing_to_svg(d, 10), penumbra::Error);
 }

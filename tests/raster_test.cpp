@@ -1,5 +1,6 @@
 // Reference images: exact pixel centres, labels equal to the classifier's, independence from the
 // thread count, a readable PNG.
+#include "penumbra/colour.h"
 #include "penumbra/raster.h"
 #include "test_support.h"
 

@@ -5,6 +5,8 @@
 #include "penumbra/generate.h"
 #include "penumbra/regions.h"
 #include "penumbra/shadows.h"
+#include "penumbra/shadows_drawing.h"
+#include "penumbra/traces.h"
 #include "penumbra/skeleton.h"
 #include "test_support.h"
 
@@ -472,5 +474,5 @@ TEST(Shadows, OneLightOfTwo) {
         bad.light = 2;
         compute_shadows(s, sk, vc, bad);
       },
-      std::invalid_argument);
+      penumbra::Error);
 }

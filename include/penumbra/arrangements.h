@@ -26,7 +26,6 @@
 #pragma once
 
 #include "penumbra/kernel.h"
-#include "penumbra/traces.h"
 #include "penumbra/window.h"
 
 #include <array>
@@ -36,6 +35,8 @@
 #include <vector>
 
 namespace penumbra {
+
+struct Trace;  // traces.h
 
 // The supporting curve of a set of edges: r x^2 + s y^2 + t xy + u x + v y + w = 0.
 struct Curve_info {
@@ -72,6 +73,7 @@ struct Boundary_edge {
 
 class Plane_arrangement {
  public:
+  // Throws a bad-input Error for an empty window.
   explicit Plane_arrangement(const Window& window);
   ~Plane_arrangement();
   Plane_arrangement(Plane_arrangement&&) noexcept;
@@ -80,8 +82,8 @@ class Plane_arrangement {
   const Window& window() const;
 
   // Inserts the part of each trace inside the window (every piece is cut at its vertical
-  // tangents, at its points at infinity and where it crosses the window). Throws
-  // std::invalid_argument naming the trace for a degenerate trace it cannot represent.
+  // tangents, at its points at infinity and where it crosses the window). Throws a
+  // not_supported Error (error.h) naming the trace for a degenerate trace it cannot represent.
   void insert_traces(const std::vector<Trace>& traces);
   // Inserts the edges of `other` that are not window sides (its boundaries after filtering).
   void insert_edges_of(const Plane_arrangement& other);
@@ -89,8 +91,9 @@ class Plane_arrangement {
   Arrangement_stats stats() const;
 
   // Labels each face inside the window with label(x, y) (>= 0) at one rational point strictly
-  // inside it; faces outside the window get -1. Throws std::runtime_error if a face is so thin
-  // that no sample point is found (it reports the face's position).
+  // inside it; faces outside the window get -1. Throws an internal Error if a face is so thin
+  // that no sample point is found (it reports the face's position; shadows_of_scene bounds the
+  // window so that this does not happen on valid input).
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label);
   // Deletes the edges whose two faces carry the same label, then joins the two edges at each
   // vertex of degree 2 that lie on one curve (with the same curve data); returns how many edges

@@ -43,7 +43,7 @@ struct Drawing {
 };
 
 // Height in pixels of a picture of the window `width_px` wide: round(width_px * (y1-y0)/(x1-x0)),
-// at least 1. Throws std::invalid_argument on a bad window (not finite, x0 >= x1 or y0 >= y1) or a
+// at least 1. Throws a bad-input Error (error.h) on a bad window (not finite, x0 >= x1 or y0 >= y1) or a
 // bad size (width or height not in [1, 16384]).
 int drawing_height_px(const Drawing& d, int width_px);
 
@@ -51,7 +51,7 @@ int drawing_height_px(const Drawing& d, int width_px);
 // viewBox "0 0 width height" in output pixels. Plane y up -> SVG y down (plane y1 is SVG y 0).
 // Regions as <path> with fill-rule="evenodd" (all rings of a region in one path), curves as
 // <polyline>, the title as <title> and a text line at the top, and a legend box in the top right
-// corner (one swatch + name per region, plus `legend` entries). Throws std::invalid_argument on a
+// corner (one swatch + name per region, plus `legend` entries). Throws a bad-input Error on a
 // bad window or width, or on a non-finite coordinate.
 std::string drawing_to_svg(const Drawing& d, int width_px = 800);
 
@@ -63,9 +63,13 @@ std::string drawing_to_svg(const Drawing& d, int width_px = 800);
 // drawing_to_svg.
 std::vector<std::uint8_t> drawing_to_rgb(const Drawing& d, int width_px, int& height_px);
 
-// Writers through penumbra::write_file_atomically (io.h), so a failure throws penumbra::Output_error
-// and leaves no file; PNG bytes via penumbra::encode_png (raster.h). Throw std::invalid_argument on
-// a bad window or width (before touching the file system).
+// PNG bytes of drawing_to_rgb (png.h). Throws as drawing_to_svg.
+std::string drawing_to_png(const Drawing& d, int width_px = 1024);
+
+// Writers through penumbra::write_file_atomically (files.h), so a failure throws penumbra::Output_error
+// and leaves no file. Throw a bad-input Error on a bad window or width (before touching the file
+// system). For several outputs of one command written all or nothing, write the bytes of
+// drawing_to_svg / drawing_to_png with write_files_atomically (files.h).
 void write_svg(const Drawing& d, const std::string& path, int width_px = 800);
 void write_png(const Drawing& d, const std::string& path, int width_px = 1024);
 

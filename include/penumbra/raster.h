@@ -4,15 +4,14 @@
 // width x height pixels; pixel (i, j) (column i from the left, row j from the top) has the exact
 // centre x = x0 + (i + 1/2)(x1 - x0)/width, y = y1 - (j + 1/2)(y1 - y0)/height, and its label is
 // View_classifier's, exact. Rows are shared among threads; the image does not depend on the
-// thread count.
+// thread count. Colours: colour.h; PNG bytes: png.h.
 #pragma once
 
 #include "penumbra/kernel.h"
 #include "penumbra/view.h"
 
-#include <array>
-#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace penumbra {
@@ -34,15 +33,14 @@ struct Raster {
 // Exact centre of pixel (i, j).
 std::pair<Rational, Rational> pixel_centre(const Raster_options& opt, int i, int j);
 
+// Throws a bad-input Error for a size that is not positive, an empty window, a light out of
+// range or a thread count outside 0 .. limits::max_threads.
 Raster rasterize(const View_classifier& classifier, const Raster_options& opt);
 
-// Colour of each label in images (the README's legend).
-std::array<std::uint8_t, 3> label_colour(Label l);
+// PNG bytes of the labels in the colours of colour.h.
+std::string raster_png(const Raster& raster);
 
-// PNG file of the labels, written atomically (temporary file, then rename).
+// PNG file of the labels, written atomically (temporary file, then rename; files.h).
 void write_png(const Raster& raster, const std::string& path);
-
-// PNG bytes of an RGB image (width * height * 3 bytes, row-major from the top).
-std::string encode_png(int width, int height, const std::vector<std::uint8_t>& rgb);
 
 }  // namespace penumbra

@@ -17,7 +17,7 @@
 #pragma once
 
 #include "penumbra/arrangements.h"
-#include "penumbra/drawing.h"
+#include "penumbra/error.h"
 #include "penumbra/scene.h"
 #include "penumbra/skeleton.h"
 #include "penumbra/view.h"
@@ -25,7 +25,6 @@
 
 #include <functional>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,10 +46,12 @@ struct Shadow_options {
 };
 
 // The exact map disagrees with the classifier somewhere (a degenerate input the skeleton does not
-// handle, or a bug): the message gives the point and both labels.
-class Inconsistent_shadows : public std::runtime_error {
+// handle, or a bug): the message gives the point and both labels. A not_supported Error;
+// inconsistency_message turns it into the message users see (what the skeleton skipped, the
+// scene's first defect of general position).
+class Inconsistent_shadows : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit Inconsistent_shadows(const std::string& what) : Error(Error_kind::not_supported, what) {}
 };
 
 struct Shadow_region {
@@ -70,6 +71,9 @@ struct Arrangement_counts {
   std::size_t traces = 0;                           // trace curves inserted
   std::size_t vertices = 0, edges = 0, faces = 0;   // before the filter
   std::size_t kept_edges = 0;                       // edges that bound differently labelled faces
+  // The paper's gain3 = (e - f) / e: e the edges of the arrangement, f the edges the crossing
+  // filter keeps (0 for an empty arrangement).
+  double gain3() const { return edges ? double(edges - kept_edges) / double(edges) : 0.0; }
 };
 
 struct Shadow_layer {
@@ -103,15 +107,29 @@ struct Shadow_result {
   // The exact map of each layer (same order as `layers`): faces labelled with Label values
   // (umbra 0, penumbra 1, full 2), for exact point queries (Plane_arrangement::labels_at).
   std::vector<Plane_arrangement> maps;
+  // Warnings for the user (not in result.json): shadows_of_scene (pipeline.h) adds the one about
+  // degenerate configurations the skeleton skipped.
+  std::vector<std::string> warnings;
+
+  // gain3 of arrangement (a) or (b) over every light of the result: (sum of edges - sum of kept
+  // edges) / sum of edges (the benchmarks' gain3_a, gain3_b; one light: its Arrangement_counts::gain3).
+  double gain3_a() const;
+  double gain3_b() const;
 };
 
 // A window containing every object's orthogonal projection and every bounded region that is not
 // fully lit, with a margin of 10 % on each side, rounded outward to multiples of 1/64.
 Window default_window(const View_classifier& classifier);
 
-// Steps 2 and 3 on a computed skeleton. Throws std::invalid_argument on a degenerate input the
-// arrangements cannot represent (the message names it), std::logic_error on an internal
-// inconsistency (a face the classifier finds on a boundary).
+// Steps 2 and 3 on a computed skeleton, as named stages (src/shadows.cpp; docs/architecture.md):
+// traces, trim, side marks, arrangements (a) and (b), crossing filter, map, verify, combine; the
+// seconds of each land in Shadow_result::timings under the same names as always ("traces",
+// "trim", "side_marks", "arrangement_a", "filter_a", "arrangement_b", "filter_b", "map",
+// "verify", "output", "combined"). Options are taken as given: shadows_of_scene (pipeline.h)
+// validates them for every caller. Throws penumbra::Error: not_supported for a degenerate input
+// the arrangements cannot represent (the message names it) and Inconsistent_shadows when the
+// self-check fails; bad_input for an empty window or a light out of range; internal for an
+// inconsistency of penumbra itself (a face the classifier finds on a boundary).
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& skeleton, const View_classifier& classifier,
                               const Shadow_options& options);
 
@@ -120,11 +138,8 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& skeleton, cons
 // degenerate and the scene's defects of general position (first one of each, and how many).
 std::string inconsistency_message(const Scene& scene, const Skeleton& skeleton, const Inconsistent_shadows& e);
 
-// result.json (docs/shadows.md). `exact` adds the exact curve data (coefficients, algebraic end points).
+// result.json (docs/shadows.md), with the exact curve data (coefficients, algebraic end points)
+// of every boundary (src/shadows_json.cpp). Pictures of a result: shadows_drawing.h.
 std::string shadows_to_json(const Shadow_result& result);
-
-// The picture of one layer ("*" by default): the three regions and, when `curves` is set and the
-// layer kept them, the edges of arrangements (a) (red) and (b) (blue) and the kept boundaries.
-Drawing shadows_drawing(const Shadow_result& result, const std::string& layer = "*", bool curves = false);
 
 }  // namespace penumbra

@@ -1,17 +1,24 @@
 // penumbra: the command-line tool. Parses arguments and calls the library; nothing else.
+// Errors: every failure is a penumbra::Error (error.h) mapped once, in main, to the exit status
+// (exit_status: 2 for bad input, usage and not supported, 1 for an internal error).
+#include "penumbra/error.h"
+#include "penumbra/files.h"
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
+#include "penumbra/limits.h"
+#include "penumbra/pipeline.h"
 #include "penumbra/progress.h"
 #include "penumbra/raster.h"
 #include "penumbra/scene.h"
 #include "penumbra/shadows.h"
+#include "penumbra/shadows_drawing.h"
 #include "penumbra/skeleton.h"
 #include "penumbra/view.h"
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -27,7 +34,7 @@ namespace {
 const char* kUsage = R"(penumbra -- exact umbra, penumbra and full-light regions cast on a plane
 
 usage:
-  penumbra classify SCENE [--points FILE] [-o FILE]
+  penumbra classify SCENE [--points FILE|-] [-o FILE]
       classify plane points (lines "x y", exact decimals or fractions; from FILE or stdin);
       prints "x y COMBINED NAME=LABEL ..." per point
   penumbra raster SCENE --window X0 Y0 X1 Y1 --size W [H] [--light NAME] [--threads N] -o OUT.png
@@ -47,11 +54,13 @@ usage:
       exact shadows of the built-in scene (four triangles, one of them the light)
 
 Labels: umbra, penumbra, full, penumbra/full (exactly on the penumbra/full-light boundary).
-Exit status: 0 success, 2 bad input or usage (message on stderr, no output file written).
+Exit status: 0 success, 2 bad input, usage or an unsupported scene (message on stderr, no
+output file written), 1 internal error.
 )";
 
-struct Usage_error : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// A bad command line: a bad-input Error, printed with a pointer to --help.
+struct Usage_error : Error {
+  explicit Usage_error(const std::string& what) : Error(Error_kind::bad_input, what) {}
 };
 
 // Minimal argument scanner: positional arguments and --options with a fixed number of values.
@@ -109,6 +118,29 @@ Rational to_rational(const std::string& s, const std::string& what) {
   }
 }
 
+// --threads N: 0 (every core) or 1 .. limits::max_threads.
+int to_threads(const std::string& s) {
+  const int t = to_int(s, "--threads");
+  if (t < 0 || t > limits::max_threads)
+    throw Usage_error("--threads: " + s + " is not 0 (every core) or 1 .. " + std::to_string(limits::max_threads));
+  return t;
+}
+
+// --tolerance T: a positive number (the pipeline checks it against the window).
+double to_tolerance(const std::string& s) {
+  const Rational tr = to_rational(s, "--tolerance");
+  if (!(tr > 0)) throw Usage_error("--tolerance: must be positive");
+  // The nearest double of a decimal (CGAL::to_double may be one ulp off); fractions as converted.
+  double t = 0;
+  try {
+    t = s.find('/') == std::string::npos ? std::stod(s) : CGAL::to_double(tr);
+  } catch (const std::out_of_range&) {
+    throw Usage_error("--tolerance: '" + s + "' is out of the range of double-precision numbers");
+  }
+  if (!std::isfinite(t) || !(t > 0)) throw Usage_error("--tolerance: '" + s + "' is out of the range of double-precision numbers");
+  return t;
+}
+
 void print_warnings(const Scene& s) {
   for (const auto& w : s.warnings) std::cerr << w << "\n";
 }
@@ -119,33 +151,13 @@ int light_position(const Scene& scene, const std::string& name) {
   return i;
 }
 
-std::string classify_lines(const View_classifier& vc, std::istream& in, const std::string& src) {
+std::string classify_points(const View_classifier& vc, const std::vector<Plane_point>& pts) {
   const Scene& scene = vc.scene();
-  std::vector<std::pair<std::string, std::string>> text;
-  std::vector<std::pair<Rational, Rational>> pts;
-  std::string line;
-  int no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line = line.substr(0, hash);
-    std::istringstream ls(line);
-    std::string xs, ys, extra;
-    if (!(ls >> xs)) continue;
-    if (!(ls >> ys) || (ls >> extra))
-      throw Scene_error(src + ":" + std::to_string(no) + ": expected two numbers \"x y\"");
-    try {
-      pts.emplace_back(parse_rational(xs), parse_rational(ys));
-    } catch (const std::invalid_argument& e) {
-      throw Scene_error(src + ":" + std::to_string(no) + ": " + e.what());
-    }
-    text.emplace_back(xs, ys);
-  }
   std::ostringstream out;
   const auto lights = scene.light_indices();
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    const Classification c = vc.classify(pts[k].first, pts[k].second);
-    out << text[k].first << " " << text[k].second << " " << label_name(c.combined);
+  for (const Plane_point& p : pts) {
+    const Classification c = vc.classify(p.x, p.y);
+    out << p.x_text << " " << p.y_text << " " << label_name(c.combined);
     for (std::size_t i = 0; i < lights.size(); ++i)
       out << " " << scene.objects[lights[i]].name << "=" << label_name(c.per_light[i]);
     out << "\n";
@@ -159,14 +171,8 @@ int cmd_classify(int argc, char** argv) {
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
   View_classifier vc(scene);
-  std::string out;
-  if (const std::string* f = opt1(a, "--points")) {
-    std::ifstream in(*f);
-    if (!in) throw Scene_error(*f + ": cannot open the points file");
-    out = classify_lines(vc, in, *f);
-  } else {
-    out = classify_lines(vc, std::cin, "<stdin>");
-  }
+  const std::string* f = opt1(a, "--points");
+  const std::string out = classify_points(vc, read_points(f ? *f : std::string("-")));
   if (const std::string* o = opt1(a, "-o"))
     write_file_atomically(*o, out);
   else
@@ -189,7 +195,7 @@ Raster_options window_options(const Args& a) {
   o.height = s->second.size() > 1 ? to_int(s->second[1], "--size") : o.width;
   if (o.width <= 0 || o.height <= 0 || o.width > 20000 || o.height > 20000)
     throw Usage_error("--size: width and height must be between 1 and 20000");
-  if (const std::string* t = opt1(a, "--threads")) o.threads = to_int(*t, "--threads");
+  if (const std::string* t = opt1(a, "--threads")) o.threads = to_threads(*t);
   return o;
 }
 
@@ -265,7 +271,7 @@ int cmd_skeleton(int argc, char** argv) {
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
   Skeleton_options so;
-  if (const std::string* t = opt1(a, "--threads")) so.threads = to_int(*t, "--threads");
+  if (const std::string* t = opt1(a, "--threads")) so.threads = to_threads(*t);
   so.classical = a.options.count("--classical") > 0;
   const bool brute = a.options.count("--brute-force") > 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -317,48 +323,36 @@ struct Shadow_files {
   bool full_skeleton = false;
 };
 
-// Skeleton, then shadows; writes the files only once everything is computed.
-Shadow_result run_shadows(const Scene& scene, Shadow_options so, int threads, const Shadow_files& files) {
-  Skeleton_options sko;
-  sko.threads = threads;
-  sko.scope = files.full_skeleton ? Skeleton_scope::full : Skeleton_scope::shadows;
-  sko.light = so.light;  // --light: the skeleton of that light's shadows only
-  so.keep_arrangement_curves = files.curves;
+// The pipeline (shadows_of_scene), then every output at once, all or nothing.
+Shadow_result run_shadows(const Scene& scene, Pipeline_options po, const Shadow_files& files) {
+  po.full_skeleton = files.full_skeleton;
+  po.keep_arrangement_curves = files.curves;
   // On a terminal, say what is being computed (long runs take minutes).
   const bool tty = stderr_is_terminal();
   const auto t_start = std::chrono::steady_clock::now();
-  const auto say = [&](const std::string& what) {
-    if (!tty) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    std::fprintf(stderr, "\r\033[K[%7.1f s] %s", s, what.c_str());
-    std::fflush(stderr);
-  };
-  so.progress = say;
-  say("skeleton of " + std::to_string(scene.objects.size()) + " objects");
-  const auto t0 = std::chrono::steady_clock::now();
-  const Skeleton sk = compute_skeleton(scene, sko);
-  const double t_skel = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  View_classifier vc(scene);
+  if (tty)
+    po.progress = [&](const std::string& what) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      std::fprintf(stderr, "\r\033[K[%7.1f s] %s", s, what.c_str());
+      std::fflush(stderr);
+    };
   Shadow_result res;
   try {
-    res = compute_shadows(scene, sk, vc, so);
-  } catch (const std::invalid_argument& e) {
-    throw Scene_error(scene.source + ": " + e.what());
-  } catch (const Inconsistent_shadows& e) {
-    throw Scene_error(inconsistency_message(scene, sk, e));  // names what causes it
+    res = shadows_of_scene(scene, po);
+  } catch (...) {
+    if (tty) std::fprintf(stderr, "\r\033[K");
+    throw;
   }
-  if (!sk.degeneracies.empty())
-    std::cerr << scene.source << ": warning: the skeleton skipped " << sk.degeneracies.size()
-              << " degenerate configuration(s) (first: " << sk.degeneracies[0].kind << ": " << sk.degeneracies[0].description
-              << "); the result passed the self-check on a 40 x 40 grid\n";
-  res.timings.insert(res.timings.begin(), {"skeleton", t_skel});
+  for (const std::string& w : res.warnings) std::cerr << w << "\n";
   if (tty) std::fprintf(stderr, "\r\033[K");
-  const std::string json = shadows_to_json(res);
-  const std::string layer = res.layers.back().light;
-  const Drawing d = shadows_drawing(res, so.light >= 0 ? res.layers.front().light : layer, files.curves);
-  if (!files.json.empty()) write_file_atomically(files.json, json);
-  if (!files.svg.empty()) write_svg(d, files.svg);
-  if (!files.png.empty()) write_png(d, files.png);
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!files.json.empty()) out.emplace_back(files.json, shadows_to_json(res));
+  if (!files.svg.empty() || !files.png.empty()) {
+    const Drawing d = shadows_drawing(res, po.light >= 0 ? res.layers.front().light : res.layers.back().light, files.curves);
+    if (!files.svg.empty()) out.emplace_back(files.svg, drawing_to_svg(d));
+    if (!files.png.empty()) out.emplace_back(files.png, drawing_to_png(d));
+  }
+  write_files_atomically(out);
   return res;
 }
 
@@ -400,27 +394,21 @@ int cmd_shadows(int argc, char** argv) {
   files.full_skeleton = a.options.count("--full-skeleton") > 0;
   if (files.json.empty() && files.svg.empty() && files.png.empty())
     throw Usage_error("shadows needs an output: -o RESULT.json, --svg or --png");
-  Shadow_options so;
+  Pipeline_options po;
   if (a.options.count("--window")) {
     const auto& v = a.options.at("--window");
     Window w{to_rational(v[0], "--window"), to_rational(v[1], "--window"), to_rational(v[2], "--window"),
              to_rational(v[3], "--window")};
     if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw Usage_error("--window: need X0 < X1 and Y0 < Y1");
-    so.window = w;
+    po.window = w;
   }
-  if (const std::string* t = opt1(a, "--tolerance")) {
-    const Rational tr = to_rational(*t, "--tolerance");
-    if (!(tr > 0)) throw Usage_error("--tolerance: must be positive");
-    // The nearest double of a decimal (CGAL::to_double may be one ulp off); fractions as converted.
-    so.tolerance = t->find('/') == std::string::npos ? std::stod(*t) : CGAL::to_double(tr);
-  }
-  int threads = 0;
-  if (const std::string* t = opt1(a, "--threads")) threads = to_int(*t, "--threads");
+  if (const std::string* t = opt1(a, "--tolerance")) po.tolerance = to_tolerance(*t);
+  if (const std::string* t = opt1(a, "--threads")) po.threads = to_threads(*t);
+  validate_pipeline_options(po);  // before reading the scene: a bad option costs nothing
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
-  if (const std::string* l = opt1(a, "--light")) so.light = light_position(scene, *l);
-  if (scene.light_indices().empty()) throw Scene_error(scene.source + ": the scene has no light (set \"light\": true on an object)");
-  const Shadow_result res = run_shadows(scene, so, threads, files);
+  if (const std::string* l = opt1(a, "--light")) po.light = light_position(scene, *l);
+  const Shadow_result res = run_shadows(scene, po, files);
   print_shadow_summary(res, files);
   return 0;
 }
@@ -446,11 +434,11 @@ int cmd_demo(int argc, char** argv) {
   Shadow_files files{dir + "/result.json", dir + "/shadows.svg", dir + "/shadows.png", true};
   std::cout << "penumbra demo: scene " << scene_path << " (" << scene.objects.size() << " objects, light '"
             << scene.objects[scene.light_indices()[0]].name << "')\n";
-  const Shadow_result res = run_shadows(scene, Shadow_options(), 0, files);
+  const Shadow_result res = run_shadows(scene, Pipeline_options(), files);
   print_shadow_summary(res, files);
   View_classifier vc(scene);
   std::istringstream pts("0 0\n-2 -4\n3 2\n8 8\n");
-  std::cout << "exact classification of four points:\n" << classify_lines(vc, pts, "demo points");
+  std::cout << "exact classification of four points:\n" << classify_points(vc, read_points(pts, "demo points"));
   return 0;
 }
 
@@ -481,15 +469,16 @@ int main(int argc, char** argv) {
     throw Usage_error("unknown command '" + cmd + "'");
   } catch (const Usage_error& e) {
     std::cerr << "penumbra: error: " << e.what() << "\n(see 'penumbra --help')\n";
-    return 2;
+    return exit_status(e.kind());
+  } catch (const Error& e) {
+    std::cerr << (e.kind() == Error_kind::internal ? "penumbra: internal error: " : "penumbra: error: ") << e.what() << "\n";
+    return exit_status(e.kind());
   } catch (const Scene_error& e) {
+    // Bad input (scene.h's Scene_error, until it derives from Error).
     std::cerr << "penumbra: error: " << e.what() << "\n";
-    return 2;
-  } catch (const Output_error& e) {
-    std::cerr << "penumbra: error: " << e.what() << "\n";
-    return 2;
+    return exit_status(Error_kind::bad_input);
   } catch (const std::exception& e) {
     std::cerr << "penumbra: internal error: " << e.what() << "\n";
-    return 1;
+    return exit_status(Error_kind::internal);
   }
 }

@@ -5,8 +5,13 @@
 // decimal or fraction it spells ("0.1", "1/3"). Bad input raises ValueError with the message the
 // CLI prints (file, object, problem; for a scene out of general position, what the skeleton
 // skipped and the first defect); the long computations release the GIL.
+// Errors: penumbra::Error (error.h) is mapped once, by the translator in NB_MODULE: bad input and
+// not supported raise ValueError, internal errors RuntimeError.
+#include "penumbra/error.h"
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
+#include "penumbra/limits.h"
+#include "penumbra/pipeline.h"
 #include "penumbra/shadows.h"
 #include "penumbra/skeleton.h"
 #include "penumbra/view.h"
@@ -44,14 +49,14 @@ Rational exact(const nb::handle& v, const char* what) {
   if (nb::isinstance<nb::int_>(v)) return penumbra::parse_rational(text_of(v));
   if (nb::isinstance<nb::float_>(v)) {
     const double d = nb::cast<double>(v);
-    if (!std::isfinite(d)) throw std::invalid_argument(std::string(what) + ": not a finite number");
+    if (!std::isfinite(d)) throw penumbra::Error(penumbra::Error_kind::bad_input, std::string(what) + ": not a finite number");
     return Rational(d);  // exact: every double is a dyadic rational
   }
   if (nb::isinstance<nb::str>(v)) {
     try {
       return penumbra::parse_rational(text_of(v));
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string(what) + ": " + e.what());
+      throw penumbra::Error(penumbra::Error_kind::bad_input, std::string(what) + ": " + e.what());
     }
   }
   if (nb::hasattr(v, "numerator") && nb::hasattr(v, "denominator")) {  // fractions.Fraction
@@ -84,7 +89,9 @@ std::vector<std::string> light_names(const Scene& s) {
 int light_position(const Scene& s, const std::optional<std::string>& name) {
   if (!name) return -1;
   const int i = s.light_position(*name);
-  if (i < 0) throw std::invalid_argument(s.source + ": no light named '" + *name + "' (lights: " + s.light_names() + ")");
+  if (i < 0)
+    throw penumbra::Error(penumbra::Error_kind::bad_input,
+                          s.source + ": no light named '" + *name + "' (lights: " + s.light_names() + ")");
   return i;
 }
 
@@ -102,37 +109,30 @@ nb::dict classify(Py_scene& ps, const nb::handle& x, const nb::handle& y) {
 nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& window, double tolerance,
                    const std::optional<std::string>& light, int threads, bool full_skeleton) {
   const Scene& scene = ps.scene;
-  if (scene.light_indices().empty()) throw std::invalid_argument(scene.source + ": the scene has no light");
-  penumbra::Shadow_options so;
-  so.light = light_position(scene, light);
-  if (tolerance < 0) throw std::invalid_argument("tolerance: must be positive (0: the default)");
-  so.tolerance = tolerance;
+  penumbra::Pipeline_options po;
+  po.light = light_position(scene, light);
+  po.tolerance = tolerance;
+  po.threads = threads;
+  po.full_skeleton = full_skeleton;
   if (window) {
-    if (window->size() != 4) throw std::invalid_argument("window: four numbers [x0, y0, x1, y1] are needed");
-    penumbra::Window w{exact((*window)[0], "window x0"), exact((*window)[1], "window y0"), exact((*window)[2], "window x1"),
-                       exact((*window)[3], "window y1")};
-    if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw std::invalid_argument("window: need x0 < x1 and y0 < y1");
-    so.window = w;
+    if (window->size() != 4)
+      throw penumbra::Error(penumbra::Error_kind::bad_input, "window: four numbers [x0, y0, x1, y1] are needed");
+    po.window = penumbra::Window{exact((*window)[0], "window x0"), exact((*window)[1], "window y0"),
+                                 exact((*window)[2], "window x1"), exact((*window)[3], "window y1")};
   }
-  const penumbra::View_classifier& vc = ps.classifier();
+  penumbra::validate_pipeline_options(po);  // with the GIL: a bad option costs nothing
   std::string text;
   {
     nb::gil_scoped_release release;
-    penumbra::Skeleton_options sko;
-    sko.threads = threads;
-    sko.scope = full_skeleton ? penumbra::Skeleton_scope::full : penumbra::Skeleton_scope::shadows;
-    sko.light = so.light;
-    const penumbra::Skeleton sk = penumbra::compute_skeleton(scene, sko);
-    try {
-      text = penumbra::shadows_to_json(penumbra::compute_shadows(scene, sk, vc, so));
-    } catch (const penumbra::Inconsistent_shadows& e) {
-      throw penumbra::Scene_error(penumbra::inconsistency_message(scene, sk, e));  // names what causes it
-    }
+    text = penumbra::shadows_to_json(penumbra::shadows_of_scene(scene, po));
   }
   return json_loads(text);
 }
 
 nb::object skeleton(Py_scene& ps, int threads, bool classical) {
+  if (threads < 0 || threads > penumbra::limits::max_threads)
+    throw penumbra::Error(penumbra::Error_kind::bad_input, "threads: " + std::to_string(threads) + " is not 0 (every core) or 1 .. " +
+                                                               std::to_string(penumbra::limits::max_threads));
   std::string text;
   {
     nb::gil_scoped_release release;
@@ -151,7 +151,9 @@ NB_MODULE(penumbra, m) {
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
       std::rethrow_exception(p);
-    } catch (const penumbra::Scene_error& e) {
+    } catch (const penumbra::Error& e) {
+      PyErr_SetString(e.kind() == penumbra::Error_kind::internal ? PyExc_RuntimeError : PyExc_ValueError, e.what());
+    } catch (const penumbra::Scene_error& e) {  // bad input (until scene.h's Scene_error derives from Error)
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });

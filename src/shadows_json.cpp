@@ -1,0 +1,190 @@
+// result.json (shadows.h, docs/shadows.md): the writer of a Shadow_result.
+#include "penumbra/shadows.h"
+
+#include "json_tree.h"
+
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cmath>
+
+namespace penumbra {
+
+namespace {
+
+// A streaming writer for the large parts of result.json (polylines, rings, exact end points):
+// building them as a JSON tree cost more than computing them. Doubles in the shortest form that
+// reads back exactly; strings escaped.
+class Json_out {
+ public:
+  std::string s;
+  void raw(const char* t) { s += t; }
+  void str(const std::string& t) { s += detail::json_string(t); }
+  void num(double v) {
+    if (!std::isfinite(v)) {
+      s += "null";
+      return;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, r.ptr);
+  }
+  void point(const std::array<double, 2>& p) {
+    s += '[';
+    num(p[0]);
+    s += ',';
+    num(p[1]);
+    s += ']';
+  }
+  void points(const Polyline_2& pl, bool close) {
+    s += '[';
+    for (std::size_t i = 0; i < pl.size(); ++i) {
+      if (i) s += ',';
+      point(pl[i]);
+    }
+    if (close && !pl.empty()) {
+      s += ',';
+      point(pl.front());  // GeoJSON rings are closed
+    }
+    s += ']';
+  }
+  void coordinate(const Exact_coordinate& c) {
+    raw("{\"polynomial\":[");
+    for (std::size_t i = 0; i < c.polynomial.size(); ++i) {
+      if (i) s += ',';
+      str(c.polynomial[i]);
+    }
+    raw("],\"interval\":[");
+    str(c.lo);
+    s += ',';
+    str(c.hi);
+    raw("],\"approx\":");
+    num(c.approx);
+    s += '}';
+  }
+  void curves(const std::vector<Shadow_boundary_curve>& cs) {
+    s += '[';
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      const Shadow_boundary_curve& c = cs[k];
+      raw(k ? ",\n{" : "\n{");
+      raw("\"type\":");
+      str(c.conic ? "conic" : "segment");
+      // The side where the light is locally more visible: "+" where the polynomial is positive.
+      raw(",\"lit_side\":");
+      raw(c.lit_side > 0 ? "\"+\"" : c.lit_side < 0 ? "\"-\"" : "null");
+      raw(",\"conic\":[");
+      for (int i = 0; i < 6; ++i) {
+        if (i) s += ',';
+        str(to_string(c.coefficients[i]));
+      }
+      raw("],\"source\":{\"x\":");
+      coordinate(c.source[0]);
+      raw(",\"y\":");
+      coordinate(c.source[1]);
+      raw("},\"target\":{\"x\":");
+      coordinate(c.target[0]);
+      raw(",\"y\":");
+      coordinate(c.target[1]);
+      raw("},\"source_approx\":");
+      point({c.source[0].approx, c.source[1].approx});
+      raw(",\"target_approx\":");
+      point({c.target[0].approx, c.target[1].approx});
+      raw(",\"polyline\":");
+      points(c.polyline, false);
+      s += '}';
+    }
+    s += ']';
+  }
+};
+
+nlohmann::json counts_json(const Arrangement_counts& c) {
+  return {{"traces", c.traces}, {"vertices", c.vertices}, {"edges", c.edges}, {"faces", c.faces}, {"kept_edges", c.kept_edges}};
+}
+
+}  // namespace
+
+std::string shadows_to_json(const Shadow_result& r) {
+  Json_out o;
+  o.raw("{\"format\":\"penumbra-shadows-1\",\n\"window\":[");
+  const Rational* w[4] = {&r.window.x0, &r.window.y0, &r.window.x1, &r.window.y1};
+  for (int i = 0; i < 4; ++i) {
+    if (i) o.raw(",");
+    o.num(CGAL::to_double(*w[i]));
+  }
+  o.raw("],\n\"window_exact\":[");
+  for (int i = 0; i < 4; ++i) {
+    if (i) o.raw(",");
+    o.str(to_string(*w[i]));
+  }
+  o.raw("],\n\"tolerance\":");
+  o.num(r.tolerance);
+  o.raw(",\n\"regions\":[");
+  bool first = true;
+  nlohmann::json layers = nlohmann::json::array();
+  for (const Shadow_layer& L : r.layers) {
+    for (const Shadow_region& reg : L.regions) {
+      o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
+      first = false;
+      o.str(L.light);
+      o.raw(",\"kind\":");
+      o.str(label_name(reg.kind));
+      o.raw(",\"geometry\":{\"type\":\"MultiPolygon\",\"coordinates\":[");
+      for (std::size_t p = 0; p < reg.polygons.size(); ++p) {
+        if (p) o.raw(",");
+        o.raw("[");
+        for (std::size_t k = 0; k < reg.polygons[p].size(); ++k) {
+          if (k) o.raw(",");
+          o.points(reg.polygons[p][k], true);
+        }
+        o.raw("]");
+      }
+      o.raw("]}}");
+    }
+  }
+  o.raw("],\n\"boundaries\":[");
+  first = true;
+  for (const Shadow_layer& L : r.layers) {
+    const std::pair<const char*, const std::vector<Shadow_boundary_curve>*> kinds[3] = {
+        {"umbra-penumbra", &L.umbra_penumbra}, {"penumbra-full", &L.penumbra_full}, {"umbra-full", &L.umbra_full}};
+    for (const auto& [kind, cs] : kinds) {
+      if (cs == &L.umbra_full && cs->empty()) continue;
+      o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
+      first = false;
+      o.str(L.light);
+      o.raw(",\"kind\":");
+      o.str(kind);
+      o.raw(",\"curves\":");
+      o.curves(*cs);
+      o.raw("}");
+    }
+    nlohmann::json s;
+    s["light"] = L.light;
+    if (L.light != "*") {
+      s["arcs_a"] = L.arcs_a;
+      s["arcs_b"] = L.arcs_b;
+      s["traces_before_trim_a"] = L.traces_before_trim_a;
+      s["traces_before_trim_b"] = L.traces_before_trim_b;
+      s["arrangement_a"] = counts_json(L.a);
+      s["arrangement_b"] = counts_json(L.b);
+      s["gain3_a"] = L.a.gain3();
+      s["gain3_b"] = L.b.gain3();
+      if (r.skeleton_arcs && r.skeleton_full) {
+        s["gain2_a"] = double(r.skeleton_arcs - L.arcs_a) / double(r.skeleton_arcs);
+        s["gain2_b"] = double(r.skeleton_arcs - L.arcs_b) / double(r.skeleton_arcs);
+      }
+    }
+    s["map"] = counts_json(L.map);
+    s["boundary_curves"] = {{"umbra-penumbra", L.umbra_penumbra.size()}, {"penumbra-full", L.penumbra_full.size()}, {"umbra-full", L.umbra_full.size()}};
+    layers.push_back(std::move(s));
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& [name, s] : r.timings) timings[name] = s;
+  const nlohmann::json stats = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs},
+                                {"skeleton_scope", r.skeleton_full ? "full" : "shadows"}, {"layers", layers}, {"seconds", timings}};
+  o.raw("],\n\"stats\":");
+  o.s += stats.dump(1);
+  o.raw("}\n");
+  return std::move(o.s);
+}
+
+}  // namespace penumbra
