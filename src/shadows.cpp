@@ -57,11 +57,13 @@ std::string point_text(const Rational& x, const Rational& y) {
   return os.str();
 }
 
-// A face sample must not lie on a boundary the arrangement lacks.
+// A face sample must not lie on a boundary the arrangement lacks: the boundary is missing, as
+// when the self-check fails (a degenerate input the skeleton does not handle, or a bug), so it
+// is reported the same way, as Inconsistent_shadows.
 int checked(Label l, const Rational& x, const Rational& y, const char* what) {
   if (l == Label::penumbra_full)
-    throw Error(Error_kind::internal, std::string("shadows: the sample point ") + point_text(x, y) + " of a face of " + what +
-                           " lies on a penumbra/full-light boundary that is not in the arrangement");
+    throw Inconsistent_shadows(std::string("shadows: the sample point ") + point_text(x, y) + " of a face of " + what +
+                               " lies on a penumbra/full-light boundary that is not in the arrangement");
   return static_cast<int>(l);
 }
 

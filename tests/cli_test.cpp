@@ -143,3 +143,96 @@ TEST(Cli, ShadowsRejectsBadInputWithoutWriting) {
   EXPECT_NE(r.err.find("single_occluder.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("general position"), std::string::npos) << r.err;
 }
+
+// Every output of one command is written all or nothing (issue 14): a picture that cannot be
+// written leaves no result.json either, and no temporary file.
+TEST(Cli, ShadowsOutputsAreAllOrNothing) {
+  const std::string d = penumbra::testing::temp_dir();
+  const std::string scene = penumbra::testing::data("four_triangles.json");
+  for (const std::string& bad : {"-o " + d + "/r.json --svg " + d + "/r.svg --png " + d + "/missing_dir/x.png",
+                                 "-o " + d + "/r.json --png " + d + "/r.png --svg " + d + "/missing_dir/x.svg",
+                                 "-o " + d + "/missing_dir/r.json --png " + d + "/r.png --svg " + d + "/r.svg"}) {
+    const auto r = run_cli("shadows " + scene + " " + bad);
+    EXPECT_EQ(r.status, 2) << bad << "\n" << r.err;
+    EXPECT_NE(r.err.find("missing_dir"), std::string::npos) << r.err;
+    for (const auto& e : std::filesystem::directory_iterator(d)) ADD_FAILURE() << bad << ": left behind: " << e.path();
+  }
+  const auto ok = run_cli("shadows " + scene + " -o " + d + "/r.json --svg " + d + "/r.svg --png " + d + "/r.png");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  for (const char* f : {"/r.json", "/r.svg", "/r.png"}) EXPECT_TRUE(std::filesystem::exists(d + f)) << f;
+  // The same path for two outputs is refused, and the earlier file stays as it was.
+  const auto before = std::filesystem::file_size(d + "/r.json");
+  const auto twice = run_cli("shadows " + scene + " -o " + d + "/r.json --svg " + d + "/r.json");
+  EXPECT_EQ(twice.status, 2) << twice.err;
+  EXPECT_EQ(std::filesystem::file_size(d + "/r.json"), before);
+}
+
+// Bad options: exit 2, a message naming the option and the bound, no file written.
+TEST(Cli, ShadowsRejectsBadOptions) {
+  const std::string d = penumbra::testing::temp_dir();
+  const std::string out = d + "/r.json", png = d + "/r.png";
+  const std::string scene = penumbra::testing::data("four_triangles.json") + " -o " + out + " --png " + png;
+  const std::pair<std::string, std::string> cases[] = {
+      {"--threads -3", "--threads: -3 is not 0 (every core) or 1 .. 1024"},
+      {"--threads 100000", "--threads: 100000"},
+      {"--threads x", "--threads"},
+      {"--tolerance 1e-12", "tolerance: 1e-12 is below 1e-07 of the window's diagonal"},
+      {"--tolerance 1e-300", "below 1e-07 of the window's diagonal"},
+      {"--tolerance 1e99999", "--tolerance: '1e99999' is out of the range"},
+      {"--tolerance 1e-400", "--tolerance: '1e-400' is out of the range"},
+      {"--tolerance 0", "--tolerance: must be positive"},
+      {"--window -1 -1 1 -1", "X0 < X1 and Y0 < Y1"},
+      {"--window 0 0 1e30 1", "window: x1 = 1e+30 is outside the coordinate range"},
+      {"--window 0 0 1e308 1", "window: x1 = 1e+308 is outside the coordinate range"},
+      {"--window 0 0 1 1e-400", "window: y1"},
+      {"--window 0 0 1 1e-7", "window: the height 1e-07 is below 1e-06 of the window's size"},
+      {"--window -8 -100000 8 100000", "drawing: the window's aspect ratio"},
+  };
+  for (const auto& [opt, words] : cases) {
+    const auto r = run_cli("shadows " + scene + " " + opt);
+    EXPECT_EQ(r.status, 2) << opt << "\n" << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << opt << "\n" << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << opt << "\n" << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << opt;
+    EXPECT_FALSE(std::filesystem::exists(png)) << opt;
+  }
+  for (const std::string& cmd : {"raster " + penumbra::testing::data("four_triangles.json") + " --window -1 -1 1 1 --size 4 --threads -1 -o " + png,
+                                 "skeleton " + penumbra::testing::data("four_triangles.json") + " --threads -1 -o " + out}) {
+    const auto r = run_cli(cmd);
+    EXPECT_EQ(r.status, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("--threads: -1"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out) || std::filesystem::exists(png)) << cmd;
+  }
+}
+
+// A scene out of general position is refused as not supported (exit 2, naming the cause), also
+// when the missing boundary shows as a face sample on it (window -6 -6 6 6: exit 1 before).
+TEST(Cli, SceneOutOfGeneralPositionIsExit2WithAnyWindow) {
+  const std::string d = penumbra::testing::temp_dir();
+  const auto r = run_cli("shadows " + penumbra::testing::data("single_occluder.json") + " --window -6 -6 6 6 -o " + d + "/r.json");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("not in general position"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/r.json"));
+}
+
+TEST(Cli, ClassifyReadsPointsFromAFileOrStandardInput) {
+  const std::string d = penumbra::testing::temp_dir();
+  { std::ofstream(d + "/p.txt") << "0 0\n7/2 1/3 # full\n"; }
+  const std::string want = "0 0 umbra L=umbra\n7/2 1/3 full L=full\n";
+  const auto f = run_cli("classify " + data("single_occluder.json") + " --points " + d + "/p.txt");
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_EQ(f.out, want);
+  const auto s = run_cli("classify " + data("single_occluder.json") + " --points -", "0 0\n7/2 1/3\n");
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_EQ(s.out, want);
+}
+
+TEST(Cli, ClassifyRefusesANulByteInThePointsFile) {
+  const std::string d = penumbra::testing::temp_dir();
+  { std::ofstream(d + "/p.txt", std::ios::binary) << std::string("0 0\n3 0\0 1\n7 7\n", 14); }
+  const auto r = run_cli("classify " + data("single_occluder.json") + " --points " + d + "/p.txt -o " + d + "/out.txt");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("p.txt:2: the file contains a NUL byte"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/out.txt"));
+}

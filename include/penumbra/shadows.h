@@ -127,9 +127,10 @@ Window default_window(const View_classifier& classifier);
 // "trim", "side_marks", "arrangement_a", "filter_a", "arrangement_b", "filter_b", "map",
 // "verify", "output", "combined"). Options are taken as given: shadows_of_scene (pipeline.h)
 // validates them for every caller. Throws penumbra::Error: not_supported for a degenerate input
-// the arrangements cannot represent (the message names it) and Inconsistent_shadows when the
-// self-check fails; bad_input for an empty window or a light out of range; internal for an
-// inconsistency of penumbra itself (a face the classifier finds on a boundary).
+// the arrangements cannot represent (the message names it) and Inconsistent_shadows when a
+// boundary is missing (the self-check fails, or a face's sample point lies on a penumbra/full
+// boundary the arrangement lacks); bad_input for an empty window or a light out of range;
+// internal for an inconsistency of penumbra itself.
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& skeleton, const View_classifier& classifier,
                               const Shadow_options& options);
 

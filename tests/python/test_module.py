@@ -174,5 +174,56 @@ class ShadowsTest(unittest.TestCase):
         self.assertIn("not in general position", msg)
 
 
+class OptionsTest(unittest.TestCase):
+    """The options of `shadows` are checked once, by the library's pipeline (pipeline.h): bad ones
+    raise ValueError naming the option, before any computation."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.scene = penumbra.read_scene(data("four_triangles.json"))
+
+    def assertBad(self, words, **kw):
+        with self.assertRaises(ValueError) as e:
+            self.scene.shadows(**kw)
+        self.assertIn(words, str(e.exception))
+
+    def test_threads(self):
+        self.assertBad("threads: -1", threads=-1)
+        self.assertBad("threads: 100000", threads=100000)
+        with self.assertRaises(ValueError):
+            self.scene.skeleton(threads=-1)
+        self.assertEqual(self.scene.shadows(threads=1)["format"], "penumbra-shadows-1")
+
+    def test_tolerance(self):
+        self.assertBad("tolerance", tolerance=float("nan"))
+        self.assertBad("tolerance", tolerance=float("inf"))
+        self.assertBad("tolerance", tolerance=-1.0)
+        # A floor relative to the window's diagonal (1e-7 of it).
+        self.assertBad("below 1e-07 of the window's diagonal", window=[-1, -1, 1, 1], tolerance=1e-12)
+        self.assertBad("below 1e-07 of the window's diagonal", tolerance=1e-300)  # the default window
+        r = self.scene.shadows(window=[-8, -8, 8, 8], tolerance=1e-4)
+        self.assertEqual(r["tolerance"], 1e-4)
+
+    def test_window(self):
+        self.assertBad("outside the coordinate range", window=[0, 0, 1e30, 1])
+        self.assertBad("outside the coordinate range", window=[0, 0, 1e308, 1])
+        self.assertBad("the height", window=[0, 0, 1, "1e-7"])
+        self.assertBad("window: y1", window=[0, 0, 1, "1e-400"])
+        self.assertBad("x0 < x1", window=[1, 0, 0, 1])
+        with self.assertRaises(ValueError):
+            self.scene.shadows(window=[0, 0, float("nan"), 1])
+
+
+class ErrorKindsTest(unittest.TestCase):
+    def test_readme_example_raises_value_error(self):
+        # The README's example scene is refused as not in general position (a not-supported
+        # scene): ValueError, as the README says, naming the scene and the cause.
+        scene = penumbra.read_scene(data("single_occluder.json"))
+        with self.assertRaises(ValueError) as e:
+            scene.shadows(window=[-6, -6, 6, 6], light="L")
+        self.assertIn("single_occluder.json", str(e.exception))
+        self.assertIn("general position", str(e.exception))
+
+
 if __name__ == "__main__":
     unittest.main()
