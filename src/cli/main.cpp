@@ -100,14 +100,15 @@ const std::string* opt1(const Args& a, const std::string& k) {
 }
 
 int to_int(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  int v = 0;
   try {
-    std::size_t n = 0;
-    const int v = std::stoi(s, &n);
-    if (n != s.size()) throw std::invalid_argument(s);
-    return v;
-  } catch (const std::exception&) {
-    throw Usage_error(what + ": '" + s + "' is not an integer");
+    v = std::stoi(s, &n);
+  } catch (const std::exception&) {  // not a number, or out of int's range
+    n = std::string::npos;
   }
+  if (n != s.size()) throw Usage_error(what + ": '" + s + "' is not an integer");
+  return v;
 }
 
 Rational to_rational(const std::string& s, const std::string& what) {
