@@ -122,10 +122,16 @@ nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& w
   }
   penumbra::validate_pipeline_options(po);  // with the GIL: a bad option costs nothing
   std::string text;
+  std::vector<std::string> warnings;
   {
     nb::gil_scoped_release release;
-    text = penumbra::shadows_to_json(penumbra::shadows_of_scene(scene, po));
+    penumbra::Shadow_result r = penumbra::shadows_of_scene(scene, po);
+    text = penumbra::shadows_to_json(r);
+    warnings = std::move(r.warnings);
   }
+  // What the CLI prints on standard error (degenerate configurations the skeleton skipped).
+  for (const std::string& w : warnings)
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, w.c_str(), 1) != 0) throw nb::python_error();
   return json_loads(text);
 }
 
