@@ -53,6 +53,7 @@ add_library(penumbra_lib
   src/arrangements.cpp
   src/shadows.cpp
   src/drawing.cpp
+  src/irradiance.cpp
 )
 target_include_directories(penumbra_lib PUBLIC include PRIVATE src)
 target_link_libraries(penumbra_lib PUBLIC CGAL::CGAL PNG::PNG Threads::Threads nlohmann_json::nlohmann_json ${PENUMBRA_MPFI_LIBRARY})
@@ -95,6 +96,7 @@ if(PENUMBRA_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test traces_test arc_traits_test arrangements_test shadows_test drawing_test cli_test)
+  list(APPEND PENUMBRA_TESTS irradiance_test)
   foreach(t ${PENUMBRA_TESTS})
     add_executable(${t} tests/${t}.cpp tests/test_support.cpp)
     target_link_libraries(${t} PRIVATE penumbra_lib GTest::gtest_main)

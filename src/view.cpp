@@ -507,6 +507,67 @@ void bound_region(Impl::Pair& p, const Rational& M) {
   }
 }
 
+// The objects in front of L at q whose projections meet the interior of proj(L) and have area
+// (the only ones that can hide area of L): `cands` are the classifier's candidates at q.
+template <class NT>
+std::vector<std::vector<P2<NT>>> front_projections(const Impl& impl, const Scene& scene, const Impl::Light& L,
+                                                   const std::vector<Candidate>& cands, const std::vector<P2<NT>>& P,
+                                                   const NT& qx, const NT& qy) {
+  std::vector<std::vector<P2<NT>>> fronts;
+  for (const Candidate& c : cands) {
+    const Impl::Pair& pr = L.pairs[c.pair];
+    // Inside the not-fully-lit region the object is in front and overlaps (view_test).
+    if (c.status != Region_status::inside && sgn(sep_value(pr, qx, qy)) >= 0) continue;  // not in front
+    std::vector<P2<NT>> Q = projection(impl, scene, pr.object, qx, qy);
+    if (Q.size() < 3) continue;  // edge-on: hides no area
+    if (c.status != Region_status::inside && overlap(P, Q) != Overlap::interior) continue;
+    fronts.push_back(std::move(Q));
+  }
+  return fronts;
+}
+
+// P (a convex polygon with area) minus the union of the convex polygons Qs: interior-disjoint
+// convex polygons with area (the pieces of P outside each Q in turn, as in `covered`).
+template <class NT>
+std::vector<std::vector<P2<NT>>> subtract(const std::vector<P2<NT>>& P, const std::vector<std::vector<P2<NT>>>& Qs) {
+  std::vector<std::vector<P2<NT>>> pieces{P}, next;
+  for (const auto& Q : Qs) {
+    next.clear();
+    for (const auto& A : pieces) {
+      std::vector<P2<NT>> rest = A;
+      for (auto [i, j] : sides(Q)) {
+        std::vector<P2<NT>> outside = clip(rest, Q[i], Q[j], -1);
+        if (dim(outside) == 2) next.push_back(std::move(outside));
+        rest = clip(rest, Q[i], Q[j], +1);
+        if (dim(rest) < 2) break;
+      }
+    }
+    pieces.swap(next);
+    if (pieces.empty()) break;
+  }
+  return pieces;
+}
+
+std::vector<Candidate> candidates_at(const Impl::Light& L, const Rational& x, const Rational& y) {
+  const Interval ix = to_interval(x), iy = to_interval(y);
+  CGAL::Protect_FPU_rounding<true> guard;
+  std::vector<Candidate> cands;
+  for (int i = 0; i < static_cast<int>(L.pairs.size()); ++i) {
+    const Region_status s = region_status(L.pairs[i], x, y, ix, iy);
+    if (s != Region_status::outside) cands.push_back({i, s});
+  }
+  return cands;
+}
+
+View_classifier::Image_point image_point(const P2<Rational>& p) { return {p.x, p.y}; }
+
+std::vector<View_classifier::Image_point> image_points(const std::vector<P2<Rational>>& v) {
+  std::vector<View_classifier::Image_point> out;
+  out.reserve(v.size());
+  for (const auto& p : v) out.push_back(image_point(p));
+  return out;
+}
+
 }  // namespace
 
 View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(scene.light_indices()), impl_(new Impl) {
@@ -642,6 +703,61 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
   }
   if (!occluded) return Local::fully;
   return covered(P, fronts) ? Local::hidden : Local::partly;
+}
+
+View_classifier::Light_view View_classifier::light_view(int light, const Rational& x, const Rational& y) const {
+  Light_view out;
+  out.label = classify_light(light, x, y);
+  const Impl::Light& L = impl_->lights.at(light);
+  const std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
+  out.light = image_points(P);
+  if (out.label == Label::full || out.label == Label::penumbra_full) return out;
+  for (const auto& Q : front_projections(*impl_, scene_, L, candidates_at(L, x, y), P, x, y))
+    out.fronts.push_back(image_points(Q));
+  return out;
+}
+
+View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const Rational& x, const Rational& y,
+                                                                bool force_exact) const {
+  Visible_pieces out;
+  out.label = classify_light(light, x, y);
+  if (out.label == Label::umbra) return out;
+  const Impl::Light& L = impl_->lights.at(light);
+  const bool partial = out.label == Label::penumbra;
+  const std::vector<Candidate> cands = partial ? candidates_at(L, x, y) : std::vector<Candidate>{};
+  if (!force_exact) {
+    try {
+      std::vector<std::vector<P2<Interval>>> pcs;
+      {
+        const Interval ix = to_interval(x), iy = to_interval(y);
+        CGAL::Protect_FPU_rounding<true> guard;
+        std::vector<P2<Interval>> P = projection(*impl_, scene_, L.object, ix, iy);
+        if (dim(P) < 2) return out;  // edge-on: no area
+        if (partial)
+          pcs = subtract(P, front_projections(*impl_, scene_, L, cands, P, ix, iy));
+        else
+          pcs.push_back(std::move(P));
+      }
+      for (const auto& pc : pcs) {
+        auto& b = out.boxes.emplace_back();
+        b.reserve(pc.size());
+        for (const auto& p : pc) b.push_back({p.x, p.y});
+      }
+      return out;
+    } catch (const Uncertain&) {
+      out.boxes.clear();
+    }
+  }
+  out.exact = true;
+  std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
+  if (dim(P) < 2) return out;
+  if (partial) {
+    for (const auto& pc : subtract(P, front_projections(*impl_, scene_, L, cands, P, x, y)))
+      out.pieces.push_back(image_points(pc));
+  } else {
+    out.pieces.push_back(image_points(P));
+  }
+  return out;
 }
 
 std::vector<View_classifier::Half_plane_2> View_classifier::not_fully_lit_region(int light, int object, bool& never) const {

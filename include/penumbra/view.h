@@ -22,6 +22,7 @@
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -69,6 +70,40 @@ class View_classifier {
     Rational a, b, c;
   };
   std::vector<Half_plane_2> not_fully_lit_region(int light, int object, bool& never) const;
+
+  // The light as seen from q = (x, y), for the irradiance (irradiance.h, docs/irradiance.md). Image
+  // coordinates (s, t) are the classifier's central projection in the canonical frame: a point P
+  // maps to ((P - q).x / (P - q).z, (P - q).y / (P - q).z), its image in the plane parallel to the
+  // receiving plane at canonical height 1 above q (world: the direction s u + t v + (u x v)).
+  using Image_point = std::array<Rational, 2>;
+  using Image_box = std::array<Interval, 2>;  // an interval enclosure of an image point
+  struct Light_view {
+    Label label = Label::full;  // classify_light(light, x, y)
+    // proj(L): the strictly convex hull of the projected vertices, counter-clockwise (the outline
+    // of a solid light, the polygon of a flat one; a segment or a point when q sees it edge-on).
+    std::vector<Image_point> light;
+    // The projections (strictly convex, counter-clockwise, at least 3 vertices) of the objects in
+    // front of L at q (q strictly on the object's side of the pair's separating plane, the
+    // classifier's test) whose not-fully-lit region contains q and whose projection meets the
+    // interior of proj(L): the only ones that can hide area of L. Other lights are among them.
+    std::vector<std::vector<Image_point>> fronts;
+  };
+  // Exact (rationals throughout). Thread-safe.
+  Light_view light_view(int light, const Rational& x, const Rational& y) const;
+
+  // The visible part of proj(L), proj(L) minus the union of the fronts, as interior-disjoint
+  // convex polygons with area, counter-clockwise (none when label is umbra or q sees L
+  // edge-on; proj(L) itself when full or penumbra_full). Computed in interval arithmetic when every
+  // sign of the subtraction is certain (`exact` false: `boxes` holds enclosures of the exact
+  // vertices, the combinatorics being exact), else in rationals (`exact` true: `pieces`). With
+  // `force_exact`, rationals directly. Thread-safe.
+  struct Visible_pieces {
+    Label label = Label::full;
+    bool exact = false;
+    std::vector<std::vector<Image_box>> boxes;
+    std::vector<std::vector<Image_point>> pieces;
+  };
+  Visible_pieces visible_pieces(int light, const Rational& x, const Rational& y, bool force_exact = false) const;
 
   const Scene& scene() const { return scene_; }
   const std::vector<int>& lights() const { return lights_; }
