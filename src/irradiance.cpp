@@ -15,8 +15,9 @@ namespace penumbra {
 
 namespace {
 
-// The acceptance criterion, with room for the final rounding of the sums to doubles.
-constexpr double kInternalRelativeWidth = 0.5 * kIrradianceRelativeWidth;
+// The acceptance criterion, with room (a relative 1e-5 of it) for the final rounding of the
+// enclosures to doubles (2 ulps) and for the rounding of the criterion's own product (1 ulp).
+constexpr double kInternalRelativeWidth = (1 - 1e-5) * kIrradianceRelativeWidth;
 constexpr mpfr_prec_t kExactPrecision = 128;   // first try with exact vertices
 constexpr mpfr_prec_t kMaxPrecision = 1 << 15;
 
@@ -84,6 +85,45 @@ class Image_lambert {
     set_q(w_, w);
     set_q(d_, d);
     set_q(a_, w * nn_);
+    finish();
+  }
+
+  // An edge whose end points are known by MPFI enclosures [s_lo, s_hi] x [t_lo, t_hi] (exact
+  // rational end points): det, w and r0 . r1 in MPFI.
+  void edge(const View_classifier::Image_fine_box& p0, const View_classifier::Image_fine_box& p1) {
+    Mpfi s0(prec_), t0(prec_), s1(prec_), t1(prec_), ds(prec_), dt(prec_), b(prec_);
+    mpfi_interv_q(s0, p0[0].mpq(), p0[1].mpq());
+    mpfi_interv_q(t0, p0[2].mpq(), p0[3].mpq());
+    mpfi_interv_q(s1, p1[0].mpq(), p1[1].mpq());
+    mpfi_interv_q(t1, p1[2].mpq(), p1[3].mpq());
+    mpfi_mul(det_, s0, t1);  // det = s0 t1 - t0 s1
+    mpfi_mul(a_, t0, s1);
+    mpfi_sub(det_, det_, a_);
+    mpfi_sub(ds, s0, s1);
+    mpfi_sub(dt, t0, t1);
+    mpfi_sqr(w_, det_);  // w = det^2 + ds^2 uu + 2 ds dt uv + dt^2 vv
+    mpfi_sqr(a_, ds);
+    mpfi_mul_q(a_, a_, uu_.mpq());
+    mpfi_add(w_, w_, a_);
+    mpfi_sqr(a_, dt);
+    mpfi_mul_q(a_, a_, vv_.mpq());
+    mpfi_add(w_, w_, a_);
+    mpfi_mul(a_, ds, dt);
+    mpfi_mul_q(a_, a_, uv_.mpq());
+    mpfi_mul_2ui(a_, a_, 1);
+    mpfi_add(w_, w_, a_);
+    mpfi_mul(d_, s0, s1);  // d = s0 s1 uu + (s0 t1 + t0 s1) uv + t0 t1 vv + nn
+    mpfi_mul_q(d_, d_, uu_.mpq());
+    mpfi_mul(a_, s0, t1);
+    mpfi_mul(b, t0, s1);
+    mpfi_add(a_, a_, b);
+    mpfi_mul_q(a_, a_, uv_.mpq());
+    mpfi_add(d_, d_, a_);
+    mpfi_mul(a_, t0, t1);
+    mpfi_mul_q(a_, a_, vv_.mpq());
+    mpfi_add(d_, d_, a_);
+    mpfi_add_q(d_, d_, nn_.mpq());
+    mpfi_mul_q(a_, w_, nn_.mpq());
     finish();
   }
 
@@ -181,7 +221,7 @@ bool lambert_boxes(const Receiving_plane& plane, const std::vector<std::vector<V
     }
     sum /= 2;
     // (Rounding is upward: sup - inf is rounded up; the product rounds up by at most an ulp, which
-    // the factor 1/2 in kInternalRelativeWidth absorbs.)
+    // the margin in kInternalRelativeWidth absorbs.)
     if (!(sum.inf() > 0) || !(sum.sup() - sum.inf() <= kInternalRelativeWidth * sum.inf())) return false;
     out = {sum.inf(), sum.sup()};
     return true;
@@ -233,16 +273,19 @@ Image_polygon polygon_of(const std::vector<View_classifier::Image_point>& ring) 
 }  // namespace
 
 Light_irradiance light_irradiance(const View_classifier& vc, int light, const Rational& x, const Rational& y,
-                                  bool force_exact) {
+                                  View_classifier::Tier start) {
+  using Tier = View_classifier::Tier;
   Light_irradiance out;
-  View_classifier::Visible_pieces vp = vc.visible_pieces(light, x, y, force_exact);
+  View_classifier::Visible_pieces vp = vc.visible_pieces(light, x, y, start);
   out.label = vp.label;
-  if (!vp.exact && vp.boxes.empty()) return out;  // no area: E = 0 exactly
-  if (vp.exact && vp.pieces.empty()) {
-    out.exact_geometry = true;
+  const auto no_area = [](const View_classifier::Visible_pieces& v) {
+    return v.boxes.empty() && v.fine_boxes.empty() && v.pieces.empty();
+  };
+  if (no_area(vp)) {  // E = 0 exactly
+    out.exact_geometry = vp.exact;
     return out;
   }
-  if (!vp.exact) {
+  if (!vp.fine && !vp.exact) {  // double intervals
     bool ok;
     {
       CGAL::Protect_FPU_rounding<true> guard;
@@ -252,10 +295,24 @@ Light_irradiance light_irradiance(const View_classifier& vc, int light, const Ra
       out.precision = 53;
       return out;
     }
-    vp = vc.visible_pieces(light, x, y, true);  // the enclosures are too wide: exact vertices
-    if (vp.pieces.empty()) throw std::logic_error("irradiance: the exact visible part lost the area of the filtered one");
+    vp = vc.visible_pieces(light, x, y, Tier::mpfi);  // the enclosures are too wide
+    if (no_area(vp)) throw std::logic_error("irradiance: the finer visible part lost the area of the filtered one");
   }
   Mpfi e(kExactPrecision);
+  if (vp.fine) {
+    out.mpfi_geometry = true;
+    Image_lambert L(vc.scene().plane, kExactPrecision);
+    for (const auto& ring : vp.fine_boxes)
+      for (std::size_t i = 0; i < ring.size(); ++i) L.edge(ring[i], ring[(i + 1) % ring.size()]);
+    L.result(e);
+    if (accurate(e, kInternalRelativeWidth)) {
+      out.bound = to_doubles(e);
+      out.precision = static_cast<int>(kExactPrecision);
+      return out;
+    }
+    vp = vc.visible_pieces(light, x, y, Tier::exact);  // still too wide: exact vertices
+    if (no_area(vp)) throw std::logic_error("irradiance: the exact visible part lost the area of the filtered one");
+  }
   out.exact_geometry = true;
   lambert_exact(vc.scene().plane, vp.pieces, e, out.precision);
   out.bound = to_doubles(e);

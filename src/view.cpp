@@ -5,6 +5,8 @@
 
 #include <CGAL/FPU.h>
 
+#include <mpfi.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -42,6 +44,52 @@ Label combine_labels(const std::vector<Label>& per_light) {
 namespace {
 
 using Uncertain = CGAL::Uncertain_conversion_exception;
+
+// An MPFI interval at 128 bits with the arithmetic and the certain comparisons the geometry below
+// needs: an uncertain comparison throws Uncertain, as with CGAL::Interval_nt. The middle tier of
+// visible_pieces, between double intervals and rationals.
+class Mp {
+ public:
+  static constexpr mpfr_prec_t precision = 128;
+  Mp() { mpfi_init2(v_, precision); mpfi_set_si(v_, 0); }
+  explicit Mp(const Rational& r) { mpfi_init2(v_, precision); mpfi_set_q(v_, r.mpq()); }
+  Mp(int i) { mpfi_init2(v_, precision); mpfi_set_si(v_, i); }  // NOLINT: literals in the templates
+  Mp(const Mp& o) { mpfi_init2(v_, precision); mpfi_set(v_, o.v_); }
+  Mp(Mp&& o) noexcept { mpfi_init2(v_, precision); mpfi_swap(v_, o.v_); }
+  Mp& operator=(const Mp& o) { mpfi_set(v_, o.v_); return *this; }
+  Mp& operator=(Mp&& o) noexcept { mpfi_swap(v_, o.v_); return *this; }
+  ~Mp() { mpfi_clear(v_); }
+  mpfi_srcptr get() const { return v_; }
+  mpfr_srcptr lo() const { return &v_->left; }
+  mpfr_srcptr hi() const { return &v_->right; }
+
+  friend Mp operator+(const Mp& a, const Mp& b) { Mp r; mpfi_add(r.v_, a.v_, b.v_); return r; }
+  friend Mp operator-(const Mp& a, const Mp& b) { Mp r; mpfi_sub(r.v_, a.v_, b.v_); return r; }
+  friend Mp operator*(const Mp& a, const Mp& b) { Mp r; mpfi_mul(r.v_, a.v_, b.v_); return r; }
+  friend Mp operator/(const Mp& a, const Mp& b) { Mp r; mpfi_div(r.v_, a.v_, b.v_); return r; }
+  friend Mp operator*(int a, const Mp& b) { Mp r; mpfi_mul_si(r.v_, b.v_, a); return r; }
+  friend Mp operator-(const Mp& a) { Mp r; mpfi_neg(r.v_, a.v_); return r; }
+  // Certain order, else Uncertain (NaN endpoints compare false everywhere: uncertain).
+  friend bool operator<(const Mp& a, const Mp& b) {
+    if (mpfr_less_p(a.hi(), b.lo())) return true;
+    if (mpfr_greaterequal_p(a.lo(), b.hi())) return false;
+    throw Uncertain("Mp <");
+  }
+  friend bool operator==(const Mp& a, const Mp& b) {
+    if (mpfr_less_p(a.hi(), b.lo()) || mpfr_less_p(b.hi(), a.lo())) return false;
+    if (mpfr_equal_p(a.lo(), a.hi()) && mpfr_equal_p(b.lo(), b.hi()) && mpfr_equal_p(a.lo(), b.lo())) return true;
+    throw Uncertain("Mp ==");
+  }
+  friend int sgn(const Mp& a) {
+    if (mpfr_cmp_si(a.lo(), 0) > 0 && !mpfr_nan_p(a.lo())) return 1;
+    if (mpfr_cmp_si(a.hi(), 0) < 0 && !mpfr_nan_p(a.hi())) return -1;
+    if (mpfr_zero_p(a.lo()) && mpfr_zero_p(a.hi())) return 0;
+    throw Uncertain("Mp sign");
+  }
+
+ private:
+  mpfi_t v_;
+};
 
 // ---------------------------------------------------------------------------------------------
 // Convex polygons in the projection plane, generic in the number type (Interval or Rational).
@@ -412,6 +460,12 @@ P2<Interval> project(const Point_3&, const std::array<Interval, 3>& iw, const In
 }
 
 template <>
+P2<Mp> project(const Point_3& w, const std::array<Interval, 3>&, const Mp& qx, const Mp& qy) {
+  const Mp z(w.z());
+  return {(Mp(w.x()) - qx) / z, (Mp(w.y()) - qy) / z};
+}
+
+template <>
 P2<Rational> project(const Point_3& w, const std::array<Interval, 3>&, const Rational& qx, const Rational& qy) {
   return {(w.x() - qx) / w.z(), (w.y() - qy) / w.z()};
 }
@@ -430,6 +484,10 @@ NT sep_value(const Impl::Pair& p, const NT& qx, const NT& qy);
 template <>
 Interval sep_value(const Impl::Pair& p, const Interval& qx, const Interval& qy) {
   return p.isa * qx + p.isb * qy + p.isc;
+}
+template <>
+Mp sep_value(const Impl::Pair& p, const Mp& qx, const Mp& qy) {
+  return Mp(p.sa) * qx + Mp(p.sb) * qy + Mp(p.sc);
 }
 template <>
 Rational sep_value(const Impl::Pair& p, const Rational& qx, const Rational& qy) {
@@ -560,6 +618,14 @@ std::vector<Candidate> candidates_at(const Impl::Light& L, const Rational& x, co
 }
 
 View_classifier::Image_point image_point(const P2<Rational>& p) { return {p.x, p.y}; }
+
+// The exact end points of an MPFI interval (dyadic rationals).
+std::array<Rational, 2> end_points(const Mp& v) {
+  std::array<Rational, 2> out;
+  mpfr_get_q(out[0].mpq(), v.lo());
+  mpfr_get_q(out[1].mpq(), v.hi());
+  return out;
+}
 
 std::vector<View_classifier::Image_point> image_points(const std::vector<P2<Rational>>& v) {
   std::vector<View_classifier::Image_point> out;
@@ -718,14 +784,14 @@ View_classifier::Light_view View_classifier::light_view(int light, const Rationa
 }
 
 View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const Rational& x, const Rational& y,
-                                                                bool force_exact) const {
+                                                                Tier start) const {
   Visible_pieces out;
   out.label = classify_light(light, x, y);
   if (out.label == Label::umbra) return out;
   const Impl::Light& L = impl_->lights.at(light);
   const bool partial = out.label == Label::penumbra;
   const std::vector<Candidate> cands = partial ? candidates_at(L, x, y) : std::vector<Candidate>{};
-  if (!force_exact) {
+  if (start == Tier::double_interval) {
     try {
       std::vector<std::vector<P2<Interval>>> pcs;
       {
@@ -746,6 +812,30 @@ View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const
       return out;
     } catch (const Uncertain&) {
       out.boxes.clear();
+    }
+  }
+  if (start != Tier::exact) {
+    try {
+      const Mp mx(x), my(y);
+      std::vector<P2<Mp>> P = projection(*impl_, scene_, L.object, mx, my);
+      if (dim(P) < 2) return out;
+      std::vector<std::vector<P2<Mp>>> pcs;
+      if (partial)
+        pcs = subtract(P, front_projections(*impl_, scene_, L, cands, P, mx, my));
+      else
+        pcs.push_back(std::move(P));
+      for (const auto& pc : pcs) {
+        auto& b = out.fine_boxes.emplace_back();
+        b.reserve(pc.size());
+        for (const auto& p : pc) {
+          const auto sx = end_points(p.x), sy = end_points(p.y);
+          b.push_back({sx[0], sx[1], sy[0], sy[1]});
+        }
+      }
+      out.fine = true;
+      return out;
+    } catch (const Uncertain&) {
+      out.fine_boxes.clear();
     }
   }
   out.exact = true;

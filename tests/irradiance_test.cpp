@@ -49,7 +49,7 @@ double square_closed_form(double a, double h) {
 }
 
 Light_irradiance at(const View_classifier& vc, const char* x, const char* y, int light = 0, bool exact = false) {
-  return light_irradiance(vc, light, R(x), R(y), exact);
+  return light_irradiance(vc, light, R(x), R(y), exact ? View_classifier::Tier::exact : View_classifier::Tier::double_interval);
 }
 
 // The visible part as a polygon set, then Lambert on it: the second path.
@@ -283,7 +283,7 @@ TEST(Irradiance, ZeroInUmbraUnoccludedInFullLight) {
 
 TEST(Irradiance, PolygonSetAgreesWithConvexPiecesAndCertificateHoldsAtHighPrecision) {
   std::mt19937 rng(11);
-  int checked = 0;
+  int checked = 0, fine_checked = 0;
   for (int seed : {1, 3}) {
     const Scene s = generate_scene(penumbra::testing::generator_options(Scene_family::cube, 12, 12, seed, 2));
     const View_classifier vc(s);
@@ -291,19 +291,53 @@ TEST(Irradiance, PolygonSetAgreesWithConvexPiecesAndCertificateHoldsAtHighPrecis
       for (int l = 0; l < static_cast<int>(vc.lights().size()); ++l) {
         if (vc.classify_light(l, x, y) != Label::penumbra) continue;
         const Light_irradiance fast = light_irradiance(vc, l, x, y);
-        const Light_irradiance exact = light_irradiance(vc, l, x, y, true);
+        const Light_irradiance fine = light_irradiance(vc, l, x, y, View_classifier::Tier::mpfi);
+        const Light_irradiance exact = light_irradiance(vc, l, x, y, View_classifier::Tier::exact);
         expect_certified(fast.bound);
+        expect_certified(fine.bound);
         expect_certified(exact.bound);
+        EXPECT_TRUE(exact.exact_geometry);
+        // The three tiers of the geometry: the same pieces, each exact vertex in its enclosures.
+        const auto pd = vc.visible_pieces(l, x, y);
+        const auto pm = vc.visible_pieces(l, x, y, View_classifier::Tier::mpfi);
+        const auto pe = vc.visible_pieces(l, x, y, View_classifier::Tier::exact);
+        ASSERT_TRUE(pe.exact);
+        if (pm.fine) {
+          ASSERT_EQ(pm.fine_boxes.size(), pe.pieces.size());
+          for (std::size_t k = 0; k < pe.pieces.size(); ++k) {
+            ASSERT_EQ(pm.fine_boxes[k].size(), pe.pieces[k].size());
+            for (std::size_t v = 0; v < pe.pieces[k].size(); ++v) {
+              const auto& b = pm.fine_boxes[k][v];
+              const auto& p = pe.pieces[k][v];
+              EXPECT_TRUE(b[0] <= p[0] && p[0] <= b[1] && b[2] <= p[1] && p[1] <= b[3]);
+            }
+          }
+          ++fine_checked;
+        }
+        if (!pd.boxes.empty()) {
+          ASSERT_EQ(pd.boxes.size(), pe.pieces.size());
+          for (std::size_t k = 0; k < pe.pieces.size(); ++k) {
+            ASSERT_EQ(pd.boxes[k].size(), pe.pieces[k].size());
+            for (std::size_t v = 0; v < pe.pieces[k].size(); ++v) {
+              const auto& b = pd.boxes[k][v];
+              const auto& p = pe.pieces[k][v];
+              EXPECT_TRUE(b[0].inf() <= to_double(p[0]) && to_double(p[0]) <= b[0].sup());
+              EXPECT_TRUE(b[1].inf() <= to_double(p[1]) && to_double(p[1]) <= b[1].sup());
+            }
+          }
+        }
         // A reference far narrower than the certificate (error about 1e-16 after rounding).
         const Irradiance_interval ref = by_polygon_set(vc, l, x, y, 1e-25);
         EXPECT_LE(ref.hi - ref.lo, 1e-15 * ref.hi);
         EXPECT_TRUE(contains(fast.bound, ref.value())) << fast.bound.lo << " " << ref.value() << " " << fast.bound.hi;
         EXPECT_TRUE(contains(exact.bound, ref.value()));
+        EXPECT_TRUE(contains(fine.bound, ref.value()));
         ++checked;
       }
     }
   }
   EXPECT_GT(checked, 10);
+  EXPECT_GT(fine_checked, 10);
 }
 
 namespace {
@@ -447,13 +481,11 @@ TEST(Irradiance, ThreadSafeSameValuesFromTwoThreads) {
 
 // Timing (run by hand: irradiance_test --gtest_also_run_disabled_tests --gtest_filter='*Timing*'):
 // cube k = 30, p = 32, seed 1 (the scene of `penumbra generate cube --k 30 --p 32 --seed 1`) on a
-// grid of pixel centres of the shadows' default window, single thread: classify (what `penumbra
-// raster` does per pixel) against irradiance, per label, and the geometry alone.
-TEST(Irradiance, DISABLED_TimingCube30) {
-  const Scene s = generate_scene(penumbra::testing::generator_options(Scene_family::cube, 30, 32, 1, 1));
-  const View_classifier vc(s);
-  const Window w = default_window(vc);
-  const int n = 256;
+// grid of pixel centres, single thread: classify (what `penumbra raster` does per pixel) against
+// irradiance, per label. Windows: the shadows' default window (what `penumbra raster` is compared
+// with in docs/benchmarks.md; mostly far from the objects) and [-2, 13]^2 (the objects' own extent).
+namespace {
+void time_window(const View_classifier& vc, const Window& w, const char* name, int n) {
   Raster_options ro;
   ro.x0 = w.x0;
   ro.y0 = w.y0;
@@ -470,36 +502,39 @@ TEST(Irradiance, DISABLED_TimingCube30) {
   for (std::size_t i = 0; i < pts.size(); ++i) labels[i] = vc.classify(pts[i].first, pts[i].second).combined;
   const double t_classify = seconds(clock::now() - t0);
   double t_label[4] = {0, 0, 0, 0};
-  int n_label[4] = {0, 0, 0, 0}, fallback_geometry = 0;
+  int n_label[4] = {0, 0, 0, 0}, fallback_geometry = 0, mpfi_geometry = 0;
   std::map<int, int> precisions;
-  double checksum = 0;
   t0 = clock::now();
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto t = clock::now();
     const Irradiance e = irradiance(vc, pts[i].first, pts[i].second);
     t_label[static_cast<int>(labels[i])] += seconds(clock::now() - t);
     ++n_label[static_cast<int>(labels[i])];
-    checksum += e.value;
     for (const auto& li : e.lights) {
       fallback_geometry += li.exact_geometry;
+      mpfi_geometry += li.mpfi_geometry;
       ++precisions[li.precision];
     }
   }
   const double t_irr = seconds(clock::now() - t0);
-  t0 = clock::now();
-  std::size_t pieces = 0;
-  for (const auto& [x, y] : pts) pieces += vc.visible_pieces(0, x, y).boxes.size();
-  const double t_geom = seconds(clock::now() - t0);
   const double np = static_cast<double>(pts.size());
-  std::printf("cube k=30 p=32 seed 1, %d x %d pixel centres of the default window, 1 thread\n", n, n);
-  std::printf("classify: %.2f us/pixel; irradiance: %.2f us/pixel (%.1fx); geometry alone %.2f us/pixel\n",
-              1e6 * t_classify / np, 1e6 * t_irr / np, t_irr / t_classify, 1e6 * t_geom / np);
+  std::printf("cube k=30 p=32 seed 1, %s window, %d x %d pixel centres, 1 thread\n", name, n, n);
+  std::printf("  classify %.2f us/pixel; irradiance %.2f us/pixel (%.1fx)\n", 1e6 * t_classify / np, 1e6 * t_irr / np,
+              t_irr / t_classify);
   for (int l = 0; l < 4; ++l)
     if (n_label[l])
       std::printf("  %-14s %6d pixels  %.2f us/pixel\n", label_name(static_cast<Label>(l)), n_label[l],
                   1e6 * t_label[l] / n_label[l]);
-  std::printf("exact-geometry fallbacks %d; evaluations by precision:", fallback_geometry);
+  std::printf("  geometry in MPFI %d, in rationals %d; evaluations by precision:", mpfi_geometry, fallback_geometry);
   for (const auto& [p, c] : precisions) std::printf(" %d bits: %d", p, c);
-  std::printf("\nestimated 1024^2 on 2 cores: classify %.2f s, irradiance %.2f s (checksum %.6f, pieces %zu)\n",
-              t_classify / np * 1048576 / 2, t_irr / np * 1048576 / 2, checksum, pieces);
+  std::printf("\n  estimated 1024^2 on 2 cores: classify %.2f s, irradiance %.2f s\n", t_classify / np * 1048576 / 2,
+              t_irr / np * 1048576 / 2);
+}
+}  // namespace
+
+TEST(Irradiance, DISABLED_TimingCube30) {
+  const Scene s = generate_scene(penumbra::testing::generator_options(Scene_family::cube, 30, 32, 1, 1));
+  const View_classifier vc(s);
+  time_window(vc, default_window(vc), "default", 128);
+  time_window(vc, Window{-2, -2, 13, 13}, "[-2, 13]^2", 128);
 }

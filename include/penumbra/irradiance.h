@@ -40,7 +40,9 @@ struct Irradiance_interval {
 struct Light_irradiance {
   Label label = Label::umbra;   // the classifier's label of q for this light
   Irradiance_interval bound;    // encloses the exact E of this light
-  bool exact_geometry = false;  // the visible part was computed in rationals (the interval filter failed)
+  bool mpfi_geometry = false;   // the visible part was computed in 128-bit MPFI intervals (the double
+                                // intervals were too wide or uncertain)
+  bool exact_geometry = false;  // the visible part was computed in rationals (the intervals failed)
   int precision = 0;            // bits of the accepted evaluation: 53 for the double-interval fast
                                 // path, else the MPFI precision (0 when E = 0 exactly)
 };
@@ -60,10 +62,11 @@ constexpr double kIrradianceRelativeWidth = 1e-9;
 Irradiance irradiance(const View_classifier& vc, const Rational& x, const Rational& y);
 
 // The irradiance at (x, y) from light number `light` (a position in Scene::light_indices()).
-// With `force_exact`, the visible part is computed in rationals without the interval filter (for
-// tests: the same enclosure property either way).
+// The visible part is computed in double intervals first, then in 128-bit MPFI intervals, then in
+// rationals, each tier used when the previous one has an uncertain sign or gives too wide an
+// enclosure; `start` skips the first tiers (for tests: the same enclosure property either way).
 Light_irradiance light_irradiance(const View_classifier& vc, int light, const Rational& x, const Rational& y,
-                                  bool force_exact = false);
+                                  View_classifier::Tier start = View_classifier::Tier::double_interval);
 
 // The exact visible part of light `light` from (x, y) in image coordinates: proj(L) minus the
 // union of the projections of the objects in front of it, as CGAL::Polygon_set_2 over rationals

@@ -93,17 +93,23 @@ class View_classifier {
 
   // The visible part of proj(L), proj(L) minus the union of the fronts, as interior-disjoint
   // convex polygons with area, counter-clockwise (none when label is umbra or q sees L
-  // edge-on; proj(L) itself when full or penumbra_full). Computed in interval arithmetic when every
-  // sign of the subtraction is certain (`exact` false: `boxes` holds enclosures of the exact
-  // vertices, the combinatorics being exact), else in rationals (`exact` true: `pieces`). With
-  // `force_exact`, rationals directly. Thread-safe.
+  // edge-on; proj(L) itself when full or penumbra_full). Computed in double interval arithmetic
+  // when every sign of the subtraction is certain (`boxes`: enclosures of the exact vertices, the
+  // combinatorics being exact); with `fine`, in 128-bit MPFI intervals (`fine_boxes`: each vertex
+  // enclosed by [s_lo, s_hi] x [t_lo, t_hi], the exact dyadic end points); with `exact`, in
+  // rationals (`pieces`). The first tier tried is given by `start` (for the irradiance's retries
+  // and for tests); the first whose signs are all certain answers. Thread-safe.
+  using Image_fine_box = std::array<Rational, 4>;  // s_lo, s_hi, t_lo, t_hi
+  enum class Tier { double_interval, mpfi, exact };
   struct Visible_pieces {
     Label label = Label::full;
-    bool exact = false;
+    bool fine = false;   // fine_boxes holds the answer
+    bool exact = false;  // pieces holds the answer
     std::vector<std::vector<Image_box>> boxes;
+    std::vector<std::vector<Image_fine_box>> fine_boxes;
     std::vector<std::vector<Image_point>> pieces;
   };
-  Visible_pieces visible_pieces(int light, const Rational& x, const Rational& y, bool force_exact = false) const;
+  Visible_pieces visible_pieces(int light, const Rational& x, const Rational& y, Tier start = Tier::double_interval) const;
 
   const Scene& scene() const { return scene_; }
   const std::vector<int>& lights() const { return lights_; }
