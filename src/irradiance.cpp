@@ -174,6 +174,7 @@ I atan_reduced(I z) {
     z = z / (1 + CGAL::sqrt(1 + CGAL::square(z)));
   }
   const double m = magnitude(z);
+  if (!(m <= 0.1)) throw CGAL::Uncertain_conversion_exception("atan: argument not finite");  // NaN, infinity
   const double m2 = m * m;  // rounding is upward: every bound below is rounded up
   int K = 0;
   double r = m2;  // m^(2K+2)
@@ -190,6 +191,9 @@ I atan_reduced(I z) {
 
 // atan2(y, x) for y > 0 (certainly): the angle between two directions, in (0, pi).
 I angle(const I& y, const I& x) {
+  // Certainly positive and finite operands: no infinite or NaN bounds can enter the sum.
+  if (!(y.inf() > 0) || !std::isfinite(y.sup()) || !std::isfinite(x.inf()) || !std::isfinite(x.sup()))
+    throw CGAL::Uncertain_conversion_exception("angle: operands not certainly positive and finite");
   if (x.inf() > 0) {
     const I z = y / x;
     return z.sup() <= 1 ? atan_reduced(z) : pi_interval() / 2 - atan_reduced(x / y);
