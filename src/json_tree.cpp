@@ -1,5 +1,7 @@
 #include "json_tree.h"
 
+#include "penumbra/limits.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -14,6 +16,25 @@ const Json_node* Json_node::get(const std::string& key) const {
   for (const auto& m : members)
     if (m.first == key) return &m.second;
   return nullptr;
+}
+
+Json_node::~Json_node() {
+  if (items.empty() && members.empty()) return;
+  // Move every descendant into one flat list before it is destroyed: each destructor run from
+  // here finds its node childless and returns at once, whatever the depth of the tree.
+  std::vector<Json_node> pending;
+  auto take_children = [&pending](Json_node& n) {
+    for (Json_node& c : n.items) pending.push_back(std::move(c));
+    n.items.clear();
+    for (auto& m : n.members) pending.push_back(std::move(m.second));
+    n.members.clear();
+  };
+  take_children(*this);
+  while (!pending.empty()) {
+    Json_node n = std::move(pending.back());
+    pending.pop_back();
+    take_children(n);
+  }
 }
 
 const char* kind_name(Json_node::Kind k) {
@@ -80,6 +101,7 @@ class Builder : public nlohmann::json_sax<nlohmann::json> {
   }
   bool binary(binary_t&) override { return value(make(Json_node::Kind::null_value)); }
   bool start_object(std::size_t) override {
+    if (!room_for_one_more_level()) return false;
     stack_.push_back(make(Json_node::Kind::object));
     keys_.emplace_back();
     return true;
@@ -100,6 +122,7 @@ class Builder : public nlohmann::json_sax<nlohmann::json> {
     return value(std::move(n));
   }
   bool start_array(std::size_t) override {
+    if (!room_for_one_more_level()) return false;
     stack_.push_back(make(Json_node::Kind::array));
     keys_.emplace_back();
     return true;
@@ -110,6 +133,7 @@ class Builder : public nlohmann::json_sax<nlohmann::json> {
     // nlohmann's message: "[json.exception.parse_error.101] parse error at line L, column C: ..."
     const auto pos = what.find("parse error");
     error = pos == std::string::npos ? what : what.substr(pos);
+    if (error.size() > 300) error = error.substr(0, 300) + "...";  // it quotes the offending token
     return false;
   }
 
@@ -119,6 +143,13 @@ class Builder : public nlohmann::json_sax<nlohmann::json> {
   std::vector<std::size_t> line_starts_;
   std::vector<Json_node> stack_;
   std::vector<std::string> keys_;
+
+  bool room_for_one_more_level() {
+    if (stack_.size() < static_cast<std::size_t>(limits::max_json_depth)) return true;
+    error = std::to_string(current_line()) + ": arrays and objects nested more than " +
+            std::to_string(limits::max_json_depth) + " levels deep (the limit; a scene nests at most 5)";
+    return false;
+  }
 
   // Line of the last non-blank character read so far (the end of the token just parsed).
   int current_line() const {

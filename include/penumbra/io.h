@@ -9,6 +9,7 @@
 // a failed run never leaves a partial file.
 #pragma once
 
+#include "penumbra/error.h"
 #include "penumbra/scene.h"
 
 #include <stdexcept>
@@ -26,10 +27,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 // The scene as JSON in the same format (world coordinates, exact rationals as strings).
 std::string scene_to_json(const Scene& scene);
 
-// A file that cannot be written.
-class Output_error : public std::runtime_error {
+// A file that cannot be written. A bad-input Error (error.h): the output path is wrong.
+class Output_error : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit Output_error(const std::string& what) : Error(Error_kind::bad_input, what) {}
 };
 
 // Writes `contents` to `path` through a temporary file and a rename. Throws Output_error
