@@ -1,5 +1,6 @@
 #include "penumbra/generate.h"
 
+#include "penumbra/limits.h"
 #include "penumbra/polytope.h"
 
 #include <CGAL/enum.h>
@@ -269,13 +270,19 @@ void check_options(const Generator_options& opt) {
   if (opt.family == Scene_family::cone && opt.k < 2)
     throw std::invalid_argument("generate_scene: the cone family needs k >= 2 (an apex light and at least one "
                                 "sphere below it), got k=" + std::to_string(opt.k));
-  if (opt.k > 1000000)
-    throw std::invalid_argument("generate_scene: k must be at most 1000000, got " + std::to_string(opt.k));
+  if (opt.k > limits::max_generate_k)
+    throw std::invalid_argument("generate_scene: k must be at most " + std::to_string(limits::max_generate_k) +
+                                " (the limit on spheres), got " + std::to_string(opt.k));
   if (opt.p < 4)
     throw std::invalid_argument("generate_scene: p must be at least 4 (points per sphere, for a solid hull), got " +
                                 std::to_string(opt.p));
-  if (opt.p > 1000000)
-    throw std::invalid_argument("generate_scene: p must be at most 1000000, got " + std::to_string(opt.p));
+  if (opt.p > limits::max_generate_p)
+    throw std::invalid_argument("generate_scene: p must be at most " + std::to_string(limits::max_generate_p) +
+                                " (the limit on points per sphere), got " + std::to_string(opt.p));
+  if (static_cast<long long>(opt.k) * opt.p > limits::max_generate_points)
+    throw std::invalid_argument("generate_scene: k * p = " + std::to_string(static_cast<long long>(opt.k) * opt.p) +
+                                " points is more than the limit of " + std::to_string(limits::max_generate_points) +
+                                " points in one scene (k=" + std::to_string(opt.k) + ", p=" + std::to_string(opt.p) + ")");
   if (opt.lights < 1 || opt.lights > opt.k)
     throw std::invalid_argument("generate_scene: lights must be between 1 and k=" + std::to_string(opt.k) +
                                 ", got " + std::to_string(opt.lights));

@@ -1,5 +1,7 @@
 #include "penumbra/kernel.h"
 
+#include "penumbra/limits.h"
+
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
@@ -28,6 +30,12 @@ CGAL::Gmpz parse_integer(const std::string& s, std::size_t b, std::size_t e, con
 }  // namespace
 
 Rational parse_rational(const std::string& text) {
+  // Bounded cost: the text is at most limits::max_number_length characters and the power of ten
+  // it denotes is bounded (below), so no number costs more than a few thousand digits of GMP.
+  if (text.size() > limits::max_number_length)
+    throw std::invalid_argument("a number of " + std::to_string(text.size()) + " characters ('" + text.substr(0, 20) +
+                                "...') is longer than the limit of " + std::to_string(limits::max_number_length) +
+                                " characters");
   std::string s = text;
   // Trim spaces.
   std::size_t b = 0, e = s.size();
@@ -69,6 +77,7 @@ Rational parse_rational(const std::string& text) {
     std::size_t eb = i;
     if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
     if (!all_digits(s, i, s.size())) bad(text);
+    while (i + 1 < s.size() && s[i] == '0') ++i;  // leading zeros of the exponent
     if (s.size() - i > 6) throw std::invalid_argument("'" + text + "' has an exponent too large to handle");
     exp10 = std::stol(s.substr(eb));
     i = s.size();
@@ -77,6 +86,16 @@ Rational parse_rational(const std::string& text) {
   CGAL::Gmpz m(mant.c_str(), 10);
   if (neg) m = -m;
   long shift = exp10 - frac_digits;
+  // |shift| beyond this can only give a number outside every coordinate bound (limits.h) or a
+  // zero written the long way; refuse it before computing a power of ten that large.
+  const long max_shift = 1000;
+  if (shift > max_shift || shift < -max_shift) {
+    bool zero = true;
+    for (char c : mant) zero = zero && c == '0';
+    if (zero) return Rational(0);
+    throw std::invalid_argument("'" + text + "' is too large or too small in magnitude (its power of ten, " +
+                                std::to_string(shift) + ", is beyond +-" + std::to_string(max_shift) + ")");
+  }
   CGAL::Gmpz p10;
   mpz_ui_pow_ui(p10.mpz(), 10, static_cast<unsigned long>(shift < 0 ? -shift : shift));
   if (shift >= 0) return Rational(m * p10);

@@ -7,6 +7,9 @@
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
+#include <array>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <tuple>
@@ -210,6 +213,79 @@ void canonicalize(Polytope& P, const std::vector<Point_3>& input) {
 
 }  // namespace
 
+// The points that can be vertices of the hull of `pts`: those not certainly strictly inside the
+// hull H0 of a few extreme points (the extremes in 26 directions, chosen on doubles). H0 lies
+// inside the hull of all points, so a point strictly inside H0 is strictly inside the hull and
+// dropping it changes nothing; "certainly" is decided on intervals (to_interval encloses each
+// exact coordinate and the exact plane coefficients), so the filter is exact. It turns the exact
+// hull of 100,000 points in a box from 20 s into a fraction of a second.
+static std::vector<Point_3> hull_candidates(const std::vector<Point_3>& pts) {
+  if (pts.size() < 1000) return pts;
+  std::vector<std::array<double, 3>> d(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    d[i] = {to_double(pts[i].x()), to_double(pts[i].y()), to_double(pts[i].z())};
+  std::vector<std::size_t> extreme;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        std::size_t best = 0;
+        double best_v = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          const double v = a * d[i][0] + b * d[i][1] + c * d[i][2];
+          if (v > best_v) { best_v = v; best = i; }
+        }
+        extreme.push_back(best);
+      }
+  std::sort(extreme.begin(), extreme.end());
+  extreme.erase(std::unique(extreme.begin(), extreme.end()), extreme.end());
+  std::vector<Point_3> seeds;
+  for (std::size_t i : extreme) seeds.push_back(pts[i]);
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  if (seeds.size() < 4) return pts;
+  CGAL::Surface_mesh<Point_3> h0;
+  CGAL::convex_hull_3(seeds.begin(), seeds.end(), h0);
+  if (h0.number_of_faces() < 4) return pts;  // flat seeds: no interior
+  // A point strictly inside H0 (the average of its vertices), and each face plane with the sign
+  // of the inside.
+  Rational cx = 0, cy = 0, cz = 0;
+  for (auto v : h0.vertices()) {
+    cx += h0.point(v).x();
+    cy += h0.point(v).y();
+    cz += h0.point(v).z();
+  }
+  const Rational nv = static_cast<int>(h0.number_of_vertices());
+  const Point_3 centre(cx / nv, cy / nv, cz / nv);
+  struct Side {
+    Interval a, b, c, d;
+    int inside;
+  };
+  std::vector<Side> sides;
+  for (auto f : h0.faces()) {
+    auto h = h0.halfedge(f);
+    const Plane_3 pl(h0.point(h0.source(h)), h0.point(h0.target(h)), h0.point(h0.target(h0.next(h))));
+    const int inside = static_cast<int>(pl.oriented_side(centre));
+    if (inside == 0) return pts;  // cannot happen for a solid H0
+    sides.push_back({to_interval(pl.a()), to_interval(pl.b()), to_interval(pl.c()), to_interval(pl.d()), inside});
+  }
+  std::vector<Point_3> out;  // the seeds too: on H0's boundary, never strictly inside
+  CGAL::Protect_FPU_rounding<true> guard;  // Interval_nt<false> needs rounding towards +infinity
+  for (const Point_3& p : pts) {
+    const Interval x = to_interval(p.x()), y = to_interval(p.y()), z = to_interval(p.z());
+    bool strictly_inside = true;
+    for (const Side& s : sides) {
+      const Interval v = s.a * x + s.b * y + s.c * z + s.d;
+      if (!(s.inside > 0 ? v.inf() > 0 : v.sup() < 0)) {
+        strictly_inside = false;
+        break;
+      }
+    }
+    if (!strictly_inside) out.push_back(p);
+  }
+  return out;
+}
+
 Polytope make_polytope(const std::vector<Point_3>& points) {
   // Find three non-collinear points, then a fourth point off their plane.
   if (points.size() < 3) throw std::invalid_argument("fewer than 3 points");
@@ -227,7 +303,7 @@ Polytope make_polytope(const std::vector<Point_3>& points) {
     if (CGAL::orientation(a, points[ib], points[ic], p) != CGAL::COPLANAR) { coplanar = false; break; }
   Polytope P = coplanar
                    ? make_flat(points, CGAL::cross_product(points[ib] - a, points[ic] - a))
-                   : make_solid(points);
+                   : make_solid(hull_candidates(points));
   P.points_not_extreme = static_cast<int>(points.size()) - static_cast<int>(P.vertices.size());
   canonicalize(P, points);
   set_box(P);

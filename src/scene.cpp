@@ -1,12 +1,15 @@
 #include "penumbra/scene.h"
 
+#include "penumbra/limits.h"
 #include "penumbra/separation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <cstdio>
 
 namespace penumbra {
 
@@ -52,8 +55,74 @@ int Scene::find(const std::string& name) const {
 }
 
 namespace {
+
+// 10^e exactly.
+Rational power_of_ten(long e) {
+  CGAL::Gmpz p;
+  mpz_ui_pow_ui(p.mpz(), 10, static_cast<unsigned long>(e < 0 ? -e : e));
+  return e < 0 ? Rational(1) / Rational(p) : Rational(p);
+}
+
+// The decimal exponent of a bound written as 1eK.
+long exponent_of(double bound) { return std::lround(std::log10(bound)); }
+
+std::string decimal_text(long e) { return "1e" + std::to_string(e); }
+
+}  // namespace
+
+std::string coordinate_bound_problem(const Rational& x) {
+  static const long emax = exponent_of(limits::max_coordinate), emin = exponent_of(limits::min_coordinate);
+  static const Rational hi = power_of_ten(emax), lo = power_of_ten(emin);
+  if (x == 0) return {};
+  const Rational a = x < 0 ? Rational(-x) : x;
+  if (a <= hi && a >= lo) return {};
+  std::ostringstream os;
+  os << "the coordinate " << (x < 0 ? "-" : "");
+  const double d = to_double(a);
+  if (d > 0 && std::isfinite(d))
+    os << "~" << d;
+  else  // beyond the range of doubles: its order of magnitude
+    os << "~1e" << static_cast<long>(mpz_sizeinbase(a.numerator().mpz(), 10)) -
+                       static_cast<long>(mpz_sizeinbase(a.denominator().mpz(), 10));
+  if (a > hi)
+    os << " is larger in magnitude than the limit " << decimal_text(emax);
+  else
+    os << " is non-zero but smaller in magnitude than the limit " << decimal_text(emin);
+  return os.str();
+}
+
+std::string object_name_problem(const std::string& name) {
+  if (name.empty()) return "the name is empty";
+  for (char ch : name) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "0x%02x", c);
+      return std::string("the name contains a control character (") + buf +
+             "; names are printed one per line and must not contain newlines, tabs or other control characters)";
+    }
+  }
+  return {};
+}
+
+namespace {
 std::string where(const Scene_object& o) {
   return (o.origin.empty() ? std::string() : o.origin + ": ") + "object '" + o.name + "'";
+}
+// Same, with the name as a JSON string literal (escaped control characters).
+std::string where_named(const Scene_object& o) {
+  std::string n;
+  for (char ch : o.name) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      n += buf;
+    } else {
+      n += ch;
+    }
+  }
+  return (o.origin.empty() ? std::string() : o.origin + ": ") + "object '" + n + "'";
 }
 }  // namespace
 
@@ -62,13 +131,24 @@ void validate_scene(const Scene& scene) {
   if (scene.objects.empty()) throw Scene_error(file + ": the scene has no objects");
   std::map<std::string, const Scene_object*> names;
   for (const Scene_object& o : scene.objects) {
-    if (o.name.empty()) throw Scene_error(where(o) + ": the name is empty");
+    const std::string bad_name = object_name_problem(o.name);
+    if (!bad_name.empty()) throw Scene_error(where_named(o) + ": " + bad_name);
+    if (o.light && o.name == "*")
+      throw Scene_error(where(o) + ": a light must not be named '*' (the name of the combined layer of all lights in results)");
     auto [it, fresh] = names.emplace(o.name, &o);
     if (!fresh)
       throw Scene_error(where(o) + ": the name is already used by the object at " + it->second->origin);
   }
   if (scene.light_indices().empty())
     throw Scene_error(file + ": the scene has no light (mark at least one object with \"light\": true)");
+  for (const Scene_object& o : scene.objects)
+    for (std::size_t k = 0; k < o.shape.vertices.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        const std::string bad = coordinate_bound_problem(o.shape.vertices[k][c]);
+        if (!bad.empty())
+          throw Scene_error(where(o) + ": vertex " + std::to_string(k) + ", in the frame of the receiving plane (" +
+                            "x, y along u, v; height along u x v): " + bad);
+      }
   for (const Scene_object& o : scene.objects) {
     int below = 0, on = 0;
     for (const Point_3& p : o.shape.vertices) {
@@ -82,11 +162,35 @@ void validate_scene(const Scene& scene) {
       throw Scene_error(where(o) + ": touches or crosses the receiving plane (" + std::to_string(below) +
                         " vertices below it, " + std::to_string(on) + " on it)");
   }
-  for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    for (std::size_t j = i + 1; j < scene.objects.size(); ++j)
-      if (!separate(scene.objects[i].shape, scene.objects[j].shape).disjoint)
-        throw Scene_error(where(scene.objects[i]) + " and " + where(scene.objects[j]) +
-                          " intersect or touch (objects must be disjoint)");
+  // Pairwise disjointness, exactly; pairs whose bounding boxes (outward-rounded, so they
+  // enclose the exact objects) are strictly apart on some axis are disjoint without a test.
+  // A sweep along x visits only the pairs whose x ranges overlap. The first failing pair in
+  // the order (i, j), i < j, is reported, as a plain double loop would.
+  const std::size_t n = scene.objects.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return scene.objects[a].shape.box_lo[0] < scene.objects[b].shape.box_lo[0];
+  });
+  auto apart = [](const Polytope& a, const Polytope& b) {
+    for (int k = 0; k < 3; ++k)
+      if (a.box_hi[k] < b.box_lo[k] || b.box_hi[k] < a.box_lo[k]) return true;
+    return false;
+  };
+  std::pair<std::size_t, std::size_t> first_bad(n, n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const Polytope& A = scene.objects[order[a]].shape;
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const Polytope& B = scene.objects[order[b]].shape;
+      if (B.box_lo[0] > A.box_hi[0]) break;  // and every later one in the order
+      if (apart(A, B)) continue;
+      std::pair<std::size_t, std::size_t> ij(std::min(order[a], order[b]), std::max(order[a], order[b]));
+      if (ij < first_bad && !separate(A, B).disjoint) first_bad = ij;
+    }
+  }
+  if (first_bad.first < n)
+    throw Scene_error(where(scene.objects[first_bad.first]) + " and " + where(scene.objects[first_bad.second]) +
+                      " intersect or touch (objects must be disjoint)");
 }
 
 namespace {

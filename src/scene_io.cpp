@@ -3,9 +3,17 @@
 #include "json_tree.h"
 #include "parallel.h"
 
-#include <CGAL/IO/polygon_soup_io.h>
+#include "penumbra/limits.h"
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <cstdio>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -18,6 +26,43 @@ namespace penumbra {
 using detail::Json_node;
 
 namespace {
+
+constexpr bool host_little = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+
+// The contents of the file `path`, at most limits::max_file_bytes; every problem (missing, a
+// folder, unreadable, too large, a name too long for the system) goes to `fail(problem)`, which
+// must throw.
+template <class Fail>
+std::string read_bounded(const std::string& path, Fail fail) {
+  constexpr std::size_t max_component = 255, max_path = 4095;  // NAME_MAX, PATH_MAX - 1 on Linux
+  if (path.size() > max_path)
+    fail("has a name of " + std::to_string(path.size()) + " characters, longer than the system's limit of " +
+         std::to_string(max_path));
+  for (const auto& part : std::filesystem::path(path))
+    if (part.native().size() > max_component)
+      fail("has a path component of " + std::to_string(part.native().size()) +
+           " characters, longer than the system's limit of " + std::to_string(max_component));
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) fail("does not exist");
+  if (std::filesystem::is_directory(st)) fail("is a folder, not a file");
+  if (std::filesystem::is_regular_file(st)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > limits::max_file_bytes)
+      fail("has " + std::to_string(size) + " bytes, more than the limit of " + std::to_string(limits::max_file_bytes));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot be opened");
+  std::string out;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    out.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (out.size() > limits::max_file_bytes)
+      fail("has more than the limit of " + std::to_string(limits::max_file_bytes) + " bytes");
+  }
+  if (in.bad()) fail("cannot be read");
+  return out;
+}
 
 struct Reader {
   std::string source;
@@ -48,11 +93,15 @@ struct Reader {
   Rational number(const Json_node& n, const std::string& what) const {
     if (n.kind != Json_node::Kind::number && n.kind != Json_node::Kind::string)
       fail(n, what + ": expected a number, found " + std::string(detail::kind_name(n.kind)));
+    Rational x;
     try {
-      return parse_rational(n.text);
+      x = parse_rational(n.text);
     } catch (const std::invalid_argument& e) {
       fail(n, what + ": " + e.what());
     }
+    const std::string bad = coordinate_bound_problem(x);
+    if (!bad.empty()) fail(n, what + ": " + bad);
+    return x;
   }
 
   Point_3 point(const Json_node& n, const std::string& what) const {
@@ -65,96 +114,355 @@ struct Reader {
     return point(n, what) - CGAL::ORIGIN;
   }
 
+  // A bad coordinate of a mesh file: the message names the file and the line.
+  [[noreturn]] void mesh_fail(const Json_node& n, const std::string& what, const std::string& file, long line,
+                              const std::string& msg) const {
+    fail(n, what + ": mesh file '" + file + "'" + (line > 0 ? " line " + std::to_string(line) : std::string()) +
+                ": " + msg);
+  }
+
+  Rational mesh_coordinate(const Json_node& n, const std::string& what, const std::string& file, long line,
+                           const std::string& t) const {
+    try {
+      return parse_rational(t);
+    } catch (const std::invalid_argument& e) {
+      mesh_fail(n, what, file, line, e.what());
+    }
+  }
+
+  // A point of a mesh file, checked against the coordinate bounds.
+  Point_3 mesh_point(const Json_node& n, const std::string& what, const std::string& file, long line,
+                     const Rational& x, const Rational& y, const Rational& z) const {
+    for (const Rational* c : {&x, &y, &z}) {
+      const std::string bad = coordinate_bound_problem(*c);
+      if (!bad.empty()) mesh_fail(n, what, file, line, bad);
+    }
+    return Point_3(x, y, z);
+  }
+
   // Vertex coordinates of an ASCII OFF or OBJ file, parsed exactly (CGAL's readers go through
-  // doubles, which would turn 4.1 into 4.0999999999999996447...). Returns false for another
-  // format (binary OFF, 4OFF/nOFF, PLY, STL, ...), which then goes through CGAL's readers.
-  bool exact_text_mesh(const std::filesystem::path& p, const Json_node& n, const std::string& what,
-                       std::vector<Point_3>& pts) const {
-    std::string ext = p.extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".off" && ext != ".obj") return false;
-    std::ifstream in(p);
-    if (!in) fail(n, what + ": cannot open mesh file '" + p.string() + "'");
-    std::vector<std::vector<std::string>> lines;  // non-empty lines as tokens, comments removed
-    std::vector<int> line_no;
-    std::string line;
-    int no = 0;
-    while (std::getline(in, line)) {
-      ++no;
-      const auto hash = line.find('#');
-      if (hash != std::string::npos) line = line.substr(0, hash);
-      std::istringstream ls(line);
-      std::vector<std::string> tok;
+  // doubles, which would turn 4.1 into 4.0999999999999996447...). One pass over the text; only
+  // the vertices are kept.
+  void exact_text_mesh(const std::string& data, bool obj, const Json_node& n, const std::string& what,
+                       const std::string& file, std::vector<Point_3>& pts) const {
+    std::size_t pos = 0;
+    long no = 0;
+    std::vector<std::string> tok;
+    // The next non-empty line as tokens (comments removed); false at the end of the text.
+    auto next_line = [&]() {
+      while (pos < data.size()) {
+        std::size_t end = data.find('\n', pos);
+        if (end == std::string::npos) end = data.size();
+        ++no;
+        std::size_t stop = data.find('#', pos);
+        if (stop == std::string::npos || stop > end) stop = end;
+        tok.clear();
+        std::size_t i = pos;
+        while (i < stop) {
+          while (i < stop && std::isspace(static_cast<unsigned char>(data[i]))) ++i;
+          std::size_t j = i;
+          while (j < stop && !std::isspace(static_cast<unsigned char>(data[j]))) ++j;
+          if (j > i) tok.emplace_back(data, i, j - i);
+          i = j;
+        }
+        pos = end + 1;
+        if (!tok.empty()) return true;
+      }
+      return false;
+    };
+    if (obj) {
+      while (next_line()) {
+        if (tok[0] != "v") continue;
+        if (tok.size() < 4) mesh_fail(n, what, file, no, "a vertex needs 3 coordinates");
+        const Rational w = tok.size() >= 5 ? mesh_coordinate(n, what, file, no, tok[4]) : Rational(1);
+        if (w == 0) mesh_fail(n, what, file, no, "vertex weight 0");
+        const std::string bad = coordinate_bound_problem(w);
+        if (!bad.empty()) mesh_fail(n, what, file, no, "the weight w: " + bad);
+        pts.push_back(mesh_point(n, what, file, no, mesh_coordinate(n, what, file, no, tok[1]) / w,
+                                 mesh_coordinate(n, what, file, no, tok[2]) / w,
+                                 mesh_coordinate(n, what, file, no, tok[3]) / w));
+      }
+      return;
+    }
+    if (!next_line()) mesh_fail(n, what, file, 0, "the file is empty");
+    const std::string head = tok[0];
+    if (head != "OFF" && head != "COFF" && head != "NOFF" && head != "CNOFF" && head != "STOFF" && head != "STCOFF")
+      mesh_fail(n, what, file, no, "'" + head.substr(0, 40) + "' is not an OFF header this reader supports (OFF, COFF, NOFF, CNOFF, STOFF, STCOFF; ASCII)");
+    std::vector<std::string> counts(tok.begin() + 1, tok.end());
+    if (counts.empty()) {
+      if (!next_line()) mesh_fail(n, what, file, 0, "no vertex count");
+      counts = tok;
+    }
+    if (counts[0] == "BINARY")
+      mesh_fail(n, what, file, no, "binary OFF is not supported (use ASCII OFF, OBJ, PLY or STL)");
+    long nv = -1;
+    {
+      const std::string& c = counts[0];
+      if (c.size() <= 12 && !c.empty() && std::all_of(c.begin(), c.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); }))
+        nv = std::stol(c);
+      if (nv < 0) mesh_fail(n, what, file, no, "bad vertex count '" + c.substr(0, 40) + "'");
+    }
+    for (long v = 0; v < nv; ++v) {
+      if (!next_line()) mesh_fail(n, what, file, 0, "announces " + counts[0] + " vertices but has only " + std::to_string(v));
+      if (tok.size() < 3) mesh_fail(n, what, file, no, "a vertex needs 3 coordinates");
+      pts.push_back(mesh_point(n, what, file, no, mesh_coordinate(n, what, file, no, tok[0]),
+                               mesh_coordinate(n, what, file, no, tok[1]), mesh_coordinate(n, what, file, no, tok[2])));
+    }
+  }
+
+  // A finite binary float or double of a PLY or STL file, as the exact rational it is.
+  Rational binary_coordinate(const Json_node& n, const std::string& what, const std::string& file, double d) const {
+    if (!std::isfinite(d)) mesh_fail(n, what, file, 0, "a coordinate is not a finite number (NaN or infinity)");
+    return Rational(d);
+  }
+
+  // Vertices of a PLY file (ASCII, binary little or big endian): the x, y, z properties of the
+  // element "vertex". Our own reader: the header is checked in full (CGAL's reader crashes on
+  // some malformed headers), values are read as their declared type, as CGAL does (an ASCII
+  // "float" is rounded to a float), and every count is checked against the file's size.
+  void ply_mesh(const std::string& data, const Json_node& n, const std::string& what, const std::string& file,
+                std::vector<Point_3>& pts) const {
+    struct Property {
+      std::string name;
+      int type = 0;        // size in bytes of the value type (1, 2, 4, 8), negative: list
+      char kind = 'i';     // 'i' signed, 'u' unsigned, 'f' floating (value type)
+      int count_size = 0;  // list: size of the count type
+      char count_kind = 'u';
+    };
+    struct Element {
+      std::string name;
+      unsigned long long count = 0;
+      std::vector<Property> props;
+    };
+    auto type_of = [](const std::string& t, int& size, char& kind) {
+      static const std::map<std::string, std::pair<int, char>> types = {
+          {"char", {1, 'i'}},   {"int8", {1, 'i'}},   {"uchar", {1, 'u'}},   {"uint8", {1, 'u'}},
+          {"short", {2, 'i'}},  {"int16", {2, 'i'}},  {"ushort", {2, 'u'}},  {"uint16", {2, 'u'}},
+          {"int", {4, 'i'}},    {"int32", {4, 'i'}},  {"uint", {4, 'u'}},    {"uint32", {4, 'u'}},
+          {"float", {4, 'f'}},  {"float32", {4, 'f'}}, {"double", {8, 'f'}}, {"float64", {8, 'f'}}};
+      auto it = types.find(t);
+      if (it == types.end()) return false;
+      size = it->second.first;
+      kind = it->second.second;
+      return true;
+    };
+    // Header: lines up to "end_header".
+    std::size_t pos = 0;
+    long line = 0;
+    auto header_line = [&](std::vector<std::string>& tok) {
+      if (pos >= data.size()) mesh_fail(n, what, file, line, "the PLY header has no end_header line");
+      std::size_t end = data.find('\n', pos);
+      if (end == std::string::npos) end = data.size();
+      std::istringstream ls(data.substr(pos, end - pos));
+      tok.clear();
       for (std::string t; ls >> t;) tok.push_back(t);
-      if (!tok.empty()) {
-        lines.push_back(std::move(tok));
-        line_no.push_back(no);
+      pos = end + 1;
+      ++line;
+    };
+    std::vector<std::string> tok;
+    header_line(tok);
+    if (tok.size() != 1 || tok[0] != "ply") mesh_fail(n, what, file, 1, "a PLY file starts with the line 'ply'");
+    int format = -1;  // 0 ascii, 1 little endian, 2 big endian
+    std::vector<Element> elements;
+    for (;;) {
+      header_line(tok);
+      if (tok.empty() || tok[0] == "comment" || tok[0] == "obj_info") continue;
+      if (tok[0] == "end_header") break;
+      if (tok[0] == "format") {
+        if (format >= 0 || tok.size() != 3) mesh_fail(n, what, file, line, "bad or repeated 'format' line");
+        if (tok[1] == "ascii") format = 0;
+        else if (tok[1] == "binary_little_endian") format = 1;
+        else if (tok[1] == "binary_big_endian") format = 2;
+        else mesh_fail(n, what, file, line, "unknown PLY format '" + tok[1].substr(0, 40) + "'");
+      } else if (tok[0] == "element") {
+        if (tok.size() != 3) mesh_fail(n, what, file, line, "an element line is 'element NAME COUNT'");
+        Element e;
+        e.name = tok[1];
+        const std::string& c = tok[2];
+        if (c.empty() || c.size() > 12 || !std::all_of(c.begin(), c.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); }))
+          mesh_fail(n, what, file, line, "bad element count '" + c.substr(0, 40) + "'");
+        e.count = std::stoull(c);
+        // Every element takes at least one byte (binary) or two characters (ASCII) per entry.
+        if (e.count > data.size()) mesh_fail(n, what, file, line, "element count " + c + " exceeds what the file can hold");
+        elements.push_back(std::move(e));
+      } else if (tok[0] == "property") {
+        if (elements.empty()) mesh_fail(n, what, file, line, "a property line comes before any element line");
+        Property pr;
+        if (tok.size() == 5 && tok[1] == "list") {
+          char ck;
+          if (!type_of(tok[2], pr.count_size, ck) || ck == 'f' || !type_of(tok[3], pr.type, pr.kind))
+            mesh_fail(n, what, file, line, "bad list property types");
+          pr.count_kind = ck;
+          pr.type = -pr.type;
+          pr.name = tok[4];
+        } else if (tok.size() == 3 && type_of(tok[1], pr.type, pr.kind)) {
+          pr.name = tok[2];
+        } else {
+          mesh_fail(n, what, file, line, "a property line is 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+        }
+        elements.back().props.push_back(pr);
+      } else {
+        mesh_fail(n, what, file, line, "unknown PLY header line '" + tok[0].substr(0, 40) + "'");
       }
     }
-    auto coord = [&](const std::string& t, int ln) {
-      try {
-        return parse_rational(t);
-      } catch (const std::invalid_argument& e) {
-        fail(n, what + ": mesh file '" + p.string() + "' line " + std::to_string(ln) + ": " + e.what());
+    if (format < 0) mesh_fail(n, what, file, line, "the PLY header has no format line");
+    const Element* vertex = nullptr;
+    std::size_t vertex_index = 0;
+    for (std::size_t i = 0; i < elements.size(); ++i)
+      if (elements[i].name == "vertex") { vertex = &elements[i]; vertex_index = i; break; }
+    if (!vertex) mesh_fail(n, what, file, 0, "no 'vertex' element");
+    int ix = -1, iy = -1, iz = -1;
+    for (std::size_t k = 0; k < vertex->props.size(); ++k) {
+      const Property& pr = vertex->props[k];
+      int* slot = pr.name == "x" ? &ix : pr.name == "y" ? &iy : pr.name == "z" ? &iz : nullptr;
+      if (!slot) continue;
+      if (pr.type < 0) mesh_fail(n, what, file, 0, "vertex property '" + pr.name + "' is a list");
+      *slot = static_cast<int>(k);
+    }
+    if (ix < 0 || iy < 0 || iz < 0) mesh_fail(n, what, file, 0, "the vertex element needs properties x, y and z");
+    // Data.
+    std::istringstream ascii(format == 0 ? data.substr(pos) : std::string());
+    auto read_value = [&](int size, char kind) -> double {
+      if (format == 0) {
+        std::string t;
+        if (!(ascii >> t)) mesh_fail(n, what, file, 0, "the data ends early");
+        errno = 0;
+        char* end = nullptr;
+        double d = 0;
+        if (kind == 'f') {
+          d = size == 4 ? static_cast<double>(std::strtof(t.c_str(), &end)) : std::strtod(t.c_str(), &end);
+        } else {
+          const long long v = std::strtoll(t.c_str(), &end, 10);
+          d = static_cast<double>(v);
+        }
+        if (end == t.c_str() || *end != '\0') mesh_fail(n, what, file, 0, "'" + t.substr(0, 40) + "' is not a number");
+        return d;
+      }
+      if (pos + static_cast<std::size_t>(size) > data.size()) mesh_fail(n, what, file, 0, "the data ends early");
+      unsigned char b[8];
+      std::memcpy(b, data.data() + pos, size);
+      pos += size;
+      const bool little = format == 1;
+      if (little != (host_little)) std::reverse(b, b + size);
+      switch (kind) {
+        case 'f':
+          if (size == 4) { float f; std::memcpy(&f, b, 4); return f; }
+          { double d; std::memcpy(&d, b, 8); return d; }
+        case 'u':
+          switch (size) {
+            case 1: return b[0];
+            case 2: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
+            default: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+          }
+        default:
+          switch (size) {
+            case 1: return static_cast<std::int8_t>(b[0]);
+            case 2: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
+            default: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
+          }
       }
     };
-    if (ext == ".obj") {
-      for (std::size_t i = 0; i < lines.size(); ++i) {
-        const auto& t = lines[i];
-        if (t[0] != "v") continue;
-        if (t.size() < 4) fail(n, what + ": mesh file '" + p.string() + "' line " + std::to_string(line_no[i]) + ": a vertex needs 3 coordinates");
-        Rational w = t.size() >= 5 ? coord(t[4], line_no[i]) : Rational(1);
-        if (w == 0) fail(n, what + ": mesh file '" + p.string() + "' line " + std::to_string(line_no[i]) + ": vertex weight 0");
-        pts.emplace_back(coord(t[1], line_no[i]) / w, coord(t[2], line_no[i]) / w, coord(t[3], line_no[i]) / w);
+    for (std::size_t e = 0; e <= vertex_index; ++e) {
+      const Element& el = elements[e];
+      if (el.props.empty()) continue;  // rows of nothing
+      for (unsigned long long r = 0; r < el.count; ++r) {
+        double xyz[3] = {0, 0, 0};
+        for (std::size_t k = 0; k < el.props.size(); ++k) {
+          const Property& pr = el.props[k];
+          if (pr.type < 0) {
+            const double c = read_value(pr.count_size, pr.count_kind);
+            if (!(c >= 0) || c > static_cast<double>(data.size()))
+              mesh_fail(n, what, file, 0, "a list of element '" + el.name + "' has a bad length");
+            for (long long m = 0; m < static_cast<long long>(c); ++m) read_value(-pr.type, pr.kind);
+          } else {
+            const double v = read_value(pr.type, pr.kind);
+            if (e == vertex_index) {
+              if (static_cast<int>(k) == ix) xyz[0] = v;
+              if (static_cast<int>(k) == iy) xyz[1] = v;
+              if (static_cast<int>(k) == iz) xyz[2] = v;
+            }
+          }
+        }
+        if (e == vertex_index)
+          pts.push_back(mesh_point(n, what, file, 0, binary_coordinate(n, what, file, xyz[0]),
+                                   binary_coordinate(n, what, file, xyz[1]), binary_coordinate(n, what, file, xyz[2])));
       }
-      return true;
     }
-    if (lines.empty()) return false;
-    const std::string& head = lines[0][0];
-    if (head != "OFF" && head != "COFF" && head != "NOFF" && head != "CNOFF" && head != "STOFF" && head != "STCOFF")
-      return false;
-    std::vector<std::string> counts(lines[0].begin() + 1, lines[0].end());
-    std::size_t next = 1;
-    if (counts.empty()) {
-      if (lines.size() < 2) fail(n, what + ": mesh file '" + p.string() + "' has no vertex count");
-      if (lines[1][0] == "BINARY") return false;
-      counts = lines[1];
-      next = 2;
+  }
+
+  // Vertices of an STL file: binary (80-byte header, a 32-bit triangle count, 50 bytes per
+  // triangle; recognised by its exact size) or ASCII ("vertex x y z" lines, read as doubles as
+  // CGAL does).
+  void stl_mesh(const std::string& data, const Json_node& n, const std::string& what, const std::string& file,
+                std::vector<Point_3>& pts) const {
+    if (data.size() >= 84) {
+      std::uint32_t count;
+      std::memcpy(&count, data.data() + 80, 4);
+      if (!host_little) count = __builtin_bswap32(count);
+      if (84 + 50ull * count == data.size()) {
+        for (std::uint32_t t = 0; t < count; ++t)
+          for (int v = 0; v < 3; ++v) {
+            double c[3];
+            for (int k = 0; k < 3; ++k) {
+              unsigned char b[4];
+              std::memcpy(b, data.data() + 84 + 50ull * t + 12 + 12 * v + 4 * k, 4);
+              if (!host_little) std::reverse(b, b + 4);
+              float f;
+              std::memcpy(&f, b, 4);
+              c[k] = f;
+            }
+            pts.push_back(mesh_point(n, what, file, 0, binary_coordinate(n, what, file, c[0]),
+                                     binary_coordinate(n, what, file, c[1]), binary_coordinate(n, what, file, c[2])));
+          }
+        return;
+      }
     }
-    if (counts[0] == "BINARY") return false;
-    long nv = 0;
-    try {
-      nv = std::stol(counts[0]);
-    } catch (const std::exception&) {
-      fail(n, what + ": mesh file '" + p.string() + "': bad vertex count '" + counts[0] + "'");
+    std::istringstream in(data);
+    std::string t;
+    if (!(in >> t) || t != "solid")
+      mesh_fail(n, what, file, 0, "neither a binary STL file (its size does not match its triangle count) nor an ASCII one (no 'solid')");
+    long line = 1;
+    std::string l;
+    std::getline(in, l);
+    while (std::getline(in, l)) {
+      ++line;
+      std::istringstream ls(l);
+      std::string w;
+      if (!(ls >> w) || w != "vertex") continue;
+      double c[3];
+      for (double& x : c) {
+        std::string v;
+        char* end = nullptr;
+        if (!(ls >> v)) mesh_fail(n, what, file, line, "a vertex needs 3 coordinates");
+        x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0') mesh_fail(n, what, file, line, "'" + v.substr(0, 40) + "' is not a number");
+      }
+      pts.push_back(mesh_point(n, what, file, line, binary_coordinate(n, what, file, c[0]),
+                               binary_coordinate(n, what, file, c[1]), binary_coordinate(n, what, file, c[2])));
     }
-    if (nv < 0 || next + static_cast<std::size_t>(nv) > lines.size())
-      fail(n, what + ": mesh file '" + p.string() + "' announces " + counts[0] + " vertices but has fewer lines");
-    for (long v = 0; v < nv; ++v) {
-      const auto& t = lines[next + v];
-      const int ln = line_no[next + v];
-      if (t.size() < 3) fail(n, what + ": mesh file '" + p.string() + "' line " + std::to_string(ln) + ": a vertex needs 3 coordinates");
-      pts.emplace_back(coord(t[0], ln), coord(t[1], ln), coord(t[2], ln));
-    }
-    return true;
   }
 
   std::vector<Point_3> mesh_points(const Json_node& n, const std::string& what) const {
+    if (n.text.empty()) fail(n, what + ": \"mesh\" is an empty file name");
+    if (n.text.find('\0') != std::string::npos) fail(n, what + ": the mesh file name contains a NUL character");
     std::filesystem::path p(n.text);
     if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-    if (!std::filesystem::exists(p)) fail(n, what + ": mesh file '" + p.string() + "' does not exist");
+    const std::string file = p.string();
+    const std::string data = read_bounded(file, [&](const std::string& problem) -> void {
+      fail(n, what + ": mesh file '" + file + "' " + problem);
+    });
+    std::string ext = p.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     std::vector<Point_3> pts;
-    if (!exact_text_mesh(p, n, what, pts)) {
-      std::vector<std::vector<std::size_t>> polys;
-      bool ok = false;
-      try {
-        ok = CGAL::IO::read_polygon_soup(p.string(), pts, polys, CGAL::parameters::verbose(false));
-      } catch (const std::exception& e) {
-        fail(n, what + ": cannot read mesh file '" + p.string() + "': " + e.what());
-      }
-      if (!ok) fail(n, what + ": cannot read mesh file '" + p.string() + "' (OFF, OBJ and PLY are supported)");
-    }
-    if (pts.empty()) fail(n, what + ": mesh file '" + p.string() + "' has no vertices");
+    if (ext == ".off" || ext == ".obj")
+      exact_text_mesh(data, ext == ".obj", n, what, file, pts);
+    else if (ext == ".ply")
+      ply_mesh(data, n, what, file, pts);
+    else if (ext == ".stl")
+      stl_mesh(data, n, what, file, pts);
+    else
+      fail(n, what + ": mesh file '" + file + "': unknown format '" + ext.substr(0, 40) + "' (supported: .off, .obj, .ply, .stl)");
+    if (pts.empty()) fail(n, what + ": mesh file '" + file + "' has no vertices");
     return pts;
   }
 };
@@ -179,13 +487,27 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
     if (const Json_node* o = pl->get("origin")) scene.plane.origin = r.point(*o, "plane origin");
     if (const Json_node* u = pl->get("u")) scene.plane.u = r.vector(*u, "plane u");
     if (const Json_node* v = pl->get("v")) scene.plane.v = r.vector(*v, "plane v");
-    if (CGAL::cross_product(scene.plane.u, scene.plane.v) == CGAL::NULL_VECTOR)
+    const Vector_3 n = CGAL::cross_product(scene.plane.u, scene.plane.v);
+    if (n == CGAL::NULL_VECTOR)
       r.fail(*pl, "plane: the axes u and v are parallel (or zero), they span no plane");
+    // sin^2 of the angle of u and v, exactly, against the limit.
+    const Rational sine2 = (n * n) / ((scene.plane.u * scene.plane.u) * (scene.plane.v * scene.plane.v));
+    static const Rational min_sine2 = [] {
+      const Rational s = parse_rational("1e" + std::to_string(std::lround(std::log10(limits::min_plane_axes_sine))));
+      return s * s;
+    }();
+    if (sine2 < min_sine2) {
+      std::ostringstream os;
+      os << "plane: the axes u and v are nearly parallel (the sine of their angle is ~" << std::sqrt(to_double(sine2))
+         << ", below the limit " << limits::min_plane_axes_sine << ")";
+      r.fail(*pl, os.str());
+    }
   }
   const Json_node& objs = r.need(root, "objects", Json_node::Kind::array, "scene");
   std::vector<std::vector<Point_3>> points;  // per object, in canonical coordinates
   std::vector<const Json_node*> nodes;
   std::vector<std::string> whats;
+  std::size_t total_points = 0;
   for (std::size_t i = 0; i < objs.items.size(); ++i) {
     const Json_node& o = objs.items[i];
     const std::string idx = "object #" + std::to_string(i + 1);
@@ -215,6 +537,10 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       if (mesh->kind != Json_node::Kind::string) r.fail(*mesh, what + ": \"mesh\" must be a file name");
       world = r.mesh_points(*mesh, what);
     }
+    total_points += world.size();
+    if (total_points > limits::max_scene_points)
+      r.fail(o, what + ": the scene has more than " + std::to_string(limits::max_scene_points) +
+                    " points (the limit; this object brings the count to " + std::to_string(total_points) + ")");
     std::vector<Point_3> pts;
     pts.reserve(world.size());
     for (const Point_3& p : world) pts.push_back(scene.plane.to_canonical(p));
@@ -246,13 +572,15 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
 }
 
 Scene read_scene(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Scene_error(path + ": cannot open the scene file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  if (path.find('\0') != std::string::npos)
+    throw Scene_error("the scene file name contains a NUL character: '" + path.substr(0, path.find('\0')) + "...'");
+  if (path.empty()) throw Scene_error("the scene file name is empty");
+  const std::string text = read_bounded(path, [&](const std::string& problem) -> void {
+    throw Scene_error(path + ": cannot open the scene file: it " + problem);
+  });
   std::string base = std::filesystem::path(path).parent_path().string();
   if (base.empty()) base = ".";
-  return parse_scene(ss.str(), path, base);
+  return parse_scene(text, path, base);
 }
 
 std::string scene_to_json(const Scene& scene) {

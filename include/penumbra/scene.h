@@ -7,13 +7,18 @@
 // visibility is invariant under affine maps, so every result computed in the canonical frame
 // holds in the world frame.
 // Invariants of a validated scene (validate_scene; all tests exact):
-//   - at least one object is a light; names are unique and non-empty;
+//   - at least one object is a light; names are unique, non-empty, without control characters,
+//     and no light is named "*" (the combined layer's name in results);
+//   - every vertex coordinate, in the canonical frame, is 0 or within the magnitude range
+//     [limits::min_coordinate, limits::max_coordinate] (the reader checks the world coordinates
+//     and the plane's frame too);
 //   - every vertex of every object has z > 0 (no object touches or crosses Pi);
 //   - objects are pairwise disjoint (closed sets: touching objects are rejected).
 // General-position defects (collinear vertex triples, coplanar vertex quadruples across
 // objects) do not make a scene invalid; general_position_report names them.
 #pragma once
 
+#include "penumbra/error.h"
 #include "penumbra/kernel.h"
 #include "penumbra/polytope.h"
 
@@ -55,14 +60,22 @@ struct Scene {
 };
 
 // A scene that breaks an invariant. `what()` is the whole message; it names the file, the
-// line where known, the object(s) and the problem.
-class Scene_error : public std::runtime_error {
+// line where known, the object(s) and the problem. A bad-input Error (error.h).
+class Scene_error : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit Scene_error(const std::string& what) : Error(Error_kind::bad_input, what) {}
 };
 
 // Checks the invariants above exactly; throws Scene_error naming the first violation.
 void validate_scene(const Scene& scene);
+
+// Empty when x is 0 or min_coordinate <= |x| <= max_coordinate (limits.h; the bounds are the
+// exact decimals 10^k they are written as), otherwise the problem in words, with the bound.
+std::string coordinate_bound_problem(const Rational& x);
+
+// Empty when `name` can name an object (non-empty, no control character: no newline, tab,
+// NUL, DEL), otherwise the problem. A light must moreover not be named "*".
+std::string object_name_problem(const std::string& name);
 
 // One defect of general position: `kind` is a short tag ("collinear-vertices",
 // "coplanar-vertices"), `description` names the objects and vertices.
@@ -79,8 +92,9 @@ struct General_position_report {
 
 // Exact checks of the general-position assumptions of the later steps (the paper's: no three
 // collinear vertices, no four coplanar vertices unless all on one object). The coplanarity
-// check costs O(n^3 log n) in the number n of vertices and is skipped above `max_coplanar_n`.
+// check costs O(n^3 log n) in the number n of vertices and is skipped above `max_coplanar_n`
+// (150: 6 s on 150 vertices, 15 s on 200, 54 s on 300; measured on 2 cores).
 General_position_report general_position_report(const Scene& scene, std::size_t limit = 20,
-                                                std::size_t max_coplanar_n = 400);
+                                                std::size_t max_coplanar_n = 150);
 
 }  // namespace penumbra
