@@ -154,8 +154,8 @@ struct Reader {
         std::size_t end = data.find('\n', pos);
         if (end == std::string::npos) end = data.size();
         ++no;
-        std::size_t stop = data.find('#', pos);
-        if (stop == std::string::npos || stop > end) stop = end;
+        const std::size_t stop =
+            static_cast<std::size_t>(std::find(data.begin() + pos, data.begin() + end, '#') - data.begin());
         tok.clear();
         std::size_t i = pos;
         while (i < stop) {
