@@ -47,6 +47,10 @@ std::string write_temporary(const std::string& path, const std::string& contents
 
 }  // namespace
 
+void write_file_atomically(const std::string& path, const std::string& contents) {
+  write_files_atomically({{path, contents}});
+}
+
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
   std::set<std::string> seen;
   for (const auto& f : files) {
