@@ -45,6 +45,15 @@ add_library(penumbra_lib
   src/generate.cpp
   src/progress.cpp
   src/skeleton.cpp
+  src/skeleton_annotate.cpp
+  src/skeleton_classical.cpp
+  src/skeleton_eee.cpp
+  src/skeleton_eeee.cpp
+  src/skeleton_ev.cpp
+  src/skeleton_filters.cpp
+  src/skeleton_json.cpp
+  src/skeleton_vertex_nodes.cpp
+  src/skeleton_walk.cpp
   src/germs.cpp
   src/regions.cpp
   src/traces.cpp

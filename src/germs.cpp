@@ -206,8 +206,7 @@ using I3 = detail::V3<Interval>;
 using detail::cross;
 using detail::dot;
 using detail::sub;
-I3 iv(const Point_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
-I3 iv(const Vector_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
+using detail::to_iv;
 // +1 / -1 when the interval is certainly positive / negative, 0 when it may contain 0.
 int certain_sign(const Interval& x) { return x.inf() > 0 ? 1 : x.sup() < 0 ? -1 : 0; }
 
@@ -245,8 +244,8 @@ bool interval_edge_contact(const Polytope& P, int edge, const I3& p, const I3& d
   if (!(tau.inf() > 0 && tau.sup() < 1)) return false;
   const I3 c{e0[0] + tau * u[0], e0[1] + tau * u[1], e0[2] + tau * u[2]};
   out.t = dot(sub(c, p), d);
-  const int s1 = certain_sign(dot(iv(P.faces[e.face_left].plane.orthogonal_vector()), d));
-  const int s2 = certain_sign(dot(iv(P.faces[e.face_right].plane.orthogonal_vector()), d));
+  const int s1 = certain_sign(dot(to_iv(P.faces[e.face_left].plane.orthogonal_vector()), d));
+  const int s2 = certain_sign(dot(to_iv(P.faces[e.face_right].plane.orthogonal_vector()), d));
   if (s1 == 0 || s2 == 0 || s1 == s2) return false;
   // The side of the object: every vertex off the edge strictly on one side of the plane through
   // the line and the edge (the edge's own ends lie in it exactly).
@@ -320,12 +319,12 @@ bool interval_ev_germs(const Scene& scene, const Oriented_line& ray, const Featu
   CGAL::Protect_FPU_rounding<true> guard;
   const Polytope& V = scene.objects[v.object].shape;
   const Polytope& E = scene.objects[e.object].shape;
-  const I3 p = iv(ray.point), d = iv(ray.direction);
+  const I3 p = to_iv(ray.point), d = to_iv(ray.direction);
   // Tangency at the vertex: the faces at v see d with both strict signs.
   bool pos = false, neg = false;
   for (const Face& face : V.faces) {
     if (std::find(face.vertices.begin(), face.vertices.end(), v.index) == face.vertices.end()) continue;
-    const int s = certain_sign(dot(iv(face.plane.orthogonal_vector()), d));
+    const int s = certain_sign(dot(to_iv(face.plane.orthogonal_vector()), d));
     if (s == 0) return false;
     (s > 0 ? pos : neg) = true;
   }
@@ -445,7 +444,7 @@ bool interval_eee_decide(std::array<Interval_contact, 3> k, const I3& d, Germ& o
 // features were validated and the line meets the three edge lines (both checked exactly).
 bool interval_eee_germs(const Scene& scene, const Oriented_line& ray, const std::array<Feature, 3>& f, std::array<Germ, 2>& out) {
   CGAL::Protect_FPU_rounding<true> guard;
-  const I3 p = iv(ray.point), d = iv(ray.direction);
+  const I3 p = to_iv(ray.point), d = to_iv(ray.direction);
   std::array<Interval_contact, 3> k;
   for (int i = 0; i < 3; ++i)
     if (!interval_edge_contact(scene.objects[f[i].object].shape, f[i].index, p, d, k[i])) return false;

@@ -1,6 +1,8 @@
 // reach.cpp -- see reach.h.
 #include "reach.h"
 
+#include "interval_filter.h"
+
 #include <CGAL/Interval_nt.h>
 
 namespace penumbra::detail {
@@ -57,12 +59,7 @@ bool boxes_may_reach(const Box3& far, const Box3& near, const Box3& target) {
 }
 
 bool boxes_may_reach(const Interval_box& far, const Interval_box& near, const Interval_box& target) {
-  try {
-    CGAL::Protect_FPU_rounding<true> guard;
-    return boxes_may_reach_in<Interval>(far, near, target);
-  } catch (const CGAL::Uncertain_conversion_exception&) {
-    return true;
-  }
+  return maybe([&] { return boxes_may_reach_in<Interval>(far, near, target); });
 }
 
 Interval_box to_interval_box(const Box3& b) {

@@ -1,6 +1,9 @@
-// skeleton_geometry.h (private) -- exact geometry of lines and convex objects shared by the
-// skeleton algorithms: tangency, freeness, transversals. Generic in the number type FT
-// (Rational, or Root = a + b sqrt(D) for eeee lines).
+// skeleton_geometry.h (private) -- the project's one set of 3-vector helpers (V3<FT> = array of
+// three FT: add, sub, scale, cross, dot, det3, conversions to intervals and doubles), and the
+// exact geometry of lines and convex objects shared by the skeleton, the germs and the traces:
+// tangency, freeness, transversals. Generic in the number type FT (Rational; Interval for
+// filters; Root = a + b sqrt(D) for eeee lines). Exact for Rational and Root; for Interval every
+// comparison is certain or throws CGAL::Uncertain_conversion_exception (interval_filter.h).
 #pragma once
 
 #include "penumbra/kernel.h"
@@ -58,6 +61,23 @@ int sgn(const FT& x) {
 
 inline V3<Rational> v3(const Point_3& p) { return {p.x(), p.y(), p.z()}; }
 inline V3<Rational> v3(const Vector_3& p) { return {p.x(), p.y(), p.z()}; }
+
+// Interval enclosures (tight: kernel.h's to_interval for rationals).
+inline V3<Interval> to_iv(const V3<Rational>& a) { return {to_interval(a[0]), to_interval(a[1]), to_interval(a[2])}; }
+inline const V3<Interval>& to_iv(const V3<Interval>& a) { return a; }
+inline V3<Interval> to_iv(const V3<Root>& a) {
+  return {Interval(a[0].to_interval()), Interval(a[1].to_interval()), Interval(a[2].to_interval())};
+}
+inline V3<Interval> to_iv(const Point_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
+inline V3<Interval> to_iv(const Vector_3& p) { return {to_interval(p.x()), to_interval(p.y()), to_interval(p.z())}; }
+
+// Nearest doubles (for drawing only).
+template <class FT>
+std::array<double, 3> to_doubles(const V3<FT>& a) {
+  return {CGAL::to_double(a[0]), CGAL::to_double(a[1]), CGAL::to_double(a[2])};
+}
+inline std::array<double, 3> to_doubles(const Point_3& p) { return {to_double(p.x()), to_double(p.y()), to_double(p.z())}; }
+inline std::array<double, 3> to_doubles(const Vector_3& p) { return {to_double(p.x()), to_double(p.y()), to_double(p.z())}; }
 template <class FT>
 V3<FT> lift(const V3<Rational>& a) {
   return {FT(a[0]), FT(a[1]), FT(a[2])};

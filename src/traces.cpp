@@ -3,6 +3,7 @@
 #include "penumbra/germs.h"
 #include "parallel.h"
 #include "reach.h"
+#include "skeleton_geometry.h"
 
 #include <CGAL/FPU.h>
 
@@ -74,14 +75,13 @@ Poly_t gcd(Poly_t a, Poly_t b) {
   return a;
 }
 
-using V3 = std::array<Rational, 3>;
-V3 v3(const Point_3& p) { return {p.x(), p.y(), p.z()}; }
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Rational det(const V3& a, const V3& b, const V3& c) {
-  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
-}
+using V3 = detail::V3<Rational>;
+using detail::sub;
+using detail::v3;
 // det[a, b, P(t)] with P(t) = p0 + t d, linear in t.
-Poly_t det_linear(const V3& a, const V3& b, const V3& p0, const V3& d) { return linear(det(a, b, p0), det(a, b, d)); }
+Poly_t det_linear(const V3& a, const V3& b, const V3& p0, const V3& d) {
+  return linear(detail::det3(a, b, p0), detail::det3(a, b, d));
+}
 
 // Makes the coefficient vector primitive with integer entries and a positive leading entry.
 void make_primitive(std::array<Rational, 6>& c) {
@@ -182,7 +182,7 @@ std::pair<Rational, Rational> enclose(const Quadratic_number& q) {
   }
 }
 
-std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light) {
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light_rank) {
   const std::vector<int> lights = scene.light_indices();
   // One entry per (arrangement, light, family): the parameter intervals of its arcs.
   struct Entry {
@@ -221,7 +221,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       for (int o = 0; o < 2; ++o) {
         const int type = germ_type(arc.germ[o]);
         const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
-        any = any || type == 3 || ((type == 1 || type == 2) && scene.objects[last.object].light);
+        any = any || relevance_of(type, scene.objects[last.object].light, true).light != Relevant_light::none;
       }
       if (!any) return;
     }
@@ -288,12 +288,16 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
       const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
       const bool light_last = scene.objects[last.object].light;
       const int last_light = static_cast<int>(std::find(lights.begin(), lights.end(), last.object) - lights.begin());
-      if (type == 1 && light_last) wanted.emplace_back(Trace_arrangement::a, last_light);
-      if (type == 2 && light_last) wanted.emplace_back(Trace_arrangement::b, last_light);
+      // The relevance rule (relevance_of, skeleton.h), read for the whole arc: whether the ray
+      // past the contacts ends on a light varies along it, so "may end on a light" stands for
+      // ends_on_light, and the lights it may reach are sorted out below.
+      const Arc_relevance rel = relevance_of(type, light_last, true);
+      if (rel.light == Relevant_light::last_contact)
+        wanted.emplace_back(rel.a ? Trace_arrangement::a : Trace_arrangement::b, last_light);
       // Type 3: the ray past the three contacts may end on any light somewhere along the arc;
       // a light is ruled out only when no half-line from the farthest contact's edge, away from
       // the nearest contact's edge, can reach its bounding box (proved in interval arithmetic).
-      if (type == 3) {
+      if (rel.light == Relevant_light::ray_end) {
         const Feature& first = o == 0 ? arc.sample_order.front() : arc.sample_order.back();
         for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
           bool may = false;
@@ -331,7 +335,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
     const std::vector<Piece>& pieces = res.pieces;
     const int type_seen = res.type_seen;
     for (const auto& [which, li] : res.wanted) {
-      if (light >= 0 && li != light) continue;
+      if (light_rank >= 0 && li != light_rank) continue;
       for (const Piece& p : pieces) {
         auto key = std::make_tuple(static_cast<int>(which), li, p.family);
         auto it = families.find(key);
@@ -471,13 +475,7 @@ struct Point_light_shadows {
 // projections of the silhouette vertices (the hull of the projected vertices); otherwise it is
 // the whole plane. Empty optional when l lies in a face plane of X (the caller gives up on l).
 std::optional<Interval_polygon> shadow_region(const Polytope& X, const Point_3& l, bool below) {
-  const std::array<Interval, 3> il{to_interval(l.x()), to_interval(l.y()), to_interval(l.z())};
-  const auto isub = [](const std::array<Interval, 3>& a, const std::array<Interval, 3>& b) {
-    return std::array<Interval, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  };
-  const auto idot = [](const std::array<Interval, 3>& a, const std::array<Interval, 3>& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  };
+  const detail::V3<Interval> il = detail::to_iv(l);
   std::vector<int> sees(X.faces.size());
   for (std::size_t f = 0; f < X.faces.size(); ++f) {
     const Plane_3& pl = X.faces[f].plane;
@@ -492,14 +490,13 @@ std::optional<Interval_polygon> shadow_region(const Polytope& X, const Point_3& 
     if (sees[e.face_left] == sees[e.face_right]) continue;
     const auto& a = X.ivertices[e.v0];
     const auto& b = X.ivertices[e.v1];
-    const auto da = isub(a, il), db = isub(b, il);
-    const std::array<Interval, 3> n{da[1] * db[2] - da[2] * db[1], da[2] * db[0] - da[0] * db[2], da[0] * db[1] - da[1] * db[0]};
+    const detail::V3<Interval> n = detail::cross(detail::sub(a, il), detail::sub(b, il));
     // The side of X: a vertex of the two faces at the edge off the plane (exact on doubt).
     int side = 0;
     for (int f : {e.face_left, e.face_right})
       for (int w : X.faces[f].vertices) {
         if (side != 0 || w == e.v0 || w == e.v1) continue;
-        const Interval h = idot(n, isub(X.ivertices[w], il));
+        const Interval h = detail::dot(n, detail::sub(X.ivertices[w], il));
         if (h.inf() > 0) side = 1;
         else if (h.sup() < 0) side = -1;
       }
@@ -512,7 +509,7 @@ std::optional<Interval_polygon> shadow_region(const Polytope& X, const Point_3& 
     // X, and the cone, are where side n.(p - l) >= 0; on z = 0 the side (inside where
     // A x + B y + C <= 0) is -side (n_x x + n_y y - n.l).
     const Interval sg(side);
-    out.sides.push_back({-sg * n[0], -sg * n[1], sg * idot(n, il)});
+    out.sides.push_back({-sg * n[0], -sg * n[1], sg * detail::dot(n, il)});
     if (below)
       for (const auto* w : {&a, &b}) {  // l + s (w - l) on z = 0, s = l_z / (l_z - w_z)
         const Interval sc = il[2] / (il[2] - (*w)[2]);

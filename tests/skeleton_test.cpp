@@ -582,3 +582,88 @@ TEST(Skeleton, ArcExtentsMatchTheirEnds) {
   EXPECT_GT(eee, 0);
   EXPECT_GT(joints, 0);
 }
+
+#include "interval_filter.h"
+#include "parallel.h"
+
+#include <mutex>
+#include <stdexcept>
+#include <type_traits>
+
+// The relevance rule of step 2, written once (skeleton.h), on its whole table.
+TEST(Skeleton, RelevanceRule) {
+  for (int type = 1; type <= 4; ++type)
+    for (int last = 0; last < 2; ++last)
+      for (int end = 0; end < 2; ++end) {
+        const Arc_relevance r = relevance_of(type, last, end);
+        EXPECT_EQ(r.a, (type == 1 && last) || (type == 3 && end)) << type << last << end;
+        EXPECT_EQ(r.b, type == 2 && last) << type << last << end;
+        const Relevant_light want = !(r.a || r.b) ? Relevant_light::none
+                                    : type == 3    ? Relevant_light::ray_end
+                                                   : Relevant_light::last_contact;
+        EXPECT_EQ(r.light, want) << type << last << end;
+      }
+}
+
+// Every arc's relevance follows the rule, and gain2 counts the arcs it keeps.
+TEST(Skeleton, ArcsFollowTheRelevanceRuleAndGain2CountsThem) {
+  Generator_options g;
+  g.k = 6;
+  g.p = 8;
+  g.seed = 3;
+  g.lights = 2;
+  const Scene s = generate_scene(g);
+  const Skeleton sk = compute_skeleton(s);
+  std::size_t used = 0;
+  for (const Skeleton_arc& a : sk.arcs) {
+    if (a.up < 0 || !a.germ_known) continue;
+    const Arc_relevance r = relevance_of(germ_type(a.germ[a.up]), a.light_last, a.ends_on_light);
+    EXPECT_EQ(a.relevant_a, r.a);
+    EXPECT_EQ(a.relevant_b, r.b);
+    EXPECT_EQ(a.light_object >= 0, r.a || r.b);
+    if (a.light_object >= 0) EXPECT_TRUE(s.objects[a.light_object].light);
+    used += r.a || r.b;
+  }
+  ASSERT_FALSE(sk.arcs.empty());
+  EXPECT_DOUBLE_EQ(sk.stats().gain2(), 1.0 - static_cast<double>(used) / sk.arcs.size());
+  EXPECT_EQ(Skeleton_stats().gain2(), 0.0);
+}
+
+// The interval filter: certain answers in intervals, the fallback when a comparison is uncertain.
+TEST(Skeleton, IntervalFilterFallsBackWhenUncertain) {
+  const Interval x(1, 2), y(1.5, 3);
+  EXPECT_TRUE(detail::filtered([&]() -> bool { return x < Interval(3); }, [] { return false; }));
+  EXPECT_EQ(detail::filtered([&]() -> int { return x < y ? 1 : 2; }, [] { return 3; }), 3);  // uncertain
+  EXPECT_FALSE(detail::maybe([&]() -> bool { return x > Interval(5); }));
+  EXPECT_TRUE(detail::maybe([&]() -> bool { return x > y; }));
+  EXPECT_EQ(detail::interval_then_exact([](auto nt) { return std::is_same<decltype(nt), Rational>::value ? 1 : 0; }), 0);
+}
+
+// parallel_for_workers: every index once, worker ids in range, the smallest failing index's
+// exception rethrown.
+TEST(Skeleton, ParallelForWorkers) {
+  for (int workers : {1, 2, 5}) {
+    std::vector<int> hits(1000, 0);
+    std::vector<int> by_worker(workers, 0);
+    std::mutex m;
+    detail::parallel_for_workers(workers, hits.size(), [&](int w, std::size_t i) {
+      ASSERT_GE(w, 0);
+      ASSERT_LT(w, workers);
+      ++hits[i];
+      std::lock_guard<std::mutex> lock(m);
+      ++by_worker[w];
+    });
+    for (int h : hits) EXPECT_EQ(h, 1);
+    int total = 0;
+    for (int c : by_worker) total += c;
+    EXPECT_EQ(total, 1000);
+  }
+  try {
+    detail::parallel_for_workers(3, 100, [&](int, std::size_t i) {
+      if (i == 17 || i == 60) throw std::runtime_error(std::to_string(i));
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "17");
+  }
+}

@@ -434,9 +434,9 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
         else EXPECT_EQ(found, 1) << what << ": trace " << ti << " has another family or the arc is empty";
       }
       // A relevant arc (the skeleton's flags) is in the trace of its arrangement and light.
-      const bool relevant = (arc.relevant_a || arc.relevant_b) && arc.up >= 0 && arc.light >= 0;
+      const bool relevant = (arc.relevant_a || arc.relevant_b) && arc.up >= 0 && arc.light_object >= 0;
       if (!relevant) continue;
-      const int li = static_cast<int>(std::find(lights.begin(), lights.end(), arc.light) - lights.begin());
+      const int li = static_cast<int>(std::find(lights.begin(), lights.end(), arc.light_object) - lights.begin());
       ASSERT_LT(li, static_cast<int>(lights.size())) << what;
       const Trace_arrangement which = arc.relevant_a ? Trace_arrangement::a : Trace_arrangement::b;
       for (const Part& p : parts) {
@@ -458,9 +458,9 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
       bool all_relevant = true;
       for (int a : tr.arcs) {
         const Skeleton_arc& arc = c.sk.arcs[a];
-        const bool rel = (arc.relevant_a || arc.relevant_b) && arc.up >= 0 && arc.light >= 0 && arc.germ_known &&
+        const bool rel = (arc.relevant_a || arc.relevant_b) && arc.up >= 0 && arc.light_object >= 0 && arc.germ_known &&
                          (arc.relevant_a ? Trace_arrangement::a : Trace_arrangement::b) == tr.arrangement &&
-                         lights[tr.light] == arc.light;
+                         lights[tr.light] == arc.light_object;
         if (!rel) all_relevant = false;
         else types.insert(germ_type(arc.germ[arc.up]));
       }
@@ -668,13 +668,13 @@ TEST(Traces, ShadowsScopeSkeletonGivesTheFullSkeletonsTraces) {
     // With several lights, the scope of one light (`penumbra shadows --light`): its traces.
     const int nl = static_cast<int>(c.scene.light_indices().size());
     for (int l = 0; nl > 1 && l < nl; ++l) {
-      o.light = l;
+      o.light_rank = l;
       const Skeleton one = compute_skeleton(c.scene, o);
       EXPECT_LE(one.arcs.size(), small.arcs.size()) << c.name;
       compare_scoped(c, traces_on_plane(c.scene, c.sk, l), one, l, missing_checked);
       ++per_light;
     }
-    o.light = -1;
+    o.light_rank = -1;
     ++compared;
   }
   EXPECT_GE(compared, 20u);

@@ -14,11 +14,12 @@
 //       eee-F1, eee-F2 the other sign patterns     -> type 4 (a T-junction jumps)
 // Exact: every germ is decided by signs of rational polynomials in the ray's rational data
 // (through an interval filter with exact fallback; see ev_germs_exact and eee_germs_exact).
-// Preconditions (checked, std::invalid_argument otherwise): the line is tangent to each named
-// object at the named feature, the features are on distinct objects, and the configuration is
-// generic (no sign is zero).
+// Invariants / preconditions (checked, std::invalid_argument otherwise): the line is tangent to
+// each named object at the named feature, the features are on distinct objects, and the
+// configuration is generic (no sign is zero). Feature and Oriented_line: features.h.
 #pragma once
 
+#include "penumbra/features.h"
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 
@@ -31,26 +32,6 @@ enum class Germ { ev1, ev2, ev3, ev4, eee_V, eee_W, eee_F1, eee_F2 };
 
 const char* germ_name(Germ g);  // "ev-1", ..., "eee-V", "eee-W", "eee-F1", "eee-F2"
 int germ_type(Germ g);          // 1..4 as in the table above
-
-// A feature of a scene object: a vertex or an edge (indices into the object's Polytope).
-struct Feature {
-  int object = -1;
-  bool is_vertex = false;
-  int index = -1;
-  bool operator==(const Feature& o) const { return object == o.object && is_vertex == o.is_vertex && index == o.index; }
-  bool operator<(const Feature& o) const {
-    if (object != o.object) return object < o.object;
-    if (is_vertex != o.is_vertex) return is_vertex;  // vertices first
-    return index < o.index;
-  }
-};
-
-// An oriented ray: the line through `point` with direction `direction`, looked along from its
-// origin side (points point - s * direction for large s are "behind the viewer").
-struct Oriented_line {
-  Point_3 point;
-  Vector_3 direction;
-};
 
 // Germ of the limiting bitangent ray through vertex `v` (of object V) and a point of edge `e`
 // (of object E), looking along `ray.direction`. The depth order is read from the positions of

@@ -4,10 +4,14 @@
 //   Rational      GMP rational (CGAL::Gmpq): every input coordinate and every constructed
 //                 rational quantity.
 //   Kernel        CGAL::Simple_cartesian<Rational>: exact points, vectors, planes in 3D and 2D.
-//   Interval      CGAL::Interval_nt<false>: the arithmetic filter. A comparison of intervals
+//   Interval      CGAL::Interval_nt<false>: the arithmetic filter. Its operations are only
+//                 correct with the rounding mode set upwards (CGAL::Protect_FPU_rounding<true>;
+//                 src/interval_filter.h does it for the library). A comparison of intervals
 //                 that is not certain throws CGAL::Uncertain_conversion_exception, and the
 //                 caller recomputes with Rational. Doubles never decide anything.
-// Invariant: a Rational parsed from text equals the decimal or fraction written, exactly.
+// Invariants: a Rational parsed from text equals the decimal or fraction written, exactly; an
+// Interval from to_interval contains its rational.
+// Exact: everything but to_double (drawing, filters) and the Interval enclosures.
 #pragma once
 
 #include <CGAL/Gmpq.h>
@@ -34,7 +38,6 @@ using Interval = CGAL::Interval_nt<false>;
 // (including "inf", "nan", "0x1p3", empty text, or a zero denominator).
 Rational parse_rational(const std::string& text);
 
-// Exact text of a rational: "n" when it is an integer, otherwise "n/d" in lowest terms.
 // The integers c_i * L, L the least common multiple of the denominators of c_0 .. c_{n-1}: the
 // same coefficients (of a polynomial, an equation) up to a positive factor, as integers.
 std::vector<CGAL::Gmpz> scaled_to_integers(const Rational* c, std::size_t n);
@@ -43,12 +46,14 @@ std::vector<CGAL::Gmpz> scaled_to_integers(const Rational* c, std::size_t n);
 // (lo <= hi): short numbers for points whose exact position only has to lie in a range.
 Rational simplest_rational(const Rational& lo, const Rational& hi);
 
+// Exact text of a rational: "n" when it is an integer, otherwise "n/d" in lowest terms.
 std::string to_string(const Rational& r);
 
 // Nearest double (for drawing and for filters only).
 double to_double(const Rational& r);
 
-// Tight interval around r.
+// An interval containing r: [pred(d), succ(d)] with d the double r truncates to (two ulps wide);
+// CGAL's enclosure beyond 1e300.
 Interval to_interval(const Rational& r);
 
 // Sign of an exact rational: -1, 0, +1.

@@ -13,11 +13,17 @@
 //               one object passes from an edge to the next edge of the same face (the line then
 //               lies in that face's plane), nothing changes topologically: the arc goes on and
 //               records the chain of edges. Those joints are not nodes.
+// Invariants: nodes and arcs are in canonical order (sorted by descriptor), so a skeleton does
+// not depend on the algorithm's threads; arc ends are indices into `nodes` (-1: none); every arc's
+// relevance for step 2 follows relevance_of below.
 // Exact: vv and vee lines are rational; eeee lines have coordinates in Q(sqrt(disc)); every
 // tangency, range and freeness decision is an exact sign. Each arc carries a rational sample
-// line strictly inside it.
+// line strictly inside it. Only the `approx` fields and the timings are doubles.
+// Indices: an "object" is an index into Scene::objects; a light's "rank" is its position in
+// Scene::light_indices() (names say which: light_object, light_rank).
 #pragma once
 
+#include "penumbra/features.h"
 #include "penumbra/germs.h"
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
@@ -90,11 +96,27 @@ struct Skeleton_arc {
   bool light_last = false;        // the farthest contact is a light
   bool ends_on_light = false;     // past the farthest contact the ray first enters a light
                                   // (shadows scope: computed for type 3 arcs only, else false)
-  // Arrangement (a): type 1 with a light last, or type 3 ending on a light. Arrangement (b):
-  // type 2 tangent to a light that is behind the occluder.
+  // relevance_of(germ type of `up`, light_last, ends_on_light) below: arrangement (a) or (b).
   bool relevant_a = false, relevant_b = false;
-  int light = -1;  // the light object (scene index) the arc is relevant for, -1 when neither
+  // The light the arc is relevant for, as an object index (Scene::objects), -1 when neither.
+  int light_object = -1;
 };
+
+// The relevance rule of step 2 (docs/method.md section 5), written once: which arrangement the
+// ray of an arc read in one orientation belongs to, from its germ's type (1..4), whether its
+// farthest contact is a light, and whether past the farthest contact it first enters a light.
+//   (a) type 1 with a light last (the light is that contact), or type 3 ending on a light (the
+//       light is the object the ray enters);
+//   (b) type 2 with a light last (ev-3 / ev-4 with the light behind the occluder);
+//   neither otherwise (type 4 never).
+// The skeleton (relevant_a, relevant_b, light_object) and the traces (which arrangement gets an
+// arc; for type 3 with "may end on a light" for ends_on_light) both read it here.
+enum class Relevant_light { none, last_contact, ray_end };
+struct Arc_relevance {
+  bool a = false, b = false;
+  Relevant_light light = Relevant_light::none;  // where the light is along the ray
+};
+Arc_relevance relevance_of(int type, bool light_last, bool ends_on_light);
 
 struct Skeleton_stats {
   std::size_t vv = 0, vee = 0, eeee = 0, ev = 0, eee = 0;
@@ -102,6 +124,8 @@ struct Skeleton_stats {
   std::size_t type[5] = {0, 0, 0, 0, 0};           // arcs by type (index 1..4) of that orientation
   std::size_t relevant_a = 0, relevant_b = 0;      // arcs used by arrangement (a) / (b) of step 2
   std::size_t no_trace = 0;                        // arcs parallel to the plane
+  // The paper's gain2 = (d - c) / d: d arcs (ev + eee), c of them used by (a) or (b); 0 without arcs.
+  double gain2() const;
 };
 
 // Node count of the classical visibility skeleton (Durand, Drettakis, Puech 1997), as defined in
@@ -153,9 +177,12 @@ struct Skeleton_options {
   int threads = 0;         // 0: all hardware threads. The result does not depend on it.
   bool classical = false;  // also count the nodes of the classical skeleton (Skeleton::classical)
   Skeleton_scope scope = Skeleton_scope::full;
-  // Shadows scope only: the arcs for this light alone (a position in Scene::light_indices(); the
-  // other lights count as occluders), or -1 for every light.
-  int light = -1;
+  // Shadows scope only: the arcs for this light alone (its rank: a position in
+  // Scene::light_indices(); the other lights count as occluders), or -1 for every light.
+  int light_rank = -1;
+  // Transitional: the former name of light_rank, read only when light_rank is -1. To be removed
+  // once src/cli/main.cpp and src/python/module.cpp set light_rank.
+  [[deprecated("use Skeleton_options::light_rank")]] int light = -1;
 };
 
 // Product algorithm: vv by enumeration of silhouette vertices, vee from the silhouettes seen from

@@ -44,7 +44,7 @@ enum class Trace_arrangement { a, b };
 
 struct Trace {
   Trace_arrangement arrangement = Trace_arrangement::a;
-  int light = -1;                 // position of the light in Scene::light_indices()
+  int light = -1;                 // the light's rank: its position in Scene::light_indices()
   std::vector<int> arcs;          // the skeleton arcs (indices) this trace covers
   std::vector<Feature> family;    // {vertex, edge} or the three edges, parametrised by family[1] / family[0]
   bool linear = false;
@@ -70,19 +70,19 @@ std::optional<std::pair<Rational, Rational>> trace_point(const Trace& tr, const 
 // Value of the supporting curve's polynomial at (x, y) (zero exactly on the curve).
 Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const Rational& y);
 
-// The traces of the arcs that can bound the shadows of light `light` (a position in
-// Scene::light_indices(), or -1 for every light), for arrangement (a) and (b), merged by family.
+// The traces of the arcs that can bound the shadows of the light of rank `light_rank` (a position
+// in Scene::light_indices(), or -1 for every light), for arrangement (a) and (b), merged by family.
 // Selection (a superset of docs/method.md section 5's rule; the labelling removes what is not a
 // boundary): an arc is read in the orientation leaving the plane, and in the other one too when
 // its family contains a line parallel to the plane (its trace passes through infinity and the
-// orientation flips there); type 1 with the light last goes to (a) of that light, type 2 with the
-// light last to (b); type 3 goes to (a) of every light that a half-line past the farthest contact
+// orientation flips there); by relevance_of (skeleton.h): type 1 with the light last goes to (a)
+// of that light, type 2 with the light last to (b); type 3 goes to (a) of every light that a half-line past the farthest contact
 // may reach (the ray past the three occluders can end on different objects along one arc: only
 // lights proved out of reach, by an interval Fourier-Motzkin test against their bounding boxes,
 // are left out); an arc whose germ is degenerate goes everywhere. Throws
 // std::invalid_argument naming the family when it is degenerate in a way the traces cannot
 // represent (which general position excludes).
-std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light = -1);
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light_rank = -1);
 
 // Leaves out the parts of traces that certainly cannot be on a boundary of their arrangement,
 // read from a few points of each light (its extreme vertices in the directions of the axes and

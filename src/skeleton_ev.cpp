@@ -1,0 +1,159 @@
+// skeleton_ev.cpp -- ev arcs: the fan of lines through a vertex v and the points of an edge e, where
+// plane(v, e) supports both objects, cut at its events (lines meeting a third object's edge).
+// Members of Builder (skeleton_builder.h).
+#include "skeleton_builder.h"
+
+#include <algorithm>
+
+namespace penumbra::detail {
+
+int Builder::plane_side(int o, const V3<Rational>& n, const V3<Rational>& p, int on_count_allowed, int skip0,
+               int skip1) {
+  // Interval pass, leaving out the vertices known to lie on the plane (skip0, skip1): a certain
+  // cut, or certain signs everywhere else, are decided without rationals.
+  {
+    CGAL::Protect_FPU_rounding<true> guard;
+    const V3<Interval> in = to_iv(n), ip = to_iv(p);
+    bool ipos = false, ineg = false, all_certain = true;
+    for (int w = 0; w < static_cast<int>(g[o].ivertices.size()); ++w) {
+      if (w == skip0 || w == skip1) continue;
+      const Interval h = detail::dot(in, detail::sub(g[o].ivertices[w], ip));
+      if (h.inf() > 0) ipos = true;
+      else if (h.sup() < 0) ineg = true;
+      else all_certain = false;
+      if (ipos && ineg) return 2;
+    }
+    const int known_on = (skip0 >= 0) + (skip1 >= 0);
+    if (all_certain && known_on == on_count_allowed && (ipos || ineg)) return ipos ? 1 : -1;
+  }
+  bool pos = false, neg = false;
+  int on = 0;
+  for (const auto& v : g[o].vertices) {
+    const int s = detail::sgn(detail::dot(n, detail::sub(v, p)));
+    if (s > 0) pos = true;
+    else if (s < 0) neg = true;
+    else ++on;
+  }
+  if (pos && neg) return 2;
+  if (on > on_count_allowed) return 0;
+  return pos ? 1 : -1;
+}
+
+void Builder::ev_arcs() {
+  const int k = static_cast<int>(scene.objects.size());
+  for (int A = 0; A < k; ++A)
+    for (int v = 0; v < static_cast<int>(g[A].vertices.size()); ++v)
+      for (int B = 0; B < k; ++B) {
+        if (B == A) continue;
+        for (int e = 0; e < static_cast<int>(g[B].edges.size()); ++e) ev_family(A, v, B, e);
+      }
+}
+
+void Builder::ev_family(int A, int v, int B, int e) {
+  const V3<Rational>& pv = g[A].vertices[v];
+  const auto& [e0, u] = g[B].edges[e];
+  const V3<Rational> n = detail::cross(u, detail::sub(e0, pv));
+  const std::vector<Feature> fs{{A, true, v}, {B, false, e}};
+  if (detail::is_zero(n)) return;  // v on the edge's line: a collinear triple, reported by the scene check
+  const Edge& EB = scene.objects[B].shape.edges[e];
+  const int sa = plane_side(A, n, pv, 1, v);
+  const int sb = plane_side(B, n, pv, 2, EB.v0, EB.v1);
+  if (sa == 2 || sb == 2) return;  // plane(v, e) does not support both
+  if (sa == 0 || sb == 0) {
+    degenerate("ev-plane-through-vertex", fs, "plane(v, e) contains another vertex of its objects");
+    return;
+  }
+  // Events: the lines of the fan that meet an edge of a third object.
+  struct Event {
+    Rational tau;
+    Feature edge;
+  };
+  V3<Interval> in, ip, ie0, iu;
+  {
+    CGAL::Protect_FPU_rounding<true> guard;
+    in = to_iv(n);
+    ip = g[A].ivertices[v];
+    ie0 = g[B].iedges[e].first;
+    iu = g[B].iedges[e].second;
+  }
+  std::vector<Event> events;
+  for (int C = 0; C < static_cast<int>(scene.objects.size()); ++C) {
+    if (C == A || C == B || !sphere_meets_plane_maybe(C, n, pv)) continue;
+    std::vector<int> side_of(g[C].vertices.size(), 2);  // certain side of each vertex, 2 = unknown
+    {
+      CGAL::Protect_FPU_rounding<true> guard;
+      for (std::size_t w = 0; w < side_of.size(); ++w) {
+        const Interval h = detail::dot(in, detail::sub(g[C].ivertices[w], ip));
+        if (h.inf() > 0) side_of[w] = 1;
+        else if (h.sup() < 0) side_of[w] = -1;
+      }
+    }
+    for (int f = 0; f < static_cast<int>(g[C].edges.size()); ++f) {
+      const Edge& EC = scene.objects[C].shape.edges[f];
+      if (side_of[EC.v0] != 2 && side_of[EC.v0] == side_of[EC.v1]) continue;  // does not cross the plane
+      if (!event_maybe(in, ip, g[C].iedges[f], ie0, iu)) continue;
+      const auto& [aC, uC] = g[C].edges[f];
+      const Rational nu = detail::dot(n, uC);
+      if (nu == 0) continue;  // parallel to the plane
+      const Rational s = detail::dot(n, detail::sub(pv, aC)) / nu;
+      if (s < 0 || s > 1) continue;
+      const V3<Rational> X = detail::add(aC, detail::scale(uC, s));
+      const auto tau = detail::meet_parameter(pv, detail::sub(X, pv), e0, u);
+      if (!tau || *tau <= 0 || *tau >= 1) continue;
+      events.push_back({*tau, {C, false, f}});
+    }
+  }
+  std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.tau < b.tau; });
+  std::vector<Rational> cuts{Rational(0)};
+  for (const Event& ev : events) cuts.push_back(ev.tau);
+  cuts.push_back(Rational(1));
+  const Edge& E = scene.objects[B].shape.edges[e];
+  // End node at each cut: vv at tau = 0 / 1, vee at an event; -1 when no node is there.
+  auto node_at = [&](std::size_t i) -> int {
+    if (i == 0) return find_node(Node_kind::vv, {{A, true, v}, {B, true, E.v0}});
+    if (i + 1 == cuts.size()) return find_node(Node_kind::vv, {{A, true, v}, {B, true, E.v1}});
+    return find_node(Node_kind::vee, {{A, true, v}, {B, false, e}, events[i - 1].edge});
+  };
+  int open_start = -1;  // index of the cut where the current arc starts
+  Skeleton_arc current;
+  auto close_arc = [&](std::size_t end_cut) {
+    current.ends = {node_at(static_cast<std::size_t>(open_start)), node_at(end_cut)};
+    current.tau = {cuts[static_cast<std::size_t>(open_start)], cuts[end_cut]};
+    if (current.ends[0] < 0 || current.ends[1] < 0)
+      degenerate("ev-arc-without-end-node", fs, "an ev arc ends where no node was found");
+    out.arcs.push_back(current);
+    open_start = -1;
+  };
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    if (cuts[i] == cuts[i + 1]) continue;
+    const Rational tau = simple_between(cuts[i], cuts[i + 1]);
+    const V3<Rational> q = detail::add(e0, detail::scale(u, tau));
+    const V3<Rational> d = detail::sub(q, pv);
+    const bool valid = interval_then_exact([&](auto nt) {
+      using NT = decltype(nt);
+      const V3<NT>& p = vert<NT>(A, v);
+      const auto& [f0, fu] = edge_of<NT>(B, e);
+      const V3<NT> qq = detail::add(f0, detail::scale(fu, as<NT>(tau)));
+      const V3<NT> dd = detail::sub(qq, p);
+      return detail::vertex_tangency(g, A, v, dd) < 0 && detail::edge_tangency(scene, g, B, e, dd) < 0 &&
+             free_span(std::vector<Contact_point<NT>>{{A, true, v, p}, {B, false, e, qq}}, dd);
+    });
+    if (valid) {
+      if (open_start >= 0 && node_at(i) >= 0) close_arc(i);  // a node splits the family
+      if (open_start < 0) {
+        open_start = static_cast<int>(i);
+        current = Skeleton_arc();
+        current.kind = Arc_kind::ev;
+        current.features = fs;
+        current.sample.point = Point_3(pv[0], pv[1], pv[2]);
+        current.sample.direction = Vector_3(d[0], d[1], d[2]);
+        current.sample_order = {{A, true, v}, {B, false, e}};
+      }
+    } else if (open_start >= 0) {
+      close_arc(i);
+    }
+  }
+  if (open_start >= 0) close_arc(cuts.size() - 1);
+}
+
+}  // namespace penumbra::detail

@@ -1,0 +1,267 @@
+// skeleton_vertex_nodes.cpp -- vv and vee nodes: by enumeration (reference algorithm) and, per vertex, from the
+// silhouettes of the other objects seen from it (product algorithm); node lookup by descriptor.
+// Members of Builder (skeleton_builder.h).
+#include "skeleton_builder.h"
+
+#include <algorithm>
+
+namespace penumbra::detail {
+
+void Builder::degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what) {
+  std::string t;
+  for (const auto& f : fs) t += (t.empty() ? "" : ", ") + feature_text(scene, f);
+  out.degeneracies.push_back({kind, what + " (" + t + ")"});
+}
+
+void Builder::set_line(Skeleton_node& n, const V3<Rational>& p, const V3<Rational>& d) {
+  n.line.point = Point_3(p[0], p[1], p[2]);
+  n.line.direction = Vector_3(d[0], d[1], d[2]);
+}
+
+void Builder::set_line(Skeleton_node& n, const V3<Root>& p, const V3<Root>& d) {
+  for (int i = 0; i < 3; ++i) {
+    n.point_a[i] = p[i].a0();
+    n.point_b[i] = p[i].is_extended() ? p[i].a1() : Rational(0);
+    n.dir_a[i] = d[i].a0();
+    n.dir_b[i] = d[i].is_extended() ? d[i].a1() : Rational(0);
+    if (p[i].is_extended()) n.disc = p[i].root();
+    if (d[i].is_extended()) n.disc = d[i].root();
+  }
+}
+
+void Builder::vv_nodes() {
+  const int k = static_cast<int>(scene.objects.size());
+  for (int A = 0; A < k; ++A)
+    for (int B = A + 1; B < k; ++B)
+      for (int a = 0; a < static_cast<int>(g[A].vertices.size()); ++a)
+        for (int b = 0; b < static_cast<int>(g[B].vertices.size()); ++b) vv_pair(A, a, B, b);
+}
+
+template <class NT>
+int Builder::vv_status(int A, int a, int B, int b, std::vector<int>& order) const {
+  const V3<NT>& pa = vert<NT>(A, a);
+  const V3<NT>& pb = vert<NT>(B, b);
+  const V3<NT> d = detail::sub(pb, pa);
+  const int ta = detail::vertex_tangency(g, A, a, d);
+  if (ta > 0) return 0;
+  const int tb = detail::vertex_tangency(g, B, b, d);
+  if (tb > 0) return 0;
+  if (!free_span(std::vector<Contact_point<NT>>{{A, true, a, pa}, {B, true, b, pb}}, d, &order)) return 0;
+  return ta == 0 || tb == 0 ? 2 : 1;
+}
+
+void Builder::vv_pair(int A, int a, int B, int b) {
+  std::vector<int> order;
+  const int st = interval_then_exact([&](auto nt) { return vv_status<decltype(nt)>(A, a, B, b, order); });
+  if (st == 0) return;
+  const std::vector<Feature> fs{{A, true, a}, {B, true, b}};
+  if (st == 2) {
+    degenerate("vv-in-face-plane", fs, "a free line through two vertices lies in a face plane");
+    return;
+  }
+  const V3<Rational>& pa = g[A].vertices[a];
+  const V3<Rational>& pb = g[B].vertices[b];
+  add_node(Node_kind::vv, fs, std::vector<Contact_point<Rational>>{{A, true, a, pa}, {B, true, b, pb}}, order, pa,
+           detail::sub(pb, pa), 0);
+}
+
+void Builder::vee_nodes() {
+  const int k = static_cast<int>(scene.objects.size());
+  for (int A = 0; A < k; ++A)
+    for (int v = 0; v < static_cast<int>(g[A].vertices.size()); ++v)
+      for (int B = 0; B < k; ++B) {
+        if (B == A) continue;
+        for (int C = B + 1; C < k; ++C) {
+          if (C == A) continue;
+          for (int e1 = 0; e1 < static_cast<int>(g[B].edges.size()); ++e1)
+            for (int e2 = 0; e2 < static_cast<int>(g[C].edges.size()); ++e2)
+              if (vee_maybe(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
+        }
+      }
+}
+
+template <class NT>
+int Builder::vee_status(int A, int v, int B, int e1, int C, int e2, std::vector<int>& order) const {
+  const V3<NT>& pv = vert<NT>(A, v);
+  const auto& [a1, u1] = edge_of<NT>(B, e1);
+  const auto& [a2, u2] = edge_of<NT>(C, e2);
+  const V3<NT> n1 = detail::cross(u1, detail::sub(a1, pv));
+  const V3<NT> n2 = detail::cross(u2, detail::sub(a2, pv));
+  const V3<NT> d = detail::cross(n1, n2);
+  if (detail::is_zero(d)) return !detail::is_zero(n1) && !detail::is_zero(n2) ? vee_coplanar : vee_none;
+  const auto s1 = detail::meet_parameter(pv, d, a1, u1);
+  const auto s2 = detail::meet_parameter(pv, d, a2, u2);
+  if (!s1 || !s2) return vee_none;  // parallel to an edge: the line meets it at infinity
+  if (*s1 < 0 || *s1 > 1 || *s2 < 0 || *s2 > 1) return vee_none;
+  const int tv = detail::vertex_tangency(g, A, v, d);
+  if (tv > 0) return vee_none;
+  const bool at_end = *s1 == 0 || *s1 == 1 || *s2 == 0 || *s2 == 1;
+  const int t1 = at_end ? -1 : detail::edge_tangency(scene, g, B, e1, d);
+  const int t2 = at_end ? -1 : detail::edge_tangency(scene, g, C, e2, d);
+  if (t1 > 0 || t2 > 0) return vee_none;
+  const V3<NT> c1 = detail::add(a1, detail::scale(u1, *s1));
+  const V3<NT> c2 = detail::add(a2, detail::scale(u2, *s2));
+  if (!free_span(std::vector<Contact_point<NT>>{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}}, d, &order))
+    return vee_none;
+  if (at_end) return vee_at_end;
+  if (tv == 0 || t1 == 0 || t2 == 0) return vee_in_face;
+  return vee_node;
+}
+
+void Builder::vee_candidate(int A, int v, int B, int e1, int C, int e2) {
+  std::vector<int> order;
+  const int st = interval_then_exact([&](auto nt) { return vee_status<decltype(nt)>(A, v, B, e1, C, e2, order); });
+  if (st == vee_none) return;
+  const std::vector<Feature> fs{{A, true, v}, {B, false, e1}, {C, false, e2}};
+  if (st == vee_coplanar) {
+    degenerate("vee-coplanar", fs, "the vertex and both edge lines are coplanar");
+    return;
+  }
+  if (st == vee_at_end) {
+    degenerate("vee-through-second-vertex", fs, "a free line through a vertex and two edges passes through an edge's endpoint");
+    return;
+  }
+  if (st == vee_in_face) {
+    degenerate("vee-in-face-plane", fs, "a free line through a vertex and two edges lies in a face plane");
+    return;
+  }
+  // A node: its exact line and contacts.
+  const V3<Rational>& pv = g[A].vertices[v];
+  const auto& [a1, u1] = g[B].edges[e1];
+  const auto& [a2, u2] = g[C].edges[e2];
+  const V3<Rational> d = detail::cross(detail::cross(u1, detail::sub(a1, pv)), detail::cross(u2, detail::sub(a2, pv)));
+  const Rational s1 = *detail::meet_parameter(pv, d, a1, u1);
+  const Rational s2 = *detail::meet_parameter(pv, d, a2, u2);
+  const V3<Rational> c1 = detail::add(a1, detail::scale(u1, s1));
+  const V3<Rational> c2 = detail::add(a2, detail::scale(u2, s2));
+  add_node(Node_kind::vee, fs, std::vector<Contact_point<Rational>>{{A, true, v, pv}, {B, false, e1, c1}, {C, false, e2, c2}},
+           order, pv, d, 0);
+}
+
+void Builder::index_nodes() {
+  own_index.clear();
+  for (int i = 0; i < static_cast<int>(out.nodes.size()); ++i) own_index[node_descriptor(scene, out.nodes[i])] = i;
+}
+
+int Builder::find_node(Node_kind kind, std::vector<Feature> fs, int root) const {
+  Skeleton_node n;
+  n.kind = kind;
+  std::sort(fs.begin(), fs.end());
+  n.features = fs;
+  n.root = root;
+  auto it = node_index().find(node_descriptor(scene, n));
+  return it == node_index().end() ? -1 : it->second;
+}
+
+std::vector<int> Builder::silhouette(int B, const V3<Rational>& p, const V3<Interval>& ip) const {
+  const Polytope& P = scene.objects[B].shape;
+  const int nf = static_cast<int>(P.faces.size());
+  // Interval signs of every face plane under one rounding-mode switch (switching per face cost
+  // more than the arithmetic), exact ones where unsure.
+  std::vector<int> side(nf, 2);
+  {
+    CGAL::Protect_FPU_rounding<true> guard;
+    for (int f = 0; f < nf; ++f) {
+      const auto& [in, ic] = g[B].ihalfspaces[f];
+      const Interval v = detail::dot(ip, in) + ic;
+      if (v.inf() > 0) side[f] = 1;
+      else if (v.sup() < 0) side[f] = -1;
+    }
+  }
+  for (int f = 0; f < nf; ++f)
+    if (side[f] == 2) {
+      const auto& [n, c] = g[B].halfspaces[f];
+      side[f] = detail::sgn(detail::dot(p, n) + c);
+    }
+  std::vector<int> sil;
+  for (int e = 0; e < static_cast<int>(P.edges.size()); ++e) {
+    const int a = side[P.edges[e].face_left], b = side[P.edges[e].face_right];
+    if (a != b || a == 0) sil.push_back(e);
+  }
+  return sil;
+}
+
+void Builder::vertex_nodes(int A, int v, bool arcs) {
+  const V3<Rational>& pv = g[A].vertices[v];
+  const V3<Interval>& ipv = g[A].ivertices[v];
+  const int k = static_cast<int>(scene.objects.size());
+  std::vector<std::vector<int>> sil(k);
+  for (int B = 0; B < k; ++B) {
+    if (B == A) continue;
+    // Shadows scope: B's silhouette is needed only with a light, or for a wanted triple.
+    bool needed = !shadows || pair_wanted(A, B);
+    for (int C = 0; C < k && !needed; ++C) needed = C != A && C != B && objects_wanted(A, B, C);
+    if (needed) sil[B] = silhouette(B, pv, ipv);
+  }
+  if (arcs) {
+    for (int B = 0; B < k; ++B) {
+      if (B == A || !pair_wanted(A, B)) continue;
+      for (int e : sil[B]) {
+        const auto& [e0, u] = g[B].iedges[e];
+        V3<Interval> n;
+        {
+          CGAL::Protect_FPU_rounding<true> guard;
+          n = detail::cross(u, detail::sub(e0, ipv));
+        }
+        if (supports_maybe(A, v, n)) ev_family(A, v, B, e);
+      }
+    }
+    return;
+  }
+  for (int B = A + 1; B < k; ++B) {
+    if (!pair_wanted(A, B)) continue;
+    std::set<int> verts;
+    for (int e : sil[B]) {
+      verts.insert(scene.objects[B].shape.edges[e].v0);
+      verts.insert(scene.objects[B].shape.edges[e].v1);
+    }
+    for (int b : verts) vv_pair(A, v, B, b);
+  }
+  // The planes through v and each silhouette edge (interval normals), once per object.
+  std::vector<std::vector<V3<Interval>>> normals(k);
+  {
+    CGAL::Protect_FPU_rounding<true> guard;
+    for (int B = 0; B < k; ++B)
+      for (int e : sil[B]) {
+        const auto& [e0, u] = g[B].iedges[e];
+        normals[B].push_back(detail::cross(u, detail::sub(e0, ipv)));
+      }
+  }
+  // The distinct end vertices of each silhouette, and each silhouette edge's two ends among them.
+  std::vector<std::vector<int>> sil_verts(k);
+  std::vector<std::vector<std::pair<int, int>>> sil_ends(k);
+  for (int C = 0; C < k; ++C) {
+    const Polytope& P = scene.objects[C].shape;
+    std::vector<int> local(P.vertices.size(), -1);
+    const auto at = [&](int w) {
+      if (local[w] < 0) {
+        local[w] = static_cast<int>(sil_verts[C].size());
+        sil_verts[C].push_back(w);
+      }
+      return local[w];
+    };
+    for (int e : sil[C]) {
+      const int a = at(P.edges[e].v0);
+      sil_ends[C].emplace_back(a, at(P.edges[e].v1));
+    }
+  }
+  std::vector<signed char> sides_bc, sides_cb;
+  for (int B = 0; B < k; ++B) {
+    if (B == A || sil[B].empty()) continue;
+    for (int C = B + 1; C < k; ++C) {
+      if (C == A || sil[C].empty() || !objects_wanted(A, B, C) || !cones_overlap_maybe(ipv, B, C)) continue;
+      // A line through v, e1 and e2 lies in the plane of v and e1, so e2 must meet that plane
+      // (and e1 the plane of v and e2): a cheap certain rejection of most edge pairs.
+      plane_sides(ipv, normals[B], C, sil_verts[C], sil_ends[C], sides_bc);
+      plane_sides(ipv, normals[C], B, sil_verts[B], sil_ends[B], sides_cb);
+      for (std::size_t i = 0; i < sil[B].size(); ++i)
+        for (std::size_t j = 0; j < sil[C].size(); ++j) {
+          if (!sides_bc[i * sil[C].size() + j] || !sides_cb[j * sil[B].size() + i]) continue;
+          const int e1 = sil[B][i], e2 = sil[C][j];
+          if (vee_maybe(A, v, B, e1, C, e2) && vee_wanted(A, v, B, e1, C, e2)) vee_candidate(A, v, B, e1, C, e2);
+        }
+    }
+  }
+}
+
+}  // namespace penumbra::detail
