@@ -182,165 +182,271 @@ std::pair<Rational, Rational> enclose(const Quadratic_number& q) {
   }
 }
 
-std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light_rank) {
-  const std::vector<int> lights = scene.light_indices();
-  // One entry per (arrangement, light, family): the parameter intervals of its arcs.
-  struct Entry {
-    Trace proto;
-    std::vector<std::tuple<Rational, Rational, int>> ranges;  // t0 < t1, arc
-  };
-  std::map<std::tuple<int, int, std::vector<Feature>>, Entry> families;
+namespace {
 
-  const auto point_of = [&](const Feature& f) -> V3 { return v3(scene.objects[f.object].shape.vertices[f.index]); };
-  const auto edge_of = [&](const Feature& f) -> std::pair<V3, V3> {
-    const Polytope& P = scene.objects[f.object].shape;
-    const Edge& e = P.edges[f.index];
-    const V3 e0 = v3(P.vertices[e.v0]);
-    return {e0, sub(v3(P.vertices[e.v1]), e0)};
-  };
+// One trace-to-be of an arc: a family of lines (one eee piece, or the ev fan) and its parameter
+// range, rounded outward to short rationals.
+struct Trace_piece {
+  std::vector<Feature> family;
+  Poly_t X, Y, W;
+  Rational ta, tb;
+};
 
-  const std::vector<detail::Light_box> light_box = detail::light_boxes(scene);
-  struct Piece {
-    std::vector<Feature> family;
-    Poly_t X, Y, W;
-    Rational ta, tb;
-  };
-  // Per arc (independent, on all cores): its pieces and the (arrangement, light) pairs it goes to.
-  struct Arc_traces {
-    std::vector<Piece> pieces;
-    std::vector<std::pair<Trace_arrangement, int>> wanted;
-    int type_seen = 0;
-  };
-  std::vector<Arc_traces> per_arc(sk.arcs.size());
-  const auto analyse = [&](int ai) {
-    const Skeleton_arc& arc = sk.arcs[ai];
-    Arc_traces& res = per_arc[ai];
-    if (arc.germ_known) {
-      // Cheap exit: neither orientation can put the arc into any arrangement.
-      bool any = false;
-      for (int o = 0; o < 2; ++o) {
-        const int type = germ_type(arc.germ[o]);
-        const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
-        any = any || relevance_of(type, scene.objects[last.object].light, true).light != Relevant_light::none;
-      }
-      if (!any) return;
+// Per arc: its pieces and the (arrangement, light rank) pairs it goes to.
+struct Arc_traces {
+  std::vector<Trace_piece> pieces;
+  std::vector<std::pair<Trace_arrangement, int>> wanted;
+  int type_seen = 0;
+};
+
+// One entry per (arrangement, light, family): the parameter intervals of its arcs.
+struct Family_entry {
+  Trace proto;
+  std::vector<std::tuple<Rational, Rational, int>> ranges;  // t0 < t1, arc
+};
+
+V3 point_of(const Scene& scene, const Feature& f) { return v3(scene.objects[f.object].shape.vertices[f.index]); }
+std::pair<V3, V3> edge_of(const Scene& scene, const Feature& f) {
+  const Polytope& P = scene.objects[f.object].shape;
+  const Edge& e = P.edges[f.index];
+  const V3 e0 = v3(P.vertices[e.v0]);
+  return {e0, sub(v3(P.vertices[e.v1]), e0)};
+}
+
+// The parametrised traces of the arc's families: the ev fan's line, or one conic per eee piece.
+std::vector<Trace_piece> arc_pieces(const Scene& scene, const Skeleton_arc& arc) {
+  std::vector<Trace_piece> pieces;
+  if (arc.kind == Arc_kind::ev) {
+    const V3 v = point_of(scene, arc.features[0]);
+    const auto [e0, d] = edge_of(scene, arc.features[1]);
+    // q(tau) = e0 + tau d; X = qz vx - vz qx, Y = qz vy - vz qy, W = qz - vz.
+    const Poly_t qx = linear(e0[0], d[0]), qy = linear(e0[1], d[1]), qz = linear(e0[2], d[2]);
+    const Poly_t X = v[0] * qz - v[2] * qx, Y = v[1] * qz - v[2] * qy, W = qz - constant(v[2]);
+    if (arc.tau[0] == arc.tau[1]) return pieces;
+    pieces.push_back({{arc.features[0], arc.features[1]}, X, Y, W, CGAL::min(arc.tau[0], arc.tau[1]),
+                      CGAL::max(arc.tau[0], arc.tau[1])});
+  } else {
+    for (const Eee_piece& pc : arc.pieces) {
+      const auto [a1, d1] = edge_of(scene, pc.edges[0]);
+      const auto [a2, d2] = edge_of(scene, pc.edges[1]);
+      const auto [a3, d3] = edge_of(scene, pc.edges[2]);
+      // P(t) = a1 + t d1; Num = det[a3 - a2, d2, P - a2], Dn = det[d3, d2, P - a2];
+      // Q = a3 - (Num / Dn) d3, homogeneously (Dn a3 - Num d3, Dn).
+      const V3 p0 = sub(a1, a2);
+      const Poly_t num = det_linear(sub(a3, a2), d2, p0, d1), dn = det_linear(d3, d2, p0, d1);
+      const Poly_t Px = linear(a1[0], d1[0]), Py = linear(a1[1], d1[1]), Pz = linear(a1[2], d1[2]);
+      const Poly_t Qx = a3[0] * dn - d3[0] * num, Qy = a3[1] * dn - d3[1] * num, Qz = a3[2] * dn - d3[2] * num;
+      const Poly_t X = Qz * Px - Pz * Qx, Y = Qz * Py - Pz * Qy, W = Qz - Pz * dn;
+      const auto [f0, f1] = enclose(pc.t_from);
+      const auto [g0, g1] = enclose(pc.t_to);
+      // Outward: the lower end rounded down, the upper end rounded up, to short rationals
+      // at most 1e-9 (relative) beyond the exact ends (short rationals; the overhanging stubs
+      // have the same label on both sides and leave the maps).
+      const Rational lo = CGAL::min(f0, g0), hi = CGAL::max(f1, g1);
+      const auto slack = [](const Rational& x) { return (CGAL::abs(x) + 1) / Rational(1000000000); };
+      const Rational ta = simplest_rational(lo - slack(lo), lo), tb = simplest_rational(hi, hi + slack(hi));
+      if (!(ta < tb)) continue;
+      pieces.push_back({{pc.edges[0], pc.edges[1], pc.edges[2]}, X, Y, W, ta, tb});
     }
-    std::vector<Piece> pieces;
-    if (arc.kind == Arc_kind::ev) {
-      const V3 v = point_of(arc.features[0]);
-      const auto [e0, d] = edge_of(arc.features[1]);
-      // q(tau) = e0 + tau d; X = qz vx - vz qx, Y = qz vy - vz qy, W = qz - vz.
-      const Poly_t qx = linear(e0[0], d[0]), qy = linear(e0[1], d[1]), qz = linear(e0[2], d[2]);
-      const Poly_t X = v[0] * qz - v[2] * qx, Y = v[1] * qz - v[2] * qy, W = qz - constant(v[2]);
-      if (arc.tau[0] == arc.tau[1]) return;
-      pieces.push_back({{arc.features[0], arc.features[1]}, X, Y, W, CGAL::min(arc.tau[0], arc.tau[1]),
-                        CGAL::max(arc.tau[0], arc.tau[1])});
-    } else {
-      for (const Eee_piece& pc : arc.pieces) {
-        const auto [a1, d1] = edge_of(pc.edges[0]);
-        const auto [a2, d2] = edge_of(pc.edges[1]);
-        const auto [a3, d3] = edge_of(pc.edges[2]);
-        // P(t) = a1 + t d1; Num = det[a3 - a2, d2, P - a2], Dn = det[d3, d2, P - a2];
-        // Q = a3 - (Num / Dn) d3, homogeneously (Dn a3 - Num d3, Dn).
-        const V3 p0 = sub(a1, a2);
-        const Poly_t num = det_linear(sub(a3, a2), d2, p0, d1), dn = det_linear(d3, d2, p0, d1);
-        const Poly_t Px = linear(a1[0], d1[0]), Py = linear(a1[1], d1[1]), Pz = linear(a1[2], d1[2]);
-        const Poly_t Qx = a3[0] * dn - d3[0] * num, Qy = a3[1] * dn - d3[1] * num, Qz = a3[2] * dn - d3[2] * num;
-        const Poly_t X = Qz * Px - Pz * Qx, Y = Qz * Py - Pz * Qy, W = Qz - Pz * dn;
-        const auto [f0, f1] = enclose(pc.t_from);
-        const auto [g0, g1] = enclose(pc.t_to);
-        // Outward: the lower end rounded down, the upper end rounded up, to short rationals
-        // at most 1e-9 (relative) beyond the exact ends (short rationals; the overhanging stubs
-        // have the same label on both sides and leave the maps).
-        const Rational lo = CGAL::min(f0, g0), hi = CGAL::max(f1, g1);
-        const auto slack = [](const Rational& x) { return (CGAL::abs(x) + 1) / Rational(1000000000); };
-        const Rational ta = simplest_rational(lo - slack(lo), lo), tb = simplest_rational(hi, hi + slack(hi));
-        if (!(ta < tb)) continue;
-        pieces.push_back({{pc.edges[0], pc.edges[1], pc.edges[2]}, X, Y, W, ta, tb});
-      }
-    }
-    if (pieces.empty()) return;
-    // The orientation leaving the plane is `up` on the sample's side of every line of the family
-    // parallel to the plane (a root of W) and the other one beyond: both are read when the
-    // family has such a line. The arc then contributes its whole trace to every arrangement
-    // either orientation asks for (a superset: the labelling removes what is not a boundary).
-    std::vector<int> orientations;
-    bool flips = arc.up < 0;
-    for (const Piece& p : pieces) flips = flips || may_have_root_in(p.W, p.ta, p.tb);
-    if (arc.up >= 0) orientations.push_back(arc.up);
-    if (flips) {
-      if (arc.up < 0) orientations = {0, 1};
-      else orientations.push_back(1 - arc.up);
-    }
-    // (arrangement, light position) pairs.
-    std::vector<std::pair<Trace_arrangement, int>> wanted;
-    int type_seen = 0;
-    for (int o : orientations) {
-      if (!arc.germ_known) {
-        // A degenerate germ cannot be read: every arrangement of every light gets the arc.
-        for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
-          wanted.emplace_back(Trace_arrangement::a, li);
-          wanted.emplace_back(Trace_arrangement::b, li);
-        }
-        continue;
-      }
+  }
+  return pieces;
+}
+
+// Where the arc goes (exact, independent of the other arcs): its pieces and the arrangements of
+// the lights that the relevance rule may send it to, in either orientation it can be read in.
+Arc_traces analyse_arc(const Scene& scene, const Skeleton_arc& arc, const std::vector<int>& lights,
+                       const std::vector<detail::Light_box>& light_box) {
+  Arc_traces res;
+  if (arc.germ_known) {
+    // Cheap exit: neither orientation can put the arc into any arrangement.
+    bool any = false;
+    for (int o = 0; o < 2; ++o) {
       const int type = germ_type(arc.germ[o]);
       const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
-      const bool light_last = scene.objects[last.object].light;
-      const int last_light = static_cast<int>(std::find(lights.begin(), lights.end(), last.object) - lights.begin());
-      // The relevance rule (relevance_of, skeleton.h), read for the whole arc: whether the ray
-      // past the contacts ends on a light varies along it, so "may end on a light" stands for
-      // ends_on_light, and the lights it may reach are sorted out below.
-      const Arc_relevance rel = relevance_of(type, light_last, true);
-      if (rel.light == Relevant_light::last_contact)
-        wanted.emplace_back(rel.a ? Trace_arrangement::a : Trace_arrangement::b, last_light);
-      // Type 3: the ray past the three contacts may end on any light somewhere along the arc;
-      // a light is ruled out only when no half-line from the farthest contact's edge, away from
-      // the nearest contact's edge, can reach its bounding box (proved in interval arithmetic).
-      if (rel.light == Relevant_light::ray_end) {
-        const Feature& first = o == 0 ? arc.sample_order.front() : arc.sample_order.back();
-        for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
-          bool may = false;
-          for (const Piece& p : pieces) {
-            if (may) break;
-            const Feature* fe = nullptr;
-            const Feature* ne = nullptr;
-            for (const Feature& f : p.family) {
-              if (f.object == last.object) fe = &f;
-              if (f.object == first.object) ne = &f;
-            }
-            if (!fe || !ne) {
-              may = true;
-              break;
-            }
-            const auto [f0, df] = edge_of(*fe);
-            const auto [n0, dn] = edge_of(*ne);
-            may = detail::half_lines_may_reach(f0, df, n0, dn, light_box[li].lo, light_box[li].hi);
-          }
-          if (may) wanted.emplace_back(Trace_arrangement::a, li);
-        }
-      }
-      if (type >= 1 && type <= 3) type_seen = type;
+      any = any || relevance_of(type, scene.objects[last.object].light, true).light != Relevant_light::none;
     }
-    std::sort(wanted.begin(), wanted.end());
-    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
-    res.pieces = std::move(pieces);
-    res.wanted = std::move(wanted);
-    res.type_seen = type_seen;
-  };
-  detail::parallel_for(sk.arcs.size(), [&](std::size_t ai) { analyse(static_cast<int>(ai)); });
-  // Into the families, in arc order (the result does not depend on the thread count).
+    if (!any) return res;
+  }
+  std::vector<Trace_piece> pieces = arc_pieces(scene, arc);
+  if (pieces.empty()) return res;
+  // The orientation leaving the plane is `up` on the sample's side of every line of the family
+  // parallel to the plane (a root of W) and the other one beyond: both are read when the
+  // family has such a line. The arc then contributes its whole trace to every arrangement
+  // either orientation asks for (a superset: the labelling removes what is not a boundary).
+  std::vector<int> orientations;
+  bool flips = arc.up < 0;
+  for (const Trace_piece& p : pieces) flips = flips || may_have_root_in(p.W, p.ta, p.tb);
+  if (arc.up >= 0) orientations.push_back(arc.up);
+  if (flips) {
+    if (arc.up < 0) orientations = {0, 1};
+    else orientations.push_back(1 - arc.up);
+  }
+  // (arrangement, light position) pairs.
+  std::vector<std::pair<Trace_arrangement, int>> wanted;
+  int type_seen = 0;
+  for (int o : orientations) {
+    if (!arc.germ_known) {
+      // A degenerate germ cannot be read: every arrangement of every light gets the arc.
+      for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
+        wanted.emplace_back(Trace_arrangement::a, li);
+        wanted.emplace_back(Trace_arrangement::b, li);
+      }
+      continue;
+    }
+    const int type = germ_type(arc.germ[o]);
+    const Feature& last = o == 0 ? arc.sample_order.back() : arc.sample_order.front();
+    const bool light_last = scene.objects[last.object].light;
+    const int last_light = static_cast<int>(std::find(lights.begin(), lights.end(), last.object) - lights.begin());
+    // The relevance rule (relevance_of, skeleton.h), read for the whole arc: whether the ray
+    // past the contacts ends on a light varies along it, so "may end on a light" stands for
+    // ends_on_light, and the lights it may reach are sorted out below.
+    const Arc_relevance rel = relevance_of(type, light_last, true);
+    if (rel.light == Relevant_light::last_contact)
+      wanted.emplace_back(rel.a ? Trace_arrangement::a : Trace_arrangement::b, last_light);
+    // Type 3: the ray past the three contacts may end on any light somewhere along the arc;
+    // a light is ruled out only when no half-line from the farthest contact's edge, away from
+    // the nearest contact's edge, can reach its bounding box (proved in interval arithmetic).
+    if (rel.light == Relevant_light::ray_end) {
+      const Feature& first = o == 0 ? arc.sample_order.front() : arc.sample_order.back();
+      for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
+        bool may = false;
+        for (const Trace_piece& p : pieces) {
+          if (may) break;
+          const Feature* fe = nullptr;
+          const Feature* ne = nullptr;
+          for (const Feature& f : p.family) {
+            if (f.object == last.object) fe = &f;
+            if (f.object == first.object) ne = &f;
+          }
+          if (!fe || !ne) {
+            may = true;
+            break;
+          }
+          const auto [f0, df] = edge_of(scene, *fe);
+          const auto [n0, dn] = edge_of(scene, *ne);
+          may = detail::half_lines_may_reach(f0, df, n0, dn, light_box[li].lo, light_box[li].hi);
+        }
+        if (may) wanted.emplace_back(Trace_arrangement::a, li);
+      }
+    }
+    if (type >= 1 && type <= 3) type_seen = type;
+  }
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  res.pieces = std::move(pieces);
+  res.wanted = std::move(wanted);
+  res.type_seen = type_seen;
+  return res;
+}
+
+// The traces of one family (exact): X, Y, W without common factor or content, the supporting
+// curve, and the arcs' parameter intervals merged where they overlap.
+std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
+  std::vector<Trace> out;
+  Trace base = e.proto;
+  // Divide out a common factor of X, Y, W.
+  const Poly_t g = gcd(gcd(base.X, base.Y), base.W);
+  if (g.degree() < 0) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has no trace (every line lies in the plane)");
+  if (g.degree() > 0) {
+    Poly_t q, r;
+    divide(base.X, g, q, r);
+    base.X = q;
+    divide(base.Y, g, q, r);
+    base.Y = q;
+    divide(base.W, g, q, r);
+    base.W = q;
+  }
+  {
+    // X, Y, W matter only up to a common factor: make them integer polynomials without a
+    // common content (a positive factor), which keeps all later arithmetic on short numbers.
+    Rational all[9];
+    for (int i = 0; i < 3; ++i) {
+      all[i] = base.X.c[i];
+      all[3 + i] = base.Y.c[i];
+      all[6 + i] = base.W.c[i];
+    }
+    const std::vector<CGAL::Gmpz> z = scaled_to_integers(all, 9);
+    CGAL::Gmpz content = 0;
+    for (const CGAL::Gmpz& v : z)
+      if (v != 0) content = content == 0 ? CGAL::abs(v) : CGAL::gcd(content, v);
+    if (content != 0)
+      for (int i = 0; i < 3; ++i) {
+        base.X.c[i] = Rational(z[i] / content);
+        base.Y.c[i] = Rational(z[3 + i] / content);
+        base.W.c[i] = Rational(z[6 + i] / content);
+      }
+  }
+  const int deg = std::max({base.X.degree(), base.Y.degree(), base.W.degree()});
+  if (deg <= 0)
+    throw std::invalid_argument("traces: the family " + family_name(scene, base.family) +
+                                " traces a single point (its lines all meet on the plane)");
+  // Supporting curve.
+  std::vector<std::pair<Rational, Rational>> pts;
+  for (int k = 0; pts.size() < 7 && k < 40; ++k) {
+    const Rational t = k % 2 ? Rational(-(k + 1) / 2) : Rational(k / 2);
+    if (auto p = trace_point(base, t)) {
+      if (std::find(pts.begin(), pts.end(), *p) == pts.end()) pts.push_back(*p);
+    }
+  }
+  std::array<Rational, 6> c;
+  if (deg == 2 && pts.size() >= 6 && conic_of_parametrization(base.X, base.Y, base.W, c)) {
+    base.linear = false;
+  } else {
+    // A line: through two distinct trace points.
+    if (pts.size() < 2) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a degenerate trace");
+    const auto& [x0, y0] = pts[0];
+    const auto& [x1, y1] = pts[1];
+    c = {Rational(0), Rational(0), Rational(0), y1 - y0, x0 - x1, x1 * y0 - x0 * y1};
+    base.linear = true;
+  }
+  make_primitive(c);
+  base.conic = c;
+  for (const auto& p : pts)
+    if (conic_value(c, p.first, p.second) != 0)
+      throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a trace off its supporting curve");
+  // Merge the overlapping parameter intervals.
+  std::sort(e.ranges.begin(), e.ranges.end());
+  std::size_t i = 0;
+  while (i < e.ranges.size()) {
+    Trace tr = base;
+    tr.t0 = std::get<0>(e.ranges[i]);
+    tr.t1 = std::get<1>(e.ranges[i]);
+    tr.arcs.push_back(std::get<2>(e.ranges[i]));
+    std::size_t j = i + 1;
+    while (j < e.ranges.size() && std::get<0>(e.ranges[j]) <= tr.t1) {
+      tr.t1 = CGAL::max(tr.t1, std::get<1>(e.ranges[j]));
+      tr.arcs.push_back(std::get<2>(e.ranges[j]));
+      ++j;
+    }
+    out.push_back(std::move(tr));
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light_rank) {
+  const std::vector<int> lights = scene.light_indices();
+  const std::vector<detail::Light_box> light_box = detail::light_boxes(scene);
+  // Per arc (independent, on all cores).
+  std::vector<Arc_traces> per_arc(sk.arcs.size());
+  detail::parallel_for(sk.arcs.size(),
+                       [&](std::size_t ai) { per_arc[ai] = analyse_arc(scene, sk.arcs[ai], lights, light_box); });
+  std::map<std::tuple<int, int, std::vector<Feature>>, Family_entry> families;
+  // Into the families (arrangement, light, family), in arc order (the result does not depend on
+  // the thread count).
   for (int ai = 0; ai < static_cast<int>(sk.arcs.size()); ++ai) {
     const Arc_traces& res = per_arc[ai];
-    const std::vector<Piece>& pieces = res.pieces;
+    const std::vector<Trace_piece>& pieces = res.pieces;
     const int type_seen = res.type_seen;
     for (const auto& [which, li] : res.wanted) {
       if (light_rank >= 0 && li != light_rank) continue;
-      for (const Piece& p : pieces) {
+      for (const Trace_piece& p : pieces) {
         auto key = std::make_tuple(static_cast<int>(which), li, p.family);
         auto it = families.find(key);
         if (it == families.end()) {
-          Entry e;
+          Family_entry e;
           e.proto.arrangement = which;
           e.proto.light = li;
           e.proto.family = p.family;
@@ -357,90 +463,10 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
 
   // Each family's trace on its own (exact; the families are independent, so they are finished
   // on all cores, in a fixed order of the results).
-  std::vector<Entry*> entries;
+  std::vector<Family_entry*> entries;
   for (auto& kv : families) entries.push_back(&kv.second);
   std::vector<std::vector<Trace>> done(entries.size());
-  const auto finish = [&](Entry& e, std::vector<Trace>& out) {
-    Trace base = e.proto;
-    // Divide out a common factor of X, Y, W.
-    const Poly_t g = gcd(gcd(base.X, base.Y), base.W);
-    if (g.degree() < 0) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has no trace (every line lies in the plane)");
-    if (g.degree() > 0) {
-      Poly_t q, r;
-      divide(base.X, g, q, r);
-      base.X = q;
-      divide(base.Y, g, q, r);
-      base.Y = q;
-      divide(base.W, g, q, r);
-      base.W = q;
-    }
-    {
-      // X, Y, W matter only up to a common factor: make them integer polynomials without a
-      // common content (a positive factor), which keeps all later arithmetic on short numbers.
-      Rational all[9];
-      for (int i = 0; i < 3; ++i) {
-        all[i] = base.X.c[i];
-        all[3 + i] = base.Y.c[i];
-        all[6 + i] = base.W.c[i];
-      }
-      const std::vector<CGAL::Gmpz> z = scaled_to_integers(all, 9);
-      CGAL::Gmpz content = 0;
-      for (const CGAL::Gmpz& v : z)
-        if (v != 0) content = content == 0 ? CGAL::abs(v) : CGAL::gcd(content, v);
-      if (content != 0)
-        for (int i = 0; i < 3; ++i) {
-          base.X.c[i] = Rational(z[i] / content);
-          base.Y.c[i] = Rational(z[3 + i] / content);
-          base.W.c[i] = Rational(z[6 + i] / content);
-        }
-    }
-    const int deg = std::max({base.X.degree(), base.Y.degree(), base.W.degree()});
-    if (deg <= 0)
-      throw std::invalid_argument("traces: the family " + family_name(scene, base.family) +
-                                  " traces a single point (its lines all meet on the plane)");
-    // Supporting curve.
-    std::vector<std::pair<Rational, Rational>> pts;
-    for (int k = 0; pts.size() < 7 && k < 40; ++k) {
-      const Rational t = k % 2 ? Rational(-(k + 1) / 2) : Rational(k / 2);
-      if (auto p = trace_point(base, t)) {
-        if (std::find(pts.begin(), pts.end(), *p) == pts.end()) pts.push_back(*p);
-      }
-    }
-    std::array<Rational, 6> c;
-    if (deg == 2 && pts.size() >= 6 && conic_of_parametrization(base.X, base.Y, base.W, c)) {
-      base.linear = false;
-    } else {
-      // A line: through two distinct trace points.
-      if (pts.size() < 2) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a degenerate trace");
-      const auto& [x0, y0] = pts[0];
-      const auto& [x1, y1] = pts[1];
-      c = {Rational(0), Rational(0), Rational(0), y1 - y0, x0 - x1, x1 * y0 - x0 * y1};
-      base.linear = true;
-    }
-    make_primitive(c);
-    base.conic = c;
-    for (const auto& p : pts)
-      if (conic_value(c, p.first, p.second) != 0)
-        throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a trace off its supporting curve");
-    // Merge the overlapping parameter intervals.
-    std::sort(e.ranges.begin(), e.ranges.end());
-    std::size_t i = 0;
-    while (i < e.ranges.size()) {
-      Trace tr = base;
-      tr.t0 = std::get<0>(e.ranges[i]);
-      tr.t1 = std::get<1>(e.ranges[i]);
-      tr.arcs.push_back(std::get<2>(e.ranges[i]));
-      std::size_t j = i + 1;
-      while (j < e.ranges.size() && std::get<0>(e.ranges[j]) <= tr.t1) {
-        tr.t1 = CGAL::max(tr.t1, std::get<1>(e.ranges[j]));
-        tr.arcs.push_back(std::get<2>(e.ranges[j]));
-        ++j;
-      }
-      out.push_back(std::move(tr));
-      i = j;
-    }
-    };
-  detail::parallel_for(entries.size(), [&](std::size_t i) { finish(*entries[i], done[i]); });
+  detail::parallel_for(entries.size(), [&](std::size_t i) { done[i] = family_traces(scene, *entries[i]); });
   std::vector<Trace> out;
   for (auto& d : done)
     for (Trace& t : d) out.push_back(std::move(t));
