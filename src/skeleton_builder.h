@@ -25,10 +25,12 @@
 
 #include <CGAL/FPU.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -106,7 +108,6 @@ struct Builder {
     else return x;
   }
 
-
   // Whether the plane n.(x - p) = 0 may meet object o's bounding sphere.
   bool sphere_meets_plane_maybe(int o, const V3<Rational>& n, const V3<Rational>& p) const;
 
@@ -175,7 +176,7 @@ struct Builder {
   void set_line(Skeleton_node& n, const V3<Rational>& p, const V3<Rational>& d);
   void set_line(Skeleton_node& n, const V3<Root>& p, const V3<Root>& d);
 
-  // ---- interval filters: false only when the candidate certainly fails ----------------------
+  // ---- interval filters: false only when the candidate certainly fails (skeleton_filters.cpp) ---
   using I3 = V3<Interval>;
 
   bool vee_maybe(int A, int v, int B, int e1, int C, int e2) const;
@@ -213,7 +214,7 @@ struct Builder {
   // Whether four edges can have a common transversal meeting them within [0, 1] on the first.
   bool quadruple_maybe(const std::array<std::pair<int, int>, 4>& E);
 
-  // ---- vv ----------------------------------------------------------------------------------
+  // ---- vv nodes (skeleton_vertex_nodes.cpp) -----------------------------------------------------
   void vv_nodes();
 
   // 0 not a node, 1 a node, 2 degenerate.
@@ -222,7 +223,7 @@ struct Builder {
 
   void vv_pair(int A, int a, int B, int b);
 
-  // ---- vee ---------------------------------------------------------------------------------
+  // ---- vee nodes (skeleton_vertex_nodes.cpp) ----------------------------------------------------
   void vee_nodes();
 
   // What a vee candidate is: 0 not a node, 1 a node, 2..4 degenerate (coplanar, through an edge's
@@ -233,7 +234,7 @@ struct Builder {
 
   void vee_candidate(int A, int v, int B, int e1, int C, int e2);
 
-  // ---- eeee --------------------------------------------------------------------------------
+  // ---- eeee nodes (skeleton_eeee.cpp) -----------------------------------------------------------
   struct Edge_ref {
     int object, edge;
   };
@@ -254,7 +255,7 @@ struct Builder {
   template <class FT>
   void record_eeee_params(const std::vector<Feature>& fs, const std::array<Edge_ref, 4>& E, const std::vector<Contact_point<FT>>& c);
 
-  // ---- node lookup -------------------------------------------------------------------------
+  // ---- node lookup (skeleton_vertex_nodes.cpp) --------------------------------------------------
   std::map<std::string, int> own_index;
   const std::map<std::string, int>* shared_index = nullptr;  // read-only index of another builder
   const std::map<std::string, int>& node_index() const { return shared_index ? *shared_index : own_index; }
@@ -273,7 +274,7 @@ struct Builder {
   };
   Eeee_registry* registry = nullptr;
 
-  // ---- ev arcs -----------------------------------------------------------------------------
+  // ---- ev arcs (skeleton_ev.cpp) ----------------------------------------------------------------
   // Side of every vertex of object o relative to the plane n.(x - p) = 0: +1 / -1 if all on one
   // closed side with some strictly, 0 if some vertex other than those on `allowed` lies on it, 2 if
   // the plane cuts the object.
@@ -289,7 +290,7 @@ struct Builder {
 
   void ev_family(int A, int v, int B, int e);
 
-  // ---- eee arcs ----------------------------------------------------------------------------
+  // ---- eee families (skeleton_eee.cpp; the walk: skeleton_walk.cpp) -----------------------------
   // The family of transversals of three edge lines, parametrised by t on the first: the line
   // through P(t) = a1 + t u1 and its contacts a2 + s(t) u2, a3 + r(t) u3, with s and r Moebius.
   // For the meets of a family with a fourth edge (ad, ud): the four linear forms in t
@@ -455,7 +456,7 @@ struct Builder {
 
 
 
-  // ---- face nodes of the classical skeleton ------------------------------------------------
+  // ---- face nodes of the classical skeleton (skeleton_classical.cpp) ----------------------------
   // Sides of every vertex of the other objects relative to face plane f of object A
   // (+1, -1, 0), filtered.
   std::vector<std::vector<signed char>> face_sides(int A, int f) const;
@@ -497,7 +498,8 @@ struct Builder {
   void face_nodes(int A, int f, const std::vector<std::vector<std::vector<signed char>>>& sides_of_A,
                   const std::vector<std::vector<std::vector<std::vector<signed char>>>>& all_sides, Classical_counts& cnt);
 
-  // ---- the product algorithm ---------------------------------------------------------------
+  // ---- the product algorithm: per vertex (skeleton_vertex_nodes.cpp; its filters in
+  //      skeleton_filters.cpp) and the walk (skeleton_walk.cpp) --------------------------------
   // Silhouette edges of object B seen from p: the two faces at the edge see p on opposite sides
   // (an edge with a face plane through p is kept too: the exact tests decide later).
   std::vector<int> silhouette(int B, const V3<Rational>& p, const V3<Interval>& ip) const;
