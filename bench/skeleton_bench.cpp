@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
                  "classical_nodes,classical_vv,fve,fee,ff,gain1,gain2\n";
   const Classical_counts& c = sk.classical;
   const double gain1 = c.computed && c.total() ? 1.0 - static_cast<double>(sk.nodes.size()) / c.total() : -1.0;
-  const double gain2 = sk.arcs.empty() ? 0.0 : 1.0 - static_cast<double>(st.relevant_a + st.relevant_b) / sk.arcs.size();
+  const double gain2 = st.gain2();
   std::printf("%s,%u,%s,%s,%s,%s,%d,%d,%llu,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%zu,"
               "%zu,%zu,%zu,%zu,%zu,%.4f,%.4f\n",
               bench::cpu_model().c_str(), std::thread::hardware_concurrency(), bench::build_type(), commit.c_str(),

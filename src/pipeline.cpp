@@ -92,7 +92,7 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
   Skeleton_options sko;
   sko.threads = o.threads;
   sko.scope = o.full_skeleton ? Skeleton_scope::full : Skeleton_scope::shadows;
-  sko.light = o.light;  // the skeleton of that light's shadows only (shadows scope)
+  sko.light_rank = o.light;  // the skeleton of that light's shadows only (shadows scope)
   if (o.progress) o.progress("skeleton of " + std::to_string(scene.objects.size()) + " objects");
   const auto t0 = std::chrono::steady_clock::now();
   const Skeleton sk = compute_skeleton(scene, sko);

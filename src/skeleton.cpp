@@ -206,7 +206,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   main.product = true;
   std::unique_ptr<detail::Shadow_scope> scope;
   if (opt.scope == Skeleton_scope::shadows) {
-    const int light_rank = opt.light_rank >= 0 ? opt.light_rank : opt.light;  // `light`: transitional
+    const int light_rank = opt.light_rank;
     if (light_rank >= static_cast<int>(scene.light_indices().size()))
       throw std::invalid_argument("compute_skeleton: no light number " + std::to_string(light_rank));
     scope.reset(new detail::Shadow_scope(scene, light_rank));

@@ -180,9 +180,6 @@ struct Skeleton_options {
   // Shadows scope only: the arcs for this light alone (its rank: a position in
   // Scene::light_indices(); the other lights count as occluders), or -1 for every light.
   int light_rank = -1;
-  // Transitional (deprecated): the former name of light_rank, read only when light_rank is -1.
-  // To be removed once src/cli/main.cpp and src/python/module.cpp set light_rank.
-  int light = -1;
 };
 
 // Product algorithm: vv by enumeration of silhouette vertices, vee from the silhouettes seen from

@@ -297,7 +297,7 @@ int cmd_skeleton(int argc, char** argv) {
   std::cout << "\ntypes:";
   for (int t = 1; t <= 4; ++t) std::cout << " " << t << ": " << st.type[t];
   std::cout << "; parallel to the plane: " << st.no_trace << "\n";
-  const double gain2 = sk.arcs.empty() ? 0.0 : 1.0 - static_cast<double>(st.relevant_a + st.relevant_b) / sk.arcs.size();
+  const double gain2 = st.gain2();
   std::cout << "step 2 uses " << st.relevant_a << " arcs in arrangement (a), " << st.relevant_b
             << " in (b): gain2 = " << gain2 << "\n";
   if (sk.classical.computed) {
