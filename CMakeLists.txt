@@ -143,3 +143,46 @@ if(PENUMBRA_BUILD_BENCH)
   target_link_libraries(classify_bench PRIVATE penumbra_lib)
   set_target_properties(classify_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endif()
+
+# --- Sanitizers and fuzzing (docs/reliability.md) ---
+# PENUMBRA_SANITIZE: AddressSanitizer + UndefinedBehaviorSanitizer on everything built here (library,
+# tool, tests, benchmarks), compile and link; UB findings abort (-fno-sanitize-recover), so a finding
+# fails its test. `make test-sanitize` builds this into build-sanitize/ and runs ctest there.
+# PENUMBRA_BUILD_FUZZ: the libFuzzer targets of tests/fuzz/ (needs clang with -fsanitize=fuzzer:
+# Debian's clang and libclang-rt-14-dev, which `make fuzz` installs); they are built with ASan and
+# UBSan too, and the library with -fsanitize=fuzzer-no-link for coverage.
+option(PENUMBRA_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENUMBRA_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang)" OFF)
+if(PENUMBRA_SANITIZE OR PENUMBRA_BUILD_FUZZ)
+  # CMAKE_<LANG>_FLAGS are read at the end of this file, so these reach every target above.
+  set(PENUMBRA_SANITIZER_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
+  if(PENUMBRA_BUILD_FUZZ)
+    string(APPEND PENUMBRA_SANITIZER_FLAGS " -fsanitize=fuzzer-no-link")
+  endif()
+  string(APPEND CMAKE_CXX_FLAGS " ${PENUMBRA_SANITIZER_FLAGS}")
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " ${PENUMBRA_SANITIZER_FLAGS}")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " ${PENUMBRA_SANITIZER_FLAGS}")
+  string(APPEND CMAKE_MODULE_LINKER_FLAGS " ${PENUMBRA_SANITIZER_FLAGS}")
+endif()
+if(PENUMBRA_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PENUMBRA_BUILD_FUZZ needs clang (libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ (`make fuzz` does it)")
+  endif()
+  # The targets reach only the readers and the validation of scenes: they link these units of the
+  # library, built once more with coverage instrumentation (a short clang build: none of the
+  # arrangement code). A fuzz target that fails to link after a change needs its unit added here.
+  add_library(penumbra_fuzz_lib STATIC
+    src/kernel.cpp src/json_tree.cpp src/polytope.cpp src/scene.cpp src/scene_io.cpp src/separation.cpp)
+  target_include_directories(penumbra_fuzz_lib PUBLIC include PRIVATE src)
+  target_link_libraries(penumbra_fuzz_lib PUBLIC CGAL::CGAL Threads::Threads nlohmann_json::nlohmann_json)
+  target_compile_options(penumbra_fuzz_lib PUBLIC -frounding-math)
+  # scene_fuzz: parse_scene on the bytes, then validate_scene and general_position_report;
+  # mesh_fuzz: the bytes as a mesh file (.off, .obj, .ply, .stl) read through a scene;
+  # number_fuzz: parse_rational.
+  foreach(f scene_fuzz mesh_fuzz number_fuzz)
+    add_executable(${f} tests/fuzz/${f}.cpp)
+    target_link_libraries(${f} PRIVATE penumbra_fuzz_lib)
+    target_link_options(${f} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${f} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endforeach()
+endif()
