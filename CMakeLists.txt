@@ -155,7 +155,12 @@ option(PENUMBRA_SANITIZE "Build everything with AddressSanitizer and UndefinedBe
 option(PENUMBRA_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang)" OFF)
 if(PENUMBRA_SANITIZE OR PENUMBRA_BUILD_FUZZ)
   # CMAKE_<LANG>_FLAGS are read at the end of this file, so these reach every target above.
-  set(PENUMBRA_SANITIZER_FLAGS "-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
+  # -fno-sanitize=vptr: CGAL's arrangement DCEL allocates its nodes as CGAL::Arr_face<...>,
+  # Arr_halfedge<...> and its handles static_cast them to the arrangement's derived Face/Halfedge
+  # types, by design; the vptr check reports that at every use of a handle, in CGAL's headers
+  # (Arrangement_2_iterators.h:293, :340) and in penumbra's calls through handles
+  # (src/arrangements.cpp:380), which made 35 tests fail on 2026-12-17 (docs/reliability.md).
+  set(PENUMBRA_SANITIZER_FLAGS "-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined -fno-omit-frame-pointer")
   if(PENUMBRA_BUILD_FUZZ)
     string(APPEND PENUMBRA_SANITIZER_FLAGS " -fsanitize=fuzzer-no-link")
   endif()
