@@ -178,7 +178,7 @@ TEST(Cli, ShadowsRejectsBadOptions) {
       {"--threads x", "--threads"},
       {"--tolerance 1e-12", "tolerance: 1e-12 is below 1e-07 of the window's diagonal"},
       {"--tolerance 1e-300", "below 1e-07 of the window's diagonal"},
-      {"--tolerance 1e99999", "--tolerance: '1e99999' is out of the range"},
+      {"--tolerance 1e99999", "--tolerance: '1e99999' is too large or too small in magnitude"},
       {"--tolerance 1e-400", "--tolerance: '1e-400' is out of the range"},
       {"--tolerance 0", "--tolerance: must be positive"},
       {"--window -1 -1 1 -1", "X0 < X1 and Y0 < Y1"},

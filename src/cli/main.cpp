@@ -474,10 +474,6 @@ int main(int argc, char** argv) {
   } catch (const Error& e) {
     std::cerr << (e.kind() == Error_kind::internal ? "penumbra: internal error: " : "penumbra: error: ") << e.what() << "\n";
     return exit_status(e.kind());
-  } catch (const Scene_error& e) {
-    // Bad input (scene.h's Scene_error, until it derives from Error).
-    std::cerr << "penumbra: error: " << e.what() << "\n";
-    return exit_status(Error_kind::bad_input);
   } catch (const std::exception& e) {
     std::cerr << "penumbra: internal error: " << e.what() << "\n";
     return exit_status(Error_kind::internal);

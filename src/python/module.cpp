@@ -159,8 +159,6 @@ NB_MODULE(penumbra, m) {
       std::rethrow_exception(p);
     } catch (const penumbra::Error& e) {
       PyErr_SetString(e.kind() == penumbra::Error_kind::internal ? PyExc_RuntimeError : PyExc_ValueError, e.what());
-    } catch (const penumbra::Scene_error& e) {  // bad input (until scene.h's Scene_error derives from Error)
-      PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
 
