@@ -162,6 +162,11 @@ if(PENUMBRA_BUILD_BENCH)
   set_target_properties(shadows_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   target_link_libraries(classify_bench PRIVATE penumbra_lib)
   set_target_properties(classify_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_executable(irradiance_bench bench/irradiance_bench.cpp)
+  target_link_libraries(irradiance_bench PRIVATE penumbra_lib)
+  target_include_directories(irradiance_bench PRIVATE ${PENUMBRA_GENERATED})
+  add_dependencies(irradiance_bench penumbra_commit_header)
+  set_target_properties(irradiance_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endif()
 
 # --- Sanitizers and fuzzing (docs/reliability.md) ---

@@ -12,7 +12,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -479,62 +478,3 @@ TEST(Irradiance, ThreadSafeSameValuesFromTwoThreads) {
   }
 }
 
-// Timing (run by hand: irradiance_test --gtest_also_run_disabled_tests --gtest_filter='*Timing*'):
-// cube k = 30, p = 32, seed 1 (the scene of `penumbra generate cube --k 30 --p 32 --seed 1`) on a
-// grid of pixel centres, single thread: classify (what `penumbra raster` does per pixel) against
-// irradiance, per label. Windows: the shadows' default window (what `penumbra raster` is compared
-// with in docs/benchmarks.md; mostly far from the objects) and [-2, 13]^2 (the objects' own extent).
-namespace {
-void time_window(const View_classifier& vc, const Window& w, const char* name, int n) {
-  Raster_options ro;
-  ro.x0 = w.x0;
-  ro.y0 = w.y0;
-  ro.x1 = w.x1;
-  ro.y1 = w.y1;
-  ro.width = ro.height = n;
-  std::vector<std::pair<Rational, Rational>> pts;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) pts.push_back(pixel_centre(ro, i, j));
-  using clock = std::chrono::steady_clock;
-  auto seconds = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
-  std::vector<Label> labels(pts.size());
-  auto t0 = clock::now();
-  for (std::size_t i = 0; i < pts.size(); ++i) labels[i] = vc.classify(pts[i].first, pts[i].second).combined;
-  const double t_classify = seconds(clock::now() - t0);
-  double t_label[4] = {0, 0, 0, 0};
-  int n_label[4] = {0, 0, 0, 0}, fallback_geometry = 0, mpfi_geometry = 0;
-  std::map<int, int> precisions;
-  t0 = clock::now();
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const auto t = clock::now();
-    const Irradiance e = irradiance(vc, pts[i].first, pts[i].second);
-    t_label[static_cast<int>(labels[i])] += seconds(clock::now() - t);
-    ++n_label[static_cast<int>(labels[i])];
-    for (const auto& li : e.lights) {
-      fallback_geometry += li.exact_geometry;
-      mpfi_geometry += li.mpfi_geometry;
-      ++precisions[li.precision];
-    }
-  }
-  const double t_irr = seconds(clock::now() - t0);
-  const double np = static_cast<double>(pts.size());
-  std::printf("cube k=30 p=32 seed 1, %s window, %d x %d pixel centres, 1 thread\n", name, n, n);
-  std::printf("  classify %.2f us/pixel; irradiance %.2f us/pixel (%.1fx)\n", 1e6 * t_classify / np, 1e6 * t_irr / np,
-              t_irr / t_classify);
-  for (int l = 0; l < 4; ++l)
-    if (n_label[l])
-      std::printf("  %-14s %6d pixels  %.2f us/pixel\n", label_name(static_cast<Label>(l)), n_label[l],
-                  1e6 * t_label[l] / n_label[l]);
-  std::printf("  geometry in MPFI %d, in rationals %d; evaluations by precision:", mpfi_geometry, fallback_geometry);
-  for (const auto& [p, c] : precisions) std::printf(" %d bits: %d", p, c);
-  std::printf("\n  estimated 1024^2 on 2 cores: classify %.2f s, irradiance %.2f s\n", t_classify / np * 1048576 / 2,
-              t_irr / np * 1048576 / 2);
-}
-}  // namespace
-
-TEST(Irradiance, DISABLED_TimingCube30) {
-  const Scene s = generate_scene(penumbra::testing::generator_options(Scene_family::cube, 30, 32, 1, 1));
-  const View_classifier vc(s);
-  time_window(vc, default_window(vc), "default", 128);
-  time_window(vc, Window{-2, -2, 13, 13}, "[-2, 13]^2", 128);
-}
