@@ -323,6 +323,8 @@ Light_irradiance light_irradiance(const View_classifier& vc, int light, const Ra
   return out;
 }
 
+void release_thread_caches() { mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE); }
+
 Irradiance irradiance(const View_classifier& vc, const Rational& x, const Rational& y) {
   Irradiance out;
   CGAL::Interval_nt<false> total(0);

@@ -464,9 +464,11 @@ TEST(Irradiance, ThreadSafeSameValuesFromTwoThreads) {
   std::vector<Irradiance> a(pts.size()), b(pts.size());
   std::thread ta([&] {
     for (std::size_t i = 0; i < pts.size(); ++i) a[i] = irradiance(vc, pts[i].first, pts[i].second);
+    release_thread_caches();
   });
   std::thread tb([&] {
     for (std::size_t i = pts.size(); i-- > 0;) b[i] = irradiance(vc, pts[i].first, pts[i].second);
+    release_thread_caches();
   });
   ta.join();
   tb.join();

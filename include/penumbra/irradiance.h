@@ -90,4 +90,9 @@ Irradiance_interval lambert(const Receiving_plane& plane, const std::vector<Imag
 // Independent of the image plane: used by the tests on 3D faces.
 Irradiance_interval lambert_directions(const Vector_3& normal, const std::vector<Vector_3>& directions);
 
+// The high-precision tier keeps MPFR's caches (constants such as pi) per thread. A thread that
+// computed irradiances and is about to end calls this to free its caches (otherwise they stay
+// allocated until the process ends; LeakSanitizer reports them).
+void release_thread_caches();
+
 }  // namespace penumbra
