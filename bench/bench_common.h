@@ -3,6 +3,7 @@
 
 #include "penumbra/generate.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -22,6 +23,11 @@ inline std::string cpu_model() {
       return m;
     }
   return "unknown";
+}
+
+// Wall-clock seconds since `t`.
+inline double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 // Peak resident memory of this process in MB (VmHWM).

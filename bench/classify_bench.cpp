@@ -18,12 +18,6 @@
 
 using namespace penumbra;
 
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   bench::Common_args args;
   args.g.k = 30;
@@ -42,10 +36,10 @@ int main(int argc, char** argv) {
   const std::string &family = args.family, &commit = args.commit;
   auto t0 = std::chrono::steady_clock::now();
   const Generated_scene gs = generate_scene_with_centres(g);
-  const double t_generate = seconds_since(t0);
+  const double t_generate = bench::seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   const View_classifier vc(gs.scene);
-  const double t_precompute = seconds_since(t0);
+  const double t_precompute = bench::seconds_since(t0);
   // Query points: uniform on a grid of step 1/1024 in the window spanned by the centres,
   // widened by half its size on each side (where the shadows fall).
   double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
@@ -80,7 +74,7 @@ int main(int argc, char** argv) {
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  const double t_classify = seconds_since(t0);
+  const double t_classify = bench::seconds_since(t0);
   if (header)
     std::cout << "machine,cores,build,commit,family,k,p,seed,points,threads,generate_s,precompute_s,classify_s,"
                  "us_per_point_per_thread,umbra,penumbra,full,penumbra_full\n";

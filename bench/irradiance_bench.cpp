@@ -20,12 +20,6 @@
 
 using namespace penumbra;
 
-namespace {
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
-
 int main(int argc, char** argv) {
   bench::Common_args args;
   args.g.k = 30;
@@ -61,21 +55,21 @@ int main(int argc, char** argv) {
   std::vector<Label> labels(pts.size());
   auto t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < pts.size(); ++i) labels[i] = vc.classify(pts[i].first, pts[i].second).combined;
-  const double t_classify = seconds_since(t0);
+  const double t_classify = bench::seconds_since(t0);
   double t_label[4] = {0, 0, 0, 0};
   long n_label[4] = {0, 0, 0, 0}, mpfi_geometry = 0, exact_geometry = 0;
   t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const auto t = std::chrono::steady_clock::now();
     const Irradiance e = irradiance(vc, pts[i].first, pts[i].second);
-    t_label[static_cast<int>(labels[i])] += seconds_since(t);
+    t_label[static_cast<int>(labels[i])] += bench::seconds_since(t);
     ++n_label[static_cast<int>(labels[i])];
     for (const auto& li : e.lights) {
       mpfi_geometry += li.mpfi_geometry;
       exact_geometry += li.exact_geometry;
     }
   }
-  const double t_irradiance = seconds_since(t0);
+  const double t_irradiance = bench::seconds_since(t0);
   const double np = static_cast<double>(pts.size());
   const auto per = [&](int l) { return n_label[l] ? 1e6 * t_label[l] / n_label[l] : 0.0; };
   if (args.header)
