@@ -41,6 +41,7 @@ add_library(penumbra_lib
   src/scene_io.cpp
   src/separation.cpp
   src/view.cpp
+  src/light_view.cpp
   src/raster.cpp
   src/png.cpp
   src/files.cpp
@@ -63,6 +64,7 @@ add_library(penumbra_lib
   src/traces.cpp
   src/reach.cpp
   src/arc_traits.cpp
+  src/arc_curves.cpp
   src/arrangements.cpp
   src/shadows.cpp
   src/shadows_json.cpp
