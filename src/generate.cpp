@@ -358,7 +358,7 @@ Generated_scene generate_scene_with_centres(const Generator_options& opt) {
     out.centres.emplace_back(ratio(centres[i][0], kUnit), ratio(centres[i][1], kUnit),
                              ratio(centres[i][2], kUnit));
   }
-  validate_scene(scene);
+  scene.contacts = validate_scene(scene);
   return out;
 }
 

@@ -126,7 +126,7 @@ std::string where_named(const Scene_object& o) {
 }
 }  // namespace
 
-void validate_scene(const Scene& scene) {
+std::vector<Contact> validate_scene(const Scene& scene) {
   const std::string file = scene.source.empty() ? std::string("scene") : scene.source;
   if (scene.objects.empty()) throw Scene_error(file + ": the scene has no objects");
   std::map<std::string, const Scene_object*> names;
@@ -162,8 +162,9 @@ void validate_scene(const Scene& scene) {
       throw Scene_error(where(o) + ": touches or crosses the receiving plane (" + std::to_string(below) +
                         " vertices below it, " + std::to_string(on) + " on it)");
   }
-  // Pairwise disjointness, exactly; pairs whose bounding boxes (outward-rounded, so they
-  // enclose the exact objects) are strictly apart on some axis are disjoint without a test.
+  // Pairwise disjoint relative interiors, exactly; pairs whose bounding boxes (outward-rounded,
+  // so they enclose the exact objects) are strictly apart on some axis are disjoint without a
+  // test; the others get `separate`, and when it fails `weak_separate` (touching or overlapping).
   // A sweep along x visits only the pairs whose x ranges overlap. The first failing pair in
   // the order (i, j), i < j, is reported, as a plain double loop would.
   const std::size_t n = scene.objects.size();
@@ -178,6 +179,7 @@ void validate_scene(const Scene& scene) {
     return false;
   };
   std::pair<std::size_t, std::size_t> first_bad(n, n);
+  std::vector<Contact> contacts;
   for (std::size_t a = 0; a < n; ++a) {
     const Polytope& A = scene.objects[order[a]].shape;
     for (std::size_t b = a + 1; b < n; ++b) {
@@ -185,12 +187,30 @@ void validate_scene(const Scene& scene) {
       if (B.box_lo[0] > A.box_hi[0]) break;  // and every later one in the order
       if (apart(A, B)) continue;
       std::pair<std::size_t, std::size_t> ij(std::min(order[a], order[b]), std::max(order[a], order[b]));
-      if (ij < first_bad && !separate(A, B).disjoint) first_bad = ij;
+      if (separate(A, B).disjoint) continue;
+      const Contact_kind kind = weak_separate(A, B).kind;
+      if (kind == Contact_kind::touching)
+        contacts.push_back({static_cast<int>(ij.first), static_cast<int>(ij.second)});
+      else if (kind == Contact_kind::overlapping && ij < first_bad)
+        first_bad = ij;
     }
   }
   if (first_bad.first < n)
     throw Scene_error(where(scene.objects[first_bad.first]) + " and " + where(scene.objects[first_bad.second]) +
-                      " intersect or touch (objects must be disjoint)");
+                      " intersect: their interiors overlap (objects may touch, sharing boundary points, but not overlap)");
+  std::sort(contacts.begin(), contacts.end(),
+            [](const Contact& x, const Contact& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+  return contacts;
+}
+
+void require_no_contacts(const Scene& scene, const std::string& what) {
+  if (scene.contacts.empty()) return;
+  const Contact& c = scene.contacts.front();
+  const std::string file = scene.source.empty() ? std::string("scene") : scene.source;
+  throw Error(Error_kind::not_supported,
+              file + ": objects '" + scene.objects[c.a].name + "' and '" + scene.objects[c.b].name + "' touch (" +
+                  std::to_string(scene.contacts.size()) + " touching pair" + (scene.contacts.size() == 1 ? "" : "s") +
+                  "): " + what + " of touching objects: not supported yet (penumbra classify and raster handle them)");
 }
 
 namespace {

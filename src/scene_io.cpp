@@ -567,7 +567,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                " of its " + std::to_string(points[i].size()) +
                                " points are not in convex position (inside the hull, on a face or an edge, or repeated); using their convex hull");
   }
-  validate_scene(scene);
+  scene.contacts = validate_scene(scene);
   return scene;
 }
 

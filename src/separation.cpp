@@ -3,6 +3,10 @@
 #include <CGAL/Polytope_distance_d.h>
 #include <CGAL/Polytope_distance_d_traits_3.h>
 
+#include "penumbra/error.h"
+
+#include <vector>
+
 namespace penumbra {
 
 namespace {
@@ -73,7 +77,68 @@ Separation separate(const Polytope& a, const Polytope& b) {
   const Point_3 pa(p[0] / p[3], p[1] / p[3], p[2] / p[3]);
   const Point_3 qb(q[0] / q[3], q[1] / q[3], q[2] / q[3]);
   if (try_axis(a, b, qb - pa, out)) return out;
-  throw std::logic_error("separate: the closest-point axis of disjoint hulls does not separate them");
+  throw Error(Error_kind::internal, "separate: the closest-point axis of disjoint hulls does not separate them");
+}
+
+namespace {
+
+// max over the vertices of n.x.
+Rational max_dot(const Polytope& P, const Vector_3& n) {
+  Rational lo, hi;
+  dot_range(P, n, lo, hi);
+  return hi;
+}
+
+// The plane n.x = max_A n.x (= min_B n.x when n supports D = A - B at 0): A <= 0 <= B.
+Weak_separation touching_plane(const Polytope& a, const Vector_3& n) {
+  Weak_separation w;
+  w.kind = Contact_kind::touching;
+  w.plane = Plane_3(n.x(), n.y(), n.z(), -max_dot(a, n));
+  return w;
+}
+
+}  // namespace
+
+Weak_separation weak_separate(const Polytope& a, const Polytope& b) {
+  Weak_separation w;
+  const Separation s = separate(a, b);
+  if (s.disjoint) {
+    w.kind = Contact_kind::disjoint;
+    w.plane = s.plane;
+    return w;
+  }
+  // 0 is in D = A - B (they meet); is it on D's (relative) boundary?
+  std::vector<Point_3> diff;
+  diff.reserve(a.vertices.size() * b.vertices.size());
+  for (const Point_3& p : a.vertices)
+    for (const Point_3& q : b.vertices) diff.push_back(CGAL::ORIGIN + (p - q));
+  const Polytope D = make_polytope(diff);  // at least two-dimensional: each object is
+  const Point_3 zero = CGAL::ORIGIN;
+  if (D.flat) {
+    // Two coplanar polygons: D lies in their direction plane (through 0). 0 is inside D's
+    // polygon unless it lies on a side (outward in-plane normal m = (v1 - v0) x N, N the
+    // normal the cycle of face 0 turns around).
+    const Face& f = D.faces[0];
+    if (!f.plane.has_on(zero))
+      throw Error(Error_kind::internal, "weak_separate: the objects meet but 0 is off the plane of A - B");
+    const Vector_3 N = f.plane.orthogonal_vector();
+    const std::size_t m = f.vertices.size();
+    for (std::size_t i = 0; i < m; ++i) {
+      const Point_3& v0 = D.vertices[f.vertices[i]];
+      const Point_3& v1 = D.vertices[f.vertices[(i + 1) % m]];
+      const Vector_3 out = CGAL::cross_product(v1 - v0, N);
+      const Rational at_zero = -(out * (v0 - CGAL::ORIGIN));  // out . (0 - v0)
+      if (at_zero > 0) throw Error(Error_kind::internal, "weak_separate: the objects meet but 0 is outside A - B");
+      if (at_zero == 0) return touching_plane(a, out);
+    }
+    return w;  // overlapping
+  }
+  for (const Face& f : D.faces) {
+    const Rational at_zero = f.plane.d();  // the plane's value at 0; D is on its negative side
+    if (at_zero > 0) throw Error(Error_kind::internal, "weak_separate: the objects meet but 0 is outside A - B");
+    if (at_zero == 0) return touching_plane(a, f.plane.orthogonal_vector());
+  }
+  return w;  // overlapping
 }
 
 }  // namespace penumbra

@@ -365,6 +365,7 @@ std::string inconsistency_message(const Scene& scene, const Skeleton& sk, const 
 }
 
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View_classifier& vc, const Shadow_options& opt) {
+  require_no_contacts(scene, "shadows");
   Shadow_result res;
   res.window = opt.window ? *opt.window : default_window(vc);
   const Window& w = res.window;

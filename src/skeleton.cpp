@@ -143,6 +143,7 @@ Shadow_scope::Shadow_scope(const Scene& scene, int light_rank) {
 }  // namespace detail
 
 Skeleton brute_force_skeleton(const Scene& scene) {
+  require_no_contacts(scene, "the skeleton");
   const auto geo = detail::object_geometry(scene);
   const auto spheres = detail::bounding_spheres(geo);
   Builder b(scene, geo, spheres);
@@ -193,6 +194,7 @@ void per_vertex(const Scene& scene, const std::vector<Object_geometry>& geo, con
 }  // namespace
 
 Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
+  require_no_contacts(scene, "the skeleton");
   const auto geo = detail::object_geometry(scene);
   const auto spheres = detail::bounding_spheres(geo);
   detail::Phase_timer timer;

@@ -135,7 +135,10 @@ Label view_test(const Impl& impl, const Scene& scene, const Impl::Light& L, cons
   bool occluded = false, touching = false;
   for (const Candidate& c : cands) {
     const Impl::Pair& pr = L.pairs[c.pair];
-    if (c.status == Region_status::boundary && sgn(sep_value(pr, qx, qy)) >= 0) continue;  // not in front
+    // Not in front: q on the light's side of the separating plane. From q on the plane itself
+    // (possible only for a weak plane: the two touch) the projections meet at most in
+    // boundary points: `overlap` says none or touch.
+    if (c.status == Region_status::boundary && sgn(sep_value(pr, qx, qy)) > 0) continue;
     std::vector<P2<NT>> Q = projection(impl, scene, pr.object, qx, qy);
     bool counts = c.status == Region_status::inside;
     if (!counts) {
@@ -245,9 +248,11 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
     detail::parallel_for(L.pairs.size(), [&](std::size_t i) {
       Impl::Pair& p = L.pairs[i];
       const int o = p.object;
-      const Separation sep = separate(scene.objects[o].shape, scene.objects[l].shape);
-      if (!sep.disjoint) throw std::invalid_argument("View_classifier: objects '" + scene.objects[o].name + "' and '" +
-                                                     scene.objects[l].name + "' are not disjoint");
+      // Touching objects are separated weakly (docs/classifier.md, the blocking rule).
+      const Weak_separation sep = weak_separate(scene.objects[o].shape, scene.objects[l].shape);
+      if (sep.kind == Contact_kind::overlapping)
+        throw Error(Error_kind::bad_input, "View_classifier: objects '" + scene.objects[o].name + "' and '" +
+                                               scene.objects[l].name + "' overlap");
       p.sa = sep.plane.a();
       p.sb = sep.plane.b();
       p.sc = sep.plane.d();
@@ -261,7 +266,10 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
         for (const Edge& e : OP.edges) try_plane(*impl_, l, o, l, v, o, e.v0, e.v1, scene, hp, p.never);
       for (int v = 0; v < static_cast<int>(OP.vertices.size()); ++v)
         for (const Edge& e : LP.edges) try_plane(*impl_, l, o, o, v, l, e.v0, e.v1, scene, hp, p.never);
-      if (!p.never && hp.empty())
+      // Touching objects may have no such plane: when the only planes separating them are
+      // parallel to z = 0 with the receiving plane on O's side (a light resting on a wider box),
+      // O hides part of L from every point: NF(O, L) is the whole plane (no half-plane).
+      if (!p.never && hp.empty() && sep.kind == Contact_kind::disjoint)
         throw std::logic_error("View_classifier: no separating plane found for '" + scene.objects[o].name + "' and '" +
                                scene.objects[l].name + "'");
       for (const auto& [a, b, c] : hp)

@@ -32,10 +32,35 @@ TEST(Cli, ClassifyRejectsBadPointLines) {
 
 TEST(Cli, InvalidSceneExitsWithStatus2AndWritesNoFile) {
   const std::string out = penumbra::testing::temp_dir() + "/ref.png";
-  const auto r = run_cli("raster " + data("invalid/touching.json") + " --window -1 -1 1 1 --size 8 -o " + out);
+  const auto r = run_cli("raster " + data("invalid/intersecting.json") + " --window -1 -1 1 1 --size 8 -o " + out);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("touching.json:5: object 'O'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("intersecting.json:5: object 'O'"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Touching objects: check lists the contacts, classify labels them (the blocking rule), and
+// skeleton and shadows refuse them as "not supported" (status 2, no output file).
+TEST(Cli, TouchingObjects) {
+  const std::string scene = data("touching/squares_edge.json");
+  const auto c = run_cli("check " + scene);
+  EXPECT_EQ(c.status, 0) << c.err;
+  EXPECT_NE(c.out.find("contact: 'A' and 'B' touch"), std::string::npos) << c.out;
+  const auto k = run_cli("classify " + scene, "0 0\n1/2 0\n10 0\n");
+  EXPECT_EQ(k.status, 0) << k.err;
+  EXPECT_EQ(k.out, "0 0 umbra L=umbra\n1/2 0 umbra L=umbra\n10 0 full L=full\n");
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto s = run_cli("shadows " + scene + " -o " + dir + "/result.json");
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.err.find("objects 'A' and 'B' touch"), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("shadows of touching objects: not supported yet"), std::string::npos) << s.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/result.json"));
+  const auto sk = run_cli("skeleton " + scene + " -o " + dir + "/skeleton.json");
+  EXPECT_EQ(sk.status, 2);
+  EXPECT_NE(sk.err.find("the skeleton of touching objects: not supported yet"), std::string::npos) << sk.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/skeleton.json"));
+  const auto r = run_cli("raster " + scene + " --window -4 -4 4 4 --size 8 -o " + dir + "/ref.png");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ref.png"));
 }
 
 TEST(Cli, EveryInvalidFileIsRejectedWithStatus2) {

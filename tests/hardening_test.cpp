@@ -398,7 +398,7 @@ TEST(Hardening, ManyObjectsAreValidatedWithoutTestingEveryPair) {
                             R"(, {"name": "A", "vertices": [[5, 5, 5], [6, 5, 5], [5, 6, 5]]})"
                             R"(, {"name": "B", "vertices": [[0, 5, 5], [1, 5, 5], [0, 6, 6]]})"
                             R"(, {"name": "C", "vertices": [[0, 5, 5], [10, 5, 5], [0, 6, 5]]}]})";
-  expect_has(scene_error(three), {"object 'A' and", "object 'C' intersect or touch"});
+  expect_has(scene_error(three), {"object 'A' and", "object 'C' intersect"});
 }
 
 TEST(Hardening, GenerateIsBounded) {

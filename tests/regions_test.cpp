@@ -47,7 +47,7 @@ void agree(const Scene& s, const Window& w, const std::string& what, int points,
       // (exact segments to sample points of the light) checks those answers independently.
       if (!in && k % 3 == 0) {
         const auto b = penumbra::testing::brute_force(s, vc.lights()[l], x, y, 24, rng);
-        EXPECT_EQ(b.blocked, 0) << what << " light " << l << " at (" << x << ", " << y << ")";
+        EXPECT_EQ(b.meets, 0) << what << " light " << l << " at (" << x << ", " << y << ")";
       }
     }
   }

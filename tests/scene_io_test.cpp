@@ -100,11 +100,24 @@ TEST(SceneIo, CollinearPoints) {
   expect_all(error_of("collinear.json"), {"collinear.json:5:", "object 'O'", "collinear"});
 }
 TEST(SceneIo, TooFewPoints) { expect_all(error_of("too_few.json"), {"too_few.json:5:", "object 'O'", "3 non-collinear"}); }
-TEST(SceneIo, TouchingObjects) {
-  expect_all(error_of("touching.json"), {"touching.json:5: object 'O'", "touching.json:6: object 'P'", "intersect or touch"});
+// Touching objects are valid (separation.h); the reader lists them in Scene::contacts.
+TEST(SceneIo, TouchingObjectsAreValidAndListed) {
+  const Scene s = read_scene(data("touching/triangle_on_face.json"));
+  ASSERT_EQ(s.contacts.size(), 1u);
+  EXPECT_EQ(s.objects[s.contacts[0].a].name, "O");
+  EXPECT_EQ(s.objects[s.contacts[0].b].name, "P");
+  // The table: the top touches each of its four legs, and no leg touches another.
+  const Scene t = read_scene(data("touching/table_raised.json"));
+  std::vector<std::string> pairs;
+  for (const Contact& c : t.contacts) pairs.push_back(t.objects[c.a].name + "-" + t.objects[c.b].name);
+  EXPECT_EQ(pairs, (std::vector<std::string>{"top-leg0", "top-leg1", "top-leg2", "top-leg3"}));
+  // Disjoint objects: no contact.
+  EXPECT_TRUE(read_scene(data("single_occluder.json")).contacts.empty());
 }
 TEST(SceneIo, IntersectingObjects) {
-  expect_all(error_of("intersecting.json"), {"object 'O'", "object 'P'", "intersect or touch"});
+  expect_all(error_of("intersecting.json"), {"object 'O'", "object 'P'", "intersect: their interiors overlap"});
+  expect_all(error_of("overlapping_coplanar.json"),
+             {"overlapping_coplanar.json:5: object 'A'", "overlapping_coplanar.json:6: object 'B'", "intersect"});
 }
 TEST(SceneIo, CrossingThePlane) {
   expect_all(error_of("crossing_plane.json"), {"crossing_plane.json:5: object 'O'", "crosses the receiving plane"});

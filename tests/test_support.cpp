@@ -58,6 +58,48 @@ bool closed_segment_meets(const Polytope& P, const Point_3& a, const Point_3& b)
 
 namespace {
 
+// Whether some t in the open interval (lo, hi) has f0 + t s < 0 for every (f0, s) in `fs`.
+bool open_system(Rational lo, Rational hi, const std::vector<std::pair<Rational, Rational>>& fs) {
+  for (const auto& [f0, s] : fs) {
+    if (s == 0) {
+      if (f0 >= 0) return false;
+      continue;
+    }
+    const Rational t = -f0 / s;
+    if (s > 0) hi = std::min(hi, t);
+    else lo = std::max(lo, t);
+  }
+  return lo < hi;
+}
+
+// The value at a and the slope along b - a of n.x + c.
+std::pair<Rational, Rational> along(const Vector_3& n, const Rational& c, const Point_3& a, const Point_3& b) {
+  const Rational f0 = n * (a - CGAL::ORIGIN) + c;
+  return {f0, n * (b - CGAL::ORIGIN) + c - f0};
+}
+
+}  // namespace
+
+bool segment_blocked(const Polytope& P, const Point_3& a, const Point_3& b) {
+  std::vector<std::pair<Rational, Rational>> fs;
+  if (!P.flat) {
+    for (const Face& f : P.faces) fs.push_back(along(f.plane.orthogonal_vector(), f.plane.d(), a, b));
+    return open_system(0, 1, fs);
+  }
+  // Flat: the plane g = 0 and the side walls < 0 (inequalities(): faces first, then walls).
+  const auto h = inequalities(P);
+  for (std::size_t i = 2; i < h.size(); ++i) fs.push_back(along(h[i].first, h[i].second, a, b));
+  const auto [g0, gs] = along(h[0].first, h[0].second, a, b);
+  if (gs == 0) return g0 == 0 && open_system(0, 1, fs);  // in the plane, or parallel to it
+  const Rational t = -g0 / gs;  // the crossing
+  if (!(0 < t && t < 1)) return false;
+  for (const auto& [f0, s] : fs)
+    if (!(f0 + t * s < 0)) return false;
+  return true;
+}
+
+namespace {
+
 // Whether the segment [q, l) (without its endpoint l on the light) meets the closed object.
 bool segment_hits(const Point_3& q, const Point_3& l, const std::vector<std::pair<Vector_3, Rational>>& h) {
   // Points q + t (l - q): intersect the t-ranges of all inequalities f0 + t (f1 - f0) <= 0.
@@ -90,8 +132,12 @@ Brute_result brute_force(const Scene& scene, int light, const Rational& x, const
   const Point_3 q(x, y, 0);
   const Polytope& L = scene.objects[light].shape;
   std::vector<std::vector<std::pair<Vector_3, Rational>>> others;
+  std::vector<const Polytope*> shapes;
   for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o)
-    if (o != light) others.push_back(inequalities(scene.objects[o].shape));
+    if (o != light) {
+      others.push_back(inequalities(scene.objects[o].shape));
+      shapes.push_back(&scene.objects[o].shape);
+    }
   // Faces of L that face q (for a flat light: its polygon).
   std::vector<const Face*> faces;
   for (const Face& f : L.faces)
@@ -119,18 +165,23 @@ Brute_result brute_force(const Scene& scene, int light, const Rational& x, const
       pz += wt[i] * v.z();
     }
     const Point_3 l(px / sum, py / sum, pz / sum);
-    bool hit = false;
-    for (const auto& h : others)
-      if (segment_hits(q, l, h)) { hit = true; break; }
+    bool hit = false, blocked = false;
+    for (std::size_t o = 0; o < others.size() && !blocked; ++o)
+      if (segment_hits(q, l, others[o])) {
+        hit = true;
+        blocked = segment_blocked(*shapes[o], q, l);
+      }
     ++r.samples;
-    if (hit) ++r.blocked;
+    if (hit) ++r.meets;
+    if (blocked) ++r.blocked;
   }
   return r;
 }
 
 bool consistent(Label l, const Brute_result& b) {
-  if (b.blocked > 0 && l == Label::full) return false;
-  if (b.blocked < b.samples && l == Label::umbra) return false;
+  if (b.meets > 0 && l == Label::full) return false;
+  if (b.blocked > 0 && l == Label::penumbra_full) return false;
+  if (b.meets < b.samples && l == Label::umbra) return false;
   return true;
 }
 

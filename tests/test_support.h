@@ -21,10 +21,15 @@ Scene load(const std::string& name);        // read_scene(data(name))
 Generator_options generator_options(Scene_family family, int k, int p, std::uint64_t seed, int lights = 1);
 
 // Brute force, independent of View_classifier: many exact points l of the light's faces that
-// face q, and for each an exact segment/polytope test of [q, l) against every other object.
+// face q, and for each two exact segment/polytope tests of [q, l) against every other object:
+// whether it meets the closed object, and whether it is blocked by the blocking rule of
+// docs/classifier.md (it meets the interior of a solid or the relative interior of a flat
+// polygon; a segment that only touches boundaries, e.g. through the common edge of two
+// touching squares, is not blocked).
 struct Brute_result {
   int samples = 0;
-  int blocked = 0;  // segments meeting another object (closed sets)
+  int meets = 0;    // segments meeting another object (closed sets)
+  int blocked = 0;  // segments blocked (interiors; an open condition): blocked <= meets
 };
 Brute_result brute_force(const Scene& scene, int light_object, const Rational& x, const Rational& y, int samples,
                          std::mt19937& rng);
@@ -35,9 +40,17 @@ std::vector<std::pair<Vector_3, Rational>> inequalities(const Polytope& P);
 // Whether the closed segment [a, b] meets the closed object (exact).
 bool closed_segment_meets(const Polytope& P, const Point_3& a, const Point_3& b);
 
-// Whether a label is consistent with a brute-force result (a blocked sample rules out full,
-// a free sample rules out umbra).
+// The blocking rule (exact): whether the open segment (a, b) meets the interior of a solid P,
+// or the relative interior of a flat P (crossing it, or lying in its plane and overlapping it).
+bool segment_blocked(const Polytope& P, const Point_3& a, const Point_3& b);
+
+// Whether a label is consistent with a brute-force result: a sample meeting an object rules
+// out full; a blocked sample (an open set of the light hidden) rules out full and
+// penumbra/full; a sample meeting nothing (an open set seen) rules out umbra.
 bool consistent(Label l, const Brute_result& b);
+
+// Both witnesses: some sample blocked and some sample free: the label must be penumbra.
+inline bool both_witnesses(const Brute_result& b) { return b.blocked > 0 && b.meets < b.samples; }
 
 // Runs the penumbra binary with arguments; returns the exit status and captures output.
 struct Run {

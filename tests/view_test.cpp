@@ -149,8 +149,9 @@ TEST_P(ViewBrute, AgreesWithBruteForce) {
       const Label l = vc.classify_light(static_cast<int>(li), x, y);
       const auto b = brute_force(s, vc.lights()[li], x, y, 60, rng);
       ASSERT_TRUE(consistent(l, b)) << GetParam() << " at (" << x << ", " << y << "): " << label_name(l) << " but "
-                                    << b.blocked << "/" << b.samples << " sample segments blocked";
-      if (b.blocked > 0 && b.blocked < b.samples) {
+                                    << b.blocked << "/" << b.meets << "/" << b.samples
+                                    << " sample segments blocked/meeting an object/in all";
+      if (penumbra::testing::both_witnesses(b)) {
         ++conclusive;
         if (l == Label::penumbra) ++penumbra_checked;
       }
@@ -165,6 +166,53 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ViewBrute,
                          ::testing::Values("single_occluder.json", "joint_umbra.json", "triangle_light.json",
                                            "light_behind_light.json", "high_occluder.json", "four_triangles.json",
                                            "boxes.json", "mesh_scene.json", "twin_vertices.json"));
+
+// Touching objects (the blocking rule, docs/classifier.md): the same brute force, which tests
+// segments against interiors (blocked) and closed objects (meets) separately.
+INSTANTIATE_TEST_SUITE_P(Touching, ViewBrute,
+                         ::testing::Values("degenerate/stack.json", "degenerate/edge_touch.json",
+                                           "degenerate/corner_touch.json", "degenerate/window_wall.json",
+                                           "degenerate/light_touch.json", "touching/squares_edge.json",
+                                           "touching/table_raised.json", "touching/triangle_on_face.json",
+                                           "touching/light_wall.json"));
+
+// Labels known by construction (each scene's comment says why).
+TEST(ViewTouching, LabelsKnownByConstruction) {
+  {
+    const Scene s = load("touching/squares_edge.json");
+    const View_classifier vc(s);
+    // Behind the common side of two touching squares: umbra (measure-zero slit), not penumbra
+    // as for the perturbed, disjoint squares of degenerate/slit.json.
+    EXPECT_EQ(vc.classify_light(0, 0, 0), Label::umbra);
+    EXPECT_EQ(vc.classify_light(0, Rational(1, 2), 0), Label::umbra);
+    EXPECT_EQ(vc.classify_light(0, 10, 0), Label::full);
+    const Scene slit = load("degenerate/slit.json");
+    EXPECT_EQ(View_classifier(slit).classify_light(0, 0, 0), Label::penumbra);
+  }
+  {
+    const Scene s = load("touching/table_raised.json");
+    EXPECT_EQ(View_classifier(s).classify_light(0, 0, 0), Label::umbra);
+  }
+  {
+    // The light box rests on box a, wider than it: from below its centre only the bottom face
+    // faces q, and it lies on a's top: umbra. Far to the side (20, 0) the side face x = 1 is
+    // seen above a near its top, hidden near its bottom: penumbra.
+    const Scene s = load("degenerate/light_touch.json");
+    const View_classifier vc(s);
+    EXPECT_EQ(vc.classify_light(0, 0, 0), Label::umbra);
+    EXPECT_EQ(vc.classify_light(0, 20, 0), Label::penumbra);
+  }
+  {
+    // A light set against a wall: the line x = 0 (the weakly separating plane's trace) is the
+    // penumbra/full boundary, and its points are penumbra/full.
+    const Scene s = load("touching/light_wall.json");
+    const View_classifier vc(s);
+    EXPECT_EQ(vc.classify_light(0, Rational(1, 2), 0), Label::full);
+    EXPECT_EQ(vc.classify_light(0, 0, 0), Label::penumbra_full);
+    EXPECT_EQ(vc.classify_light(0, 0, Rational(1, 3)), Label::penumbra_full);
+    EXPECT_EQ(vc.classify_light(0, Rational(-1, 2), 0), Label::penumbra);
+  }
+}
 
 // The classifier against brute force on random scenes of the three families, one and two lights.
 #include "penumbra/generate.h"
@@ -193,8 +241,9 @@ TEST(ViewBruteGenerated, AllFamiliesOneAndTwoLights) {
             ++checked;
             ASSERT_TRUE(consistent(c.per_light[li], b))
                 << fam << " seed " << seed << " lights " << lights << " at (" << x << ", " << y
-                << "): " << label_name(c.per_light[li]) << " but " << b.blocked << "/" << b.samples << " blocked";
-            if (b.blocked > 0 && b.blocked < b.samples) {
+                << "): " << label_name(c.per_light[li]) << " but " << b.blocked << "/" << b.meets << "/" << b.samples
+                << " blocked/meeting/in all";
+            if (penumbra::testing::both_witnesses(b)) {
               ++conclusive;
               EXPECT_EQ(c.per_light[li], Label::penumbra);
             }

@@ -13,7 +13,10 @@
 //     [limits::min_coordinate, limits::max_coordinate] (the reader checks the world coordinates
 //     and the plane's frame too);
 //   - every vertex of every object has z > 0 (no object touches or crosses Pi);
-//   - objects are pairwise disjoint (closed sets: touching objects are rejected).
+//   - objects have pairwise disjoint relative interiors: two objects may touch (share a face,
+//     an edge, a vertex or part of one; separation.h), never overlap. Touching pairs are
+//     listed in Scene::contacts. The classifier handles them (docs/classifier.md, the blocking
+//     rule); the skeleton and shadows do not yet (require_no_contacts).
 // General-position defects (collinear vertex triples, coplanar vertex quadruples across
 // objects) do not make a scene invalid; general_position_report names them.
 #pragma once
@@ -45,11 +48,18 @@ struct Scene_object {
   std::string origin;   // where it came from, for messages: "scene.json:12" or "generated"
 };
 
+// Two objects that touch (Contact_kind::touching): indices into Scene::objects, a < b.
+struct Contact {
+  int a = -1, b = -1;
+  bool operator==(const Contact& o) const { return a == o.a && b == o.b; }
+};
+
 struct Scene {
   std::string source;  // file name, or a description for generated scenes
   Receiving_plane plane;
   std::vector<Scene_object> objects;
   std::vector<std::string> warnings;  // non-fatal remarks made while reading (convex position ...)
+  std::vector<Contact> contacts;      // touching pairs, sorted; set from validate_scene's result
 
   std::vector<int> light_indices() const;
   int find(const std::string& name) const;  // index of the object called `name`, or -1
@@ -66,8 +76,14 @@ class Scene_error : public Error {
   explicit Scene_error(const std::string& what) : Error(Error_kind::bad_input, what) {}
 };
 
-// Checks the invariants above exactly; throws Scene_error naming the first violation.
-void validate_scene(const Scene& scene);
+// Checks the invariants above exactly; throws Scene_error naming the first violation (the
+// first overlapping pair in the order (i, j), i < j). Returns the touching pairs, sorted
+// (the readers and generate_scene store them in Scene::contacts).
+std::vector<Contact> validate_scene(const Scene& scene);
+
+// Throws Error(not_supported) naming the first touching pair when scene.contacts is not
+// empty: `what` says what is not supported yet ("shadows", "the skeleton").
+void require_no_contacts(const Scene& scene, const std::string& what);
 
 // Empty when x is 0 or min_coordinate <= |x| <= max_coordinate (limits.h; the bounds are the
 // exact decimals 10^k they are written as), otherwise the problem in words, with the bound.

@@ -42,7 +42,7 @@ usage:
   penumbra generate cube|slices|cone --k K --p P --seed S [--lights N] -o SCENE.json
       random scene of the paper's experiments
   penumbra check SCENE
-      validate a scene and report what breaks general position
+      validate a scene; report touching objects and what breaks general position
   penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json]
       the topological visibility skeleton: node and arc counts by kind, degeneracies
   penumbra shadows SCENE [--window X0 Y0 X1 Y1] [--tolerance T] [--light NAME] [--threads N]
@@ -259,6 +259,9 @@ int cmd_check(int argc, char** argv) {
   }
   std::cout << scene.source << ": valid: " << scene.objects.size() << " objects (" << scene.light_indices().size()
             << " lights), " << nv << " vertices, " << ne << " edges, " << nf << " faces\n";
+  for (const Contact& c : scene.contacts)
+    std::cout << "contact: '" << scene.objects[c.a].name << "' and '" << scene.objects[c.b].name
+              << "' touch (classify and raster handle this; skeleton and shadows do not yet)\n";
   const General_position_report rep = general_position_report(scene);
   for (const auto& d : rep.defects) std::cout << "general position: " << d.kind << ": " << d.description << "\n";
   for (const auto& s : rep.skipped) std::cout << "general position: " << s << "\n";

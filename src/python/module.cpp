@@ -18,6 +18,7 @@
 
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -162,7 +163,7 @@ NB_MODULE(penumbra, m) {
     }
   });
 
-  nb::class_<Py_scene>(m, "Scene", "A validated scene: disjoint convex objects, some of them lights, and the receiving plane.")
+  nb::class_<Py_scene>(m, "Scene", "A validated scene: convex objects that may touch but not overlap, some of them lights, and the receiving plane.")
       .def_prop_ro("source", [](const Py_scene& s) { return s.scene.source; }, "Where the scene came from (a file name).")
       .def_prop_ro("objects", [](const Py_scene& s) {
             std::vector<std::string> out;
@@ -171,6 +172,12 @@ NB_MODULE(penumbra, m) {
           }, "The objects' names, in the file's order.")
       .def_prop_ro("lights", [](const Py_scene& s) { return light_names(s.scene); }, "The lights' names.")
       .def_prop_ro("warnings", [](const Py_scene& s) { return s.scene.warnings; }, "Warnings of the reader (points not in convex position).")
+      .def_prop_ro("contacts", [](const Py_scene& s) {
+            std::vector<std::pair<std::string, std::string>> out;
+            for (const auto& c : s.scene.contacts) out.emplace_back(s.scene.objects[c.a].name, s.scene.objects[c.b].name);
+            return out;
+          }, "The touching pairs of objects, as (name, name) in file order (classify handles them; shadows and "
+             "skeleton raise ValueError).")
       .def("to_json", [](const Py_scene& s) { return penumbra::scene_to_json(s.scene); },
            "The scene in penumbra's JSON format (docs/scene-format.md), exact rationals as strings.")
       .def("classify", &classify, "x"_a, "y"_a,

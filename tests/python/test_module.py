@@ -162,6 +162,21 @@ class ShadowsTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             scene.shadows(window=[0, 0, 1])
 
+    def test_touching_objects(self):
+        # Two squares sharing a side (the scene's comment gives the labels): classified exactly,
+        # listed as a contact; shadows and skeleton are not supported yet (ValueError).
+        scene = penumbra.read_scene(data(os.path.join("touching", "squares_edge.json")))
+        self.assertEqual(scene.contacts, [("A", "B")])
+        self.assertEqual(scene.classify(0, 0)["*"], "umbra")
+        self.assertEqual(scene.classify("1/2", 0)["L"], "umbra")
+        self.assertEqual(scene.classify(10, 0)["*"], "full")
+        with self.assertRaises(ValueError) as e:
+            scene.shadows()
+        self.assertIn("touch", str(e.exception))
+        with self.assertRaises(ValueError):
+            scene.skeleton()
+        self.assertEqual(penumbra.read_scene(data("single_occluder.json")).contacts, [])
+
     def test_scene_out_of_general_position_names_the_cause(self):
         # boxes.json: coplanar edges of two boxes; refused like `penumbra shadows` does, naming
         # what the skeleton skipped and the first defect of general position.
