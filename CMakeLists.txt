@@ -6,6 +6,7 @@ option(PENUMBRA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PENUMBRA_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(PENUMBRA_USE_CCACHE "Use ccache when it is installed" ON)
 option(PENUMBRA_BUILD_PYTHON "Build the Python module (nanobind; skipped when nanobind is not installed)" ON)
+option(PENUMBRA_WITH_OPENEXR "OpenEXR irradiance images (libopenexr-dev; without it .exr output is refused)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -72,11 +73,22 @@ add_library(penumbra_lib
   src/pipeline.cpp
   src/drawing.cpp
   src/irradiance.cpp
+  src/irradiance_image.cpp
+  src/exr.cpp
 )
 target_include_directories(penumbra_lib PUBLIC include PRIVATE src)
 target_link_libraries(penumbra_lib PUBLIC CGAL::CGAL PNG::PNG Threads::Threads nlohmann_json::nlohmann_json ${PENUMBRA_MPFI_LIBRARY})
 target_compile_definitions(penumbra_lib PUBLIC CGAL_USE_MPFI)
 target_compile_options(penumbra_lib PRIVATE -Wall -Wextra)
+if(PENUMBRA_WITH_OPENEXR)
+  find_package(OpenEXR CONFIG QUIET)
+  if(OpenEXR_FOUND)
+    target_link_libraries(penumbra_lib PRIVATE OpenEXR::OpenEXR)
+    target_compile_definitions(penumbra_lib PRIVATE PENUMBRA_HAVE_OPENEXR)
+  else()
+    message(WARNING "OpenEXR not found (Debian: apt-get install libopenexr-dev; `make` installs it): .exr output is refused")
+  endif()
+endif()
 # Interval filters need the compiler to respect rounding modes.
 target_compile_options(penumbra_lib PUBLIC -frounding-math)
 
@@ -114,7 +126,7 @@ if(PENUMBRA_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test traces_test arc_traits_test arrangements_test shadows_test drawing_test cli_test pipeline_test)
-  list(APPEND PENUMBRA_TESTS irradiance_test separation_test)
+  list(APPEND PENUMBRA_TESTS irradiance_test irradiance_image_test separation_test)
   list(APPEND PENUMBRA_TESTS hardening_test cli_hardening_test)
   foreach(t ${PENUMBRA_TESTS})
     add_executable(${t} tests/${t}.cpp tests/test_support.cpp)

@@ -3,7 +3,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES := cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libboost-dev libpng-dev \
-                nlohmann-json3-dev libgtest-dev ccache libmpfi-dev
+                nlohmann-json3-dev libgtest-dev ccache libmpfi-dev libopenexr-dev
 
 .PHONY: all deps configure build demo test bench plots experiments clean test-sanitize fuzz fuzz-build fuzz-regressions deps-fuzz
 
@@ -13,6 +13,8 @@ deps:
 	@bash tools/install-deps.sh $(DEB_PACKAGES)
 	@python3 -c "import nanobind" 2>/dev/null || python3 -m pip install -q --break-system-packages nanobind 2>/dev/null || \
 	  python3 -m pip install -q nanobind || echo "penumbra: nanobind not installed: the Python module will not be built"
+	@python3 -c "import numpy" 2>/dev/null || python3 -m pip install -q --break-system-packages numpy 2>/dev/null || \
+	  python3 -m pip install -q numpy || echo "penumbra: numpy not installed: Scene.irradiance_image will not work"
 
 $(BUILD)/CMakeCache.txt: CMakeLists.txt | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release

@@ -2,6 +2,8 @@
 #include "test_support.h"
 
 #include <gtest/gtest.h>
+#include <cmath>
+#include <cstdio>
 #include <set>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -61,6 +63,42 @@ TEST(Cli, TouchingObjects) {
   const auto r = run_cli("raster " + scene + " --window -4 -4 4 4 --size 8 -o " + dir + "/ref.png");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/ref.png"));
+}
+
+// penumbra irradiance: at points (zero exactly in the umbra; the closed form of a lone square
+// light at height 2 over its centre, 4 c atan(c) with c = 1/sqrt(5), tests/data/irradiance/
+// square_light.json), and images (OpenEXR + PNG written together; usage errors write nothing).
+TEST(Cli, Irradiance) {
+  const auto u = run_cli("irradiance " + data("single_occluder.json"), "1/2 0\n");
+  EXPECT_EQ(u.status, 0) << u.err;
+  EXPECT_EQ(u.out, "1/2 0 0 L=0\n");
+  const auto b = run_cli("irradiance " + data("irradiance/square_light.json") + " --bounds", "0 0\n");
+  EXPECT_EQ(b.status, 0) << b.err;
+  double total = 0, lo = 0, hi = 0;
+  ASSERT_EQ(std::sscanf(b.out.c_str(), "0 0 %lf[%lf,%lf]", &total, &lo, &hi), 3) << b.out;
+  const double c = 1 / std::sqrt(5.0), want = 4 * c * std::atan(c);
+  EXPECT_NEAR(total, want, 1e-10);
+  EXPECT_LE(lo, want + 1e-15);
+  EXPECT_GE(hi, want - 1e-15);
+  EXPECT_LE(hi - lo, 1e-9 * want);
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto img = run_cli("irradiance " + data("single_occluder.json") + " --window -4 -4 4 4 --size 16 12 -o " + dir +
+                           "/e.exr --error --png " + dir + "/e.png");
+  EXPECT_EQ(img.status, 0) << img.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/e.exr"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/e.png"));
+  for (const std::string& bad : std::vector<std::string>{" --window -4 -4 4 4 --size 16 -o " + dir + "/x.png",  // not .exr
+                                std::string(" --window -4 -4 4 4 --size 16"),           // no output
+                                " --size 16 -o " + dir + "/x.exr",                      // no window
+                                " --window 4 -4 -4 4 --size 16 -o " + dir + "/x.exr",   // empty window
+                                " --window -4 -4 4 4 --size 16 --light nope -o " + dir + "/x.exr",
+                                " --points - --window -4 -4 4 4 --size 16 -o " + dir + "/x.exr",
+                                " --window -4 -4 4 4 --size 16 --error --png " + dir + "/x.png"}) {
+    const auto r = run_cli("irradiance " + data("single_occluder.json") + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr")) << bad;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/x.png")) << bad;
+  }
 }
 
 TEST(Cli, EveryInvalidFileIsRejectedWithStatus2) {

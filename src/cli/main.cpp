@@ -2,9 +2,12 @@
 // Errors: every failure is a penumbra::Error (error.h) mapped once, in main, to the exit status
 // (exit_status: 2 for bad input, usage and not supported, 1 for an internal error).
 #include "penumbra/error.h"
+#include "penumbra/exr.h"
 #include "penumbra/files.h"
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
+#include "penumbra/irradiance.h"
+#include "penumbra/irradiance_image.h"
 #include "penumbra/limits.h"
 #include "penumbra/pipeline.h"
 #include "penumbra/progress.h"
@@ -39,6 +42,13 @@ usage:
       prints "x y COMBINED NAME=LABEL ..." per point
   penumbra raster SCENE --window X0 Y0 X1 Y1 --size W [H] [--light NAME] [--threads N] -o OUT.png
       reference image: one exact classification per pixel centre
+  penumbra irradiance SCENE [--points FILE|-] [--bounds] [-o FILE]
+      certified irradiance at plane points (each light a unit-radiance Lambertian emitter;
+      docs/irradiance.md): "x y TOTAL NAME=VALUE ..." per point; --bounds adds "[lo,hi]"
+  penumbra irradiance SCENE --window X0 Y0 X1 Y1 --size W [H] [--light NAME] [--threads N]
+                      [-o OUT.exr [--error]] [--png OUT.png]
+      irradiance image, one certified value per pixel centre: linear float OpenEXR (channels
+      total and one per light; --error adds the certified bound), --png a tone-mapped picture
   penumbra generate cube|slices|cone --k K --p P --seed S [--lights N] -o SCENE.json
       random scene of the paper's experiments
   penumbra check SCENE
@@ -181,17 +191,46 @@ int cmd_classify(int argc, char** argv) {
   return 0;
 }
 
-Raster_options window_options(const Args& a) {
+// "x y TOTAL NAME=VALUE ..." per point: certified irradiances (irradiance.h), ten significant
+// digits (the enclosures are within 1e-9 relative), 0 exactly in the umbra; with `bounds`, each
+// value is followed by its certified enclosure "[lo,hi]".
+std::string irradiance_points(const View_classifier& vc, const std::vector<Plane_point>& pts, bool bounds) {
+  const Scene& scene = vc.scene();
+  std::ostringstream out;
+  const auto lights = scene.light_indices();
+  char buf[96];
+  const auto put = [&](double value, const Irradiance_interval& b) {
+    std::snprintf(buf, sizeof buf, "%.10g", value);
+    out << buf;
+    if (bounds) {
+      std::snprintf(buf, sizeof buf, "[%.17g,%.17g]", b.lo, b.hi);
+      out << buf;
+    }
+  };
+  for (const Plane_point& p : pts) {
+    const Irradiance e = irradiance(vc, p.x, p.y);
+    out << p.x_text << " " << p.y_text << " ";
+    put(e.value, e.bound);
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      out << " " << scene.objects[lights[i]].name << "=";
+      put(e.per_light[i], e.lights[i].bound);
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+Raster_options window_options(const Args& a, const std::string& cmd) {
   Raster_options o;
   auto w = a.options.find("--window");
-  if (w == a.options.end()) throw Usage_error("raster needs --window X0 Y0 X1 Y1");
+  if (w == a.options.end()) throw Usage_error(cmd + " needs --window X0 Y0 X1 Y1");
   o.x0 = to_rational(w->second[0], "--window");
   o.y0 = to_rational(w->second[1], "--window");
   o.x1 = to_rational(w->second[2], "--window");
   o.y1 = to_rational(w->second[3], "--window");
   if (!(o.x0 < o.x1) || !(o.y0 < o.y1)) throw Usage_error("--window: need X0 < X1 and Y0 < Y1");
   auto s = a.options.find("--size");
-  if (s == a.options.end()) throw Usage_error("raster needs --size W [H]");
+  if (s == a.options.end()) throw Usage_error(cmd + " needs --size W [H]");
   o.width = to_int(s->second[0], "--size");
   o.height = s->second.size() > 1 ? to_int(s->second[1], "--size") : o.width;
   if (o.width <= 0 || o.height <= 0 || o.width > 20000 || o.height > 20000)
@@ -205,7 +244,7 @@ int cmd_raster(int argc, char** argv) {
   if (a.positional.size() != 1) throw Usage_error("raster needs one SCENE");
   const std::string* out = opt1(a, "-o");
   if (!out) throw Usage_error("raster needs -o OUT.png");
-  Raster_options o = window_options(a);
+  Raster_options o = window_options(a, "raster");
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
   if (const std::string* l = opt1(a, "--light")) o.light = light_position(scene, *l);
@@ -217,6 +256,60 @@ int cmd_raster(int argc, char** argv) {
   for (Label l : r.labels) ++count[static_cast<int>(l)];
   std::cerr << "penumbra: wrote " << *out << " (" << r.width << "x" << r.height << "): umbra " << count[0]
             << ", penumbra " << count[1] << ", full " << count[2] << ", penumbra/full " << count[3] << " pixels\n";
+  return 0;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// penumbra irradiance SCENE [--points FILE|-] [--bounds] [-o FILE]
+// penumbra irradiance SCENE --window X0 Y0 X1 Y1 --size W [H] [--light NAME] [--threads N]
+//                     -o OUT.exr [--png OUT.png] [--error]
+int cmd_irradiance(int argc, char** argv) {
+  Args a = scan(argc, argv, 2, {{"--points", {1, 1}}, {"--bounds", {0, 0}}, {"--window", {4, 4}}, {"--size", {1, 2}},
+                                {"--light", {1, 1}}, {"--threads", {1, 1}}, {"-o", {1, 1}}, {"--png", {1, 1}},
+                                {"--error", {0, 0}}});
+  if (a.positional.size() != 1) throw Usage_error("irradiance needs one SCENE");
+  const bool image = a.options.count("--window") || a.options.count("--size");
+  const std::string* out = opt1(a, "-o");
+  if (!image) {
+    for (const char* o : {"--light", "--threads", "--png", "--error"})
+      if (a.options.count(o)) throw Usage_error(std::string(o) + " is an option of irradiance images (--window, --size)");
+    Scene scene = read_scene(a.positional[0]);
+    print_warnings(scene);
+    View_classifier vc(scene);
+    const std::string* f = opt1(a, "--points");
+    const std::string text = irradiance_points(vc, read_points(f ? *f : std::string("-")), a.options.count("--bounds") > 0);
+    if (out) write_file_atomically(*out, text);
+    else std::cout << text;
+    return 0;
+  }
+  if (a.options.count("--points") || a.options.count("--bounds"))
+    throw Usage_error("--points and --bounds are options of irradiance at points, not of images");
+  const std::string* png = opt1(a, "--png");
+  if (!out && !png) throw Usage_error("irradiance images need -o OUT.exr and/or --png OUT.png");
+  if (out && !ends_with(*out, ".exr")) throw Usage_error("-o: an irradiance image is written as OpenEXR: name it *.exr");
+  if (out && !exr_supported())
+    throw Error(Error_kind::not_supported, "-o " + *out + ": this penumbra was built without OpenEXR (install libopenexr-dev and rebuild), use --png");
+  if (!out && a.options.count("--error")) throw Usage_error("--error adds a channel to the -o OUT.exr image");
+  Raster_options o = window_options(a, "irradiance");
+  Scene scene = read_scene(a.positional[0]);
+  print_warnings(scene);
+  if (const std::string* l = opt1(a, "--light")) o.light = light_position(scene, *l);
+  o.progress = true;
+  View_classifier vc(scene);
+  const Irradiance_image img = irradiance_image(vc, o);
+  std::vector<std::pair<std::string, std::string>> files;
+  if (out) files.emplace_back(*out, irradiance_exr(img, a.options.count("--error") > 0));
+  if (png) files.emplace_back(*png, irradiance_png(img));
+  write_files_atomically(files);
+  float max_error = 0;
+  for (float e : img.error) max_error = std::max(max_error, e);
+  std::cerr << "penumbra: wrote";
+  for (const auto& f : files) std::cerr << " " << f.first;
+  std::cerr << " (" << img.width << "x" << img.height << "): irradiance up to " << img.max_total()
+            << " (pi for an unobstructed sky), certified error at most " << max_error << " per pixel\n";
   return 0;
 }
 
@@ -467,6 +560,7 @@ int main(int argc, char** argv) {
     if (cmd == "raster") return cmd_raster(argc, argv);
     if (cmd == "generate") return cmd_generate(argc, argv);
     if (cmd == "check") return cmd_check(argc, argv);
+    if (cmd == "irradiance") return cmd_irradiance(argc, argv);
     if (cmd == "demo") return cmd_demo(argc, argv);
     if (cmd == "skeleton") return cmd_skeleton(argc, argv);
     if (cmd == "shadows") return cmd_shadows(argc, argv);

@@ -10,6 +10,8 @@
 #include "penumbra/error.h"
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
+#include "penumbra/irradiance.h"
+#include "penumbra/irradiance_image.h"
 #include "penumbra/limits.h"
 #include "penumbra/pipeline.h"
 #include "penumbra/shadows.h"
@@ -17,6 +19,7 @@
 #include "penumbra/view.h"
 
 #include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
@@ -107,6 +110,54 @@ nb::dict classify(Py_scene& ps, const nb::handle& x, const nb::handle& y) {
   return out;
 }
 
+// {light name: E, '*': total, 'error_bound': bound on |exact total - total|} (irradiance.h).
+nb::dict irradiance_at(Py_scene& ps, const nb::handle& x, const nb::handle& y) {
+  const Rational rx = exact(x, "x"), ry = exact(y, "y");
+  const penumbra::View_classifier& vc = ps.classifier();  // built with the GIL held
+  penumbra::Irradiance e;
+  {
+    nb::gil_scoped_release release;
+    e = penumbra::irradiance(vc, rx, ry);
+  }
+  nb::dict out;
+  const auto lights = ps.scene.light_indices();
+  for (std::size_t i = 0; i < lights.size(); ++i) out[nb::str(ps.scene.objects[lights[i]].name.c_str())] = e.per_light[i];
+  out[nb::str("*")] = e.value;
+  out[nb::str("error_bound")] = e.error_bound;
+  return out;
+}
+
+// The total irradiance at the pixel centres of `window` (raster.h), a float32 array of shape
+// (height, width), row 0 at the top (y1).
+nb::ndarray<nb::numpy, float, nb::ndim<2>> irradiance_image(Py_scene& ps, const std::vector<nb::object>& window,
+                                                             const std::vector<int>& size,
+                                                             const std::optional<std::string>& light, int threads) {
+  if (window.size() != 4)
+    throw penumbra::Error(penumbra::Error_kind::bad_input, "window: four numbers [x0, y0, x1, y1] are needed");
+  if (size.size() != 1 && size.size() != 2)
+    throw penumbra::Error(penumbra::Error_kind::bad_input, "size: [width] or [width, height] is needed");
+  penumbra::Raster_options o;
+  o.x0 = exact(window[0], "window x0");
+  o.y0 = exact(window[1], "window y0");
+  o.x1 = exact(window[2], "window x1");
+  o.y1 = exact(window[3], "window y1");
+  o.width = size[0];
+  o.height = size.size() > 1 ? size[1] : size[0];
+  if (o.width <= 0 || o.height <= 0 || o.width > 20000 || o.height > 20000)
+    throw penumbra::Error(penumbra::Error_kind::bad_input, "size: width and height must be between 1 and 20000");
+  o.light = light_position(ps.scene, light);
+  o.threads = threads;
+  const penumbra::View_classifier& vc = ps.classifier();  // built with the GIL held
+  auto* data = new std::vector<float>();
+  nb::capsule owner(data, [](void* p) noexcept { delete static_cast<std::vector<float>*>(p); });
+  {
+    nb::gil_scoped_release release;
+    *data = penumbra::irradiance_image(vc, o).total;
+  }
+  return nb::ndarray<nb::numpy, float, nb::ndim<2>>(data->data(), {static_cast<std::size_t>(o.height), static_cast<std::size_t>(o.width)},
+                                                   owner);
+}
+
 nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& window, double tolerance,
                    const std::optional<std::string>& light, int threads, bool full_skeleton) {
   const Scene& scene = ps.scene;
@@ -183,6 +234,12 @@ NB_MODULE(penumbra, m) {
       .def("classify", &classify, "x"_a, "y"_a,
            "Exact labels of the plane point (x, y): {light name: label, '*': combined}, labels 'umbra', "
            "'penumbra', 'full' or 'penumbra/full' (exactly on that boundary).")
+      .def("irradiance", &irradiance_at, "x"_a, "y"_a,
+           "Certified irradiance at the plane point (x, y), each light a Lambertian emitter of unit radiance "
+           "(docs/irradiance.md): {light name: E, '*': total, 'error_bound': bound on the total's error}.")
+      .def("irradiance_image", &irradiance_image, "window"_a, "size"_a, "light"_a = nb::none(), "threads"_a = 0,
+           "Total irradiance at the pixel centres of window [x0, y0, x1, y1], size [width] or [width, height]: a "
+           "float32 numpy array of shape (height, width), row 0 at the top; light: one light's name, or all.")
       .def("shadows", &shadows, "window"_a = nb::none(), "tolerance"_a = 0.0, "light"_a = nb::none(), "threads"_a = 0,
            "full_skeleton"_a = false,
            "The exact regions and boundaries, as the dict of result.json (docs/shadows.md). window: [x0, y0, x1, y1] "

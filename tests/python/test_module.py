@@ -177,6 +177,29 @@ class ShadowsTest(unittest.TestCase):
             scene.skeleton()
         self.assertEqual(penumbra.read_scene(data("single_occluder.json")).contacts, [])
 
+    def test_irradiance(self):
+        # A lone square light [-1,1]^2 at height 2: E(0, 0) = 4 c atan(c), c = 1/sqrt(5)
+        # (tests/data/irradiance/square_light.json's comment).
+        scene = penumbra.read_scene(data(os.path.join("irradiance", "square_light.json")))
+        c = 1 / math.sqrt(5)
+        e = scene.irradiance(0, 0)
+        self.assertAlmostEqual(e["*"], 4 * c * math.atan(c), places=12)
+        self.assertEqual(e["L"], e["*"])
+        self.assertLessEqual(e["error_bound"], 1e-9 * e["*"])
+        # Zero exactly in the umbra of tests/data/single_occluder.json (|x|, |y| <= 1).
+        umbra = penumbra.read_scene(data("single_occluder.json"))
+        self.assertEqual(umbra.irradiance("1/2", 0)["*"], 0.0)
+        # The image: shape (height, width), row 0 at the top, the pixel nearest (0, 0) brightest.
+        img = scene.irradiance_image([-3, -1, 5, 4], [9, 7])
+        self.assertEqual(img.shape, (7, 9))
+        j, i = divmod(int(img.argmax()), 9)
+        self.assertEqual((i, j), (3, 5))
+        self.assertAlmostEqual(float(img[5, 3]), scene.irradiance(-3 + 3.5 * 8 / 9, 4 - 5.5 * 5 / 7)["*"], places=6)
+        with self.assertRaises(ValueError):
+            scene.irradiance_image([0, 0, 1], [4])
+        with self.assertRaises(ValueError):
+            scene.irradiance_image([0, 0, 1, 1], [0])
+
     def test_scene_out_of_general_position_names_the_cause(self):
         # boxes.json: coplanar edges of two boxes; refused like `penumbra shadows` does, naming
         # what the skeleton skipped and the first defect of general position.
