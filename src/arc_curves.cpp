@@ -6,6 +6,7 @@
 
 #include "arc_detail.h"
 
+#include "penumbra/error.h"
 #include "penumbra/traces.h"
 
 #include <CGAL/Polynomial.h>
@@ -40,7 +41,7 @@ int degree_of(const std::array<Rational, 3>& p) { return p[2] != 0 ? 2 : p[1] !=
 X_monotone_curve_2::X_monotone_curve_2(const Support_ptr& s, const Point_2& a, const Point_2& b, int branch)
     : s_(s), branch_(branch) {
   const int c = compare_xy(a, b);
-  if (c == 0) throw std::logic_error("arc traits: a curve of length zero");
+  if (c == 0) throw Error(Error_kind::internal, "arc traits: a curve of length zero");
   left_ = c < 0 ? a : b;
   right_ = c < 0 ? b : a;
   vertical_ = s->linear && s->F[4] == 0;
@@ -56,10 +57,10 @@ X_monotone_curve_2::X_monotone_curve_2(const Support_ptr& s, const Point_2& a, c
 
 Point_2 X_monotone_curve_2::point_at_x(const Rational& x) const {
   const Conic& F = s_->F;
-  if (vertical_) throw std::logic_error("arc traits: point_at_x on a vertical curve");
+  if (vertical_) throw Error(Error_kind::internal, "arc traits: point_at_x on a vertical curve");
   if (F[1] == 0) return Point_2(x, -(F[0] * x * x + F[3] * x + F[5]) / (F[2] * x + F[4]));
   const auto p = Point_2::on_branch(s_, x, branch_);
-  if (!p) throw std::logic_error("arc traits: no point of the curve at this x");
+  if (!p) throw Error(Error_kind::internal, "arc traits: no point of the curve at this x");
   return *p;
 }
 
@@ -108,7 +109,7 @@ std::vector<Point_2> support_intersections(const Support_ptr& a, const Support_p
     for (const Rational& c : a->F) os << " " << c;
     os << " /";
     for (const Rational& c : b->F) os << " " << c;
-    throw std::logic_error(os.str());
+    throw Error(Error_kind::internal, os.str());
   }
   for (const auto& [tau, m] : real_roots(g)) {
     (void)m;

@@ -6,6 +6,7 @@
 
 #include "arc_detail.h"
 
+#include "penumbra/error.h"
 #include "penumbra/traces.h"
 
 #include <CGAL/FPU.h>
@@ -116,7 +117,7 @@ Support_ptr make_support(const Conic& F, const std::array<Rational, 3>& X, const
   s->F = F;
   int first = 0;
   while (first < 6 && F[first] == 0) ++first;
-  if (first == 6) throw std::invalid_argument("arc traits: a support with a zero equation");
+  if (first == 6) throw Error(Error_kind::internal, "arc traits: a support with a zero equation");
   for (int i = 0; i < 6; ++i) s->Fn[i] = F[i] / F[first];
   s->linear = F[0] == 0 && F[1] == 0 && F[2] == 0;
   s->X = X;
@@ -163,7 +164,7 @@ Support_ptr make_support(const Conic& F, const std::array<Rational, 3>& X, const
 }
 
 Support_ptr make_segment_support(const Rational& ax, const Rational& ay, const Rational& bx, const Rational& by) {
-  if (ax == bx && ay == by) throw std::invalid_argument("arc traits: a segment of length zero");
+  if (ax == bx && ay == by) throw Error(Error_kind::internal, "arc traits: a segment of length zero");
   // (by - ay) x - (bx - ax) y + (bx ay - ax by) = 0
   const Conic F{Rational(0), Rational(0), Rational(0), by - ay, ax - bx, bx * ay - ax * by};
   return make_support(F, {ax, bx - ax, Rational(0)}, {ay, by - ay, Rational(0)}, {Rational(1), Rational(0), Rational(0)});
@@ -248,7 +249,7 @@ Point_2 Point_2::at_parameter(const Support_ptr& s, const Alg& tau) {
   if (tau.is_rational()) {
     const Rational& t = tau.rational();
     const Rational w = s->W[0] + t * (s->W[1] + t * s->W[2]);
-    if (w == 0) throw std::logic_error("arc traits: a point at infinity");
+    if (w == 0) throw Error(Error_kind::internal, "arc traits: a point at infinity");
     return Point_2((s->X[0] + t * (s->X[1] + t * s->X[2])) / w, (s->Y[0] + t * (s->Y[1] + t * s->Y[2])) / w);
   }
   // On a vertical (horizontal) line the x (y) is rational.
@@ -352,7 +353,7 @@ std::pair<Rational, Rational> rational_range(const std::array<Rational, 3>& c, c
 // selected by exact rational enclosures of C(tau) / W(tau) at growing precision.
 Alg select_root(const Point_2& pt, const Poly1& res, const std::array<Rational, 3>& C, int coordinate) {
   const Point_rep& p = pt.rep();
-  if (CGAL::is_zero(res)) throw std::logic_error("arc traits: a zero resultant (a point at infinity)");
+  if (CGAL::is_zero(res)) throw Error(Error_kind::internal, "arc traits: a zero resultant (a point at infinity)");
   std::vector<Alg> roots;
   for (const auto& [r, m] : real_roots(res)) {
     (void)m;
@@ -388,7 +389,7 @@ Alg select_root(const Point_2& pt, const Poly1& res, const std::array<Rational, 
       }
       if (hit.size() == 1) return roots[hit[0]];
     }
-    if (prec > (1 << 16)) throw std::logic_error("arc traits: cannot identify a coordinate");
+    if (prec > (1 << 16)) throw Error(Error_kind::internal, "arc traits: cannot identify a coordinate");
   }
 }
 
@@ -551,7 +552,7 @@ int compare_xy(const Point_2& p, const Point_2& q) {
 Rational rational_between_x(const Point_2& p, const Point_2& q) {
   if (p.x_is_rational() && q.x_is_rational()) {
     const Rational a = p.rational_x(), b = q.rational_x();
-    if (!(a < b)) throw std::logic_error("arc traits: rational_between_x of unordered points");
+    if (!(a < b)) throw Error(Error_kind::internal, "arc traits: rational_between_x of unordered points");
     const Rational d = (b - a) / 4;
     return simplest_rational(a + d, b - d);
   }

@@ -1,5 +1,6 @@
 #include "penumbra/generate.h"
 
+#include "penumbra/error.h"
 #include "penumbra/limits.h"
 #include "penumbra/polytope.h"
 
@@ -121,10 +122,11 @@ class Centre_set {
 };
 
 [[noreturn]] void give_up(const Generator_options& opt, std::size_t placed, const std::string& region) {
-  throw std::runtime_error("generate_scene (" + family_name(opt.family) + ", k=" + std::to_string(opt.k) +
-                           ", seed=" + std::to_string(opt.seed) + "): could not place sphere " +
-                           std::to_string(placed) + " disjoint from the others in " + region + " after " +
-                           std::to_string(kMaxCentreTries) + " tries (the region is too crowded)");
+  throw Error(Error_kind::not_supported,
+              "generate_scene (" + family_name(opt.family) + ", k=" + std::to_string(opt.k) +
+                  ", seed=" + std::to_string(opt.seed) + "): could not place sphere " + std::to_string(placed) +
+                  " disjoint from the others in " + region + " after " + std::to_string(kMaxCentreTries) +
+                  " tries (the region is too crowded)");
 }
 
 // One centre uniform in the box [x0,x1] x [y0,y1] x [z0,z1] (thousandths), optionally restricted
@@ -234,9 +236,10 @@ std::vector<Point_3> sphere_points(Rng& rng, const Generator_options& opt, const
   std::set<Unit_point> seen;
   std::vector<Point_3> pts;
   auto fail = [&]() {
-    throw std::runtime_error("generate_scene: could not draw " + std::to_string(opt.p) +
-                             " distinct points in general position on sphere S" + std::to_string(index) +
-                             " after " + std::to_string(kMaxPointTries) + " tries for one point");
+    throw Error(Error_kind::not_supported,
+                "generate_scene: could not draw " + std::to_string(opt.p) +
+                    " distinct points in general position on sphere S" + std::to_string(index) + " after " +
+                    std::to_string(kMaxPointTries) + " tries for one point");
   };
   while (static_cast<int>(pts.size()) < opt.p) {
     const bool last = static_cast<int>(pts.size()) == opt.p - 1;
@@ -265,27 +268,28 @@ std::vector<Point_3> sphere_points(Rng& rng, const Generator_options& opt, const
 void check_options(const Generator_options& opt) {
   const std::string fam = family_name(opt.family);
   if (opt.k < 1)
-    throw std::invalid_argument("generate_scene: k must be at least 1 (the number of spheres), got " +
-                                std::to_string(opt.k));
+    throw Error(Error_kind::bad_input, "generate_scene: k must be at least 1 (the number of spheres), got " +
+                                       std::to_string(opt.k));
   if (opt.family == Scene_family::cone && opt.k < 2)
-    throw std::invalid_argument("generate_scene: the cone family needs k >= 2 (an apex light and at least one "
-                                "sphere below it), got k=" + std::to_string(opt.k));
+    throw Error(Error_kind::bad_input, "generate_scene: the cone family needs k >= 2 (an apex light and at least one "
+                                       "sphere below it), got k=" + std::to_string(opt.k));
   if (opt.k > limits::max_generate_k)
-    throw std::invalid_argument("generate_scene: k must be at most " + std::to_string(limits::max_generate_k) +
-                                " (the limit on spheres), got " + std::to_string(opt.k));
+    throw Error(Error_kind::bad_input, "generate_scene: k must be at most " + std::to_string(limits::max_generate_k) +
+                                       " (the limit on spheres), got " + std::to_string(opt.k));
   if (opt.p < 4)
-    throw std::invalid_argument("generate_scene: p must be at least 4 (points per sphere, for a solid hull), got " +
-                                std::to_string(opt.p));
+    throw Error(Error_kind::bad_input,
+                "generate_scene: p must be at least 4 (points per sphere, for a solid hull), got " + std::to_string(opt.p));
   if (opt.p > limits::max_generate_p)
-    throw std::invalid_argument("generate_scene: p must be at most " + std::to_string(limits::max_generate_p) +
-                                " (the limit on points per sphere), got " + std::to_string(opt.p));
+    throw Error(Error_kind::bad_input, "generate_scene: p must be at most " + std::to_string(limits::max_generate_p) +
+                                       " (the limit on points per sphere), got " + std::to_string(opt.p));
   if (static_cast<long long>(opt.k) * opt.p > limits::max_generate_points)
-    throw std::invalid_argument("generate_scene: k * p = " + std::to_string(static_cast<long long>(opt.k) * opt.p) +
-                                " points is more than the limit of " + std::to_string(limits::max_generate_points) +
-                                " points in one scene (k=" + std::to_string(opt.k) + ", p=" + std::to_string(opt.p) + ")");
+    throw Error(Error_kind::bad_input,
+                "generate_scene: k * p = " + std::to_string(static_cast<long long>(opt.k) * opt.p) +
+                    " points is more than the limit of " + std::to_string(limits::max_generate_points) +
+                    " points in one scene (k=" + std::to_string(opt.k) + ", p=" + std::to_string(opt.p) + ")");
   if (opt.lights < 1 || opt.lights > opt.k)
-    throw std::invalid_argument("generate_scene: lights must be between 1 and k=" + std::to_string(opt.k) +
-                                ", got " + std::to_string(opt.lights));
+    throw Error(Error_kind::bad_input, "generate_scene: lights must be between 1 and k=" + std::to_string(opt.k) +
+                                       ", got " + std::to_string(opt.lights));
 }
 
 }  // namespace
@@ -294,7 +298,7 @@ Scene_family parse_family(const std::string& name) {
   if (name == "cube") return Scene_family::cube;
   if (name == "slices") return Scene_family::slices;
   if (name == "cone") return Scene_family::cone;
-  throw std::invalid_argument("unknown scene family '" + name + "' (expected one of: cube, slices, cone)");
+  throw Error(Error_kind::bad_input, "unknown scene family '" + name + "' (expected one of: cube, slices, cone)");
 }
 
 std::string family_name(Scene_family family) {
@@ -303,7 +307,7 @@ std::string family_name(Scene_family family) {
     case Scene_family::slices: return "slices";
     case Scene_family::cone: return "cone";
   }
-  throw std::invalid_argument("family_name: invalid Scene_family value");
+  throw Error(Error_kind::internal, "family_name: invalid Scene_family value");
 }
 
 Generated_scene generate_scene_with_centres(const Generator_options& opt) {

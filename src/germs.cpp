@@ -6,6 +6,8 @@
 // parameter tau of the contact point, which is itself an exact rational.
 #include "penumbra/germs.h"
 
+#include "penumbra/error.h"
+
 #include "skeleton_geometry.h"
 
 #include <CGAL/FPU.h>
@@ -48,7 +50,7 @@ int germ_type(Germ g) {
 namespace {
 
 [[noreturn]] void fail(const char* fn, const std::string& what) {
-  throw std::invalid_argument(std::string(fn) + ": " + what);
+  throw Precondition_error(std::string(fn) + ": " + what);
 }
 
 int sgn(const Rational& r) { return sign_of(r); }

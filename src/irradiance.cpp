@@ -1,5 +1,7 @@
 #include "penumbra/irradiance.h"
 
+#include "penumbra/error.h"
+
 #include <CGAL/FPU.h>
 #include <CGAL/Polygon_set_2.h>
 
@@ -255,7 +257,8 @@ void lambert_exact(const Receiving_plane& plane, const Rings& rings, mpfi_ptr ou
       return;
     }
     if (prec >= kMaxPrecision)
-      throw std::runtime_error("irradiance: no certified enclosure within " + std::to_string(kMaxPrecision) + " bits");
+      throw Error(Error_kind::not_supported,
+                  "irradiance: no certified enclosure within " + std::to_string(kMaxPrecision) + " bits");
   }
 }
 
@@ -300,7 +303,8 @@ Light_irradiance light_irradiance(const View_classifier& vc, int light, const Ra
       return out;
     }
     vp = vc.visible_pieces(light, x, y, Tier::mpfi);  // the enclosures are too wide
-    if (no_area(vp)) throw std::logic_error("irradiance: the finer visible part lost the area of the filtered one");
+    if (no_area(vp))
+      throw Error(Error_kind::internal, "irradiance: the finer visible part lost the area of the filtered one");
   }
   Mpfi e(kExactPrecision);
   if (vp.fine) {
@@ -315,7 +319,8 @@ Light_irradiance light_irradiance(const View_classifier& vc, int light, const Ra
       return out;
     }
     vp = vc.visible_pieces(light, x, y, Tier::exact);  // still too wide: exact vertices
-    if (no_area(vp)) throw std::logic_error("irradiance: the exact visible part lost the area of the filtered one");
+    if (no_area(vp))
+      throw Error(Error_kind::internal, "irradiance: the exact visible part lost the area of the filtered one");
   }
   out.exact_geometry = true;
   lambert_exact(vc.scene().plane, vp.pieces, e, out.precision);
@@ -388,7 +393,7 @@ Irradiance_interval lambert_directions(const Vector_3& normal, const std::vector
       const Vector_3& r1 = r[(i + 1) % r.size()];
       const Vector_3 c = CGAL::cross_product(r0, r1);
       const Rational c2 = c.squared_length();
-      if (c2 == 0) throw std::invalid_argument("lambert_directions: consecutive directions are parallel");
+      if (c2 == 0) throw Error(Error_kind::bad_input, "lambert_directions: consecutive directions are parallel");
       // atan2(|c|, r0 . r1) (n . c) / (|n| |c|)
       set_q(a, c2);
       mpfi_sqrt(a, a);
@@ -406,7 +411,7 @@ Irradiance_interval lambert_directions(const Vector_3& normal, const std::vector
     Mpfi absval(prec);
     mpfi_abs(absval, sum);
     if (accurate(absval, kInternalRelativeWidth)) return to_doubles(sum);
-    if (prec >= kMaxPrecision) throw std::runtime_error("lambert_directions: no certified enclosure");
+    if (prec >= kMaxPrecision) throw Error(Error_kind::not_supported, "lambert_directions: no certified enclosure");
   }
 }
 

@@ -1,5 +1,6 @@
 #include "json_tree.h"
 
+#include "penumbra/error.h"
 #include "penumbra/limits.h"
 
 #include <nlohmann/json.hpp>
@@ -192,7 +193,7 @@ Json_node parse_json(const std::string& text) {
   Tracking_iterator first{text.data(), &furthest};
   Tracking_iterator last{text.data() + text.size(), &furthest};
   const bool ok = nlohmann::json::sax_parse(first, last, &b);
-  if (!ok) throw std::runtime_error(b.error.empty() ? std::string("invalid JSON") : b.error);
+  if (!ok) throw Error(Error_kind::bad_input, b.error.empty() ? std::string("invalid JSON") : b.error);
   return std::move(b.root);
 }
 

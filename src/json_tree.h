@@ -31,7 +31,7 @@ struct Json_node {
 
 const char* kind_name(Json_node::Kind k);
 
-// Parses `text`; throws std::runtime_error("LINE: message") on a syntax error, a duplicate key,
+// Parses `text`; throws Error (bad input) "LINE: message" on a syntax error, a duplicate key,
 // or nesting deeper than limits::max_json_depth.
 Json_node parse_json(const std::string& text);
 

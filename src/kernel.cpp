@@ -1,5 +1,6 @@
 #include "penumbra/kernel.h"
 
+#include "penumbra/error.h"
 #include "penumbra/limits.h"
 
 #include <cctype>
@@ -17,7 +18,9 @@ bool all_digits(const std::string& s, std::size_t b, std::size_t e) {
 }
 
 [[noreturn]] void bad(const std::string& text) {
-  throw std::invalid_argument("'" + text + "' is not an exact number (expected an integer, a decimal such as 0.25 or 1e-3, or a fraction such as 1/3)");
+  throw Error(Error_kind::bad_input, "'" + text +
+                                         "' is not an exact number (expected an integer, a decimal such as 0.25 or "
+                                         "1e-3, or a fraction such as 1/3)");
 }
 
 CGAL::Gmpz parse_integer(const std::string& s, std::size_t b, std::size_t e, const std::string& text) {
@@ -33,9 +36,9 @@ Rational parse_rational(const std::string& text) {
   // Bounded cost: the text is at most limits::max_number_length characters and the power of ten
   // it denotes is bounded (below), so no number costs more than a few thousand digits of GMP.
   if (text.size() > limits::max_number_length)
-    throw std::invalid_argument("a number of " + std::to_string(text.size()) + " characters ('" + text.substr(0, 20) +
-                                "...') is longer than the limit of " + std::to_string(limits::max_number_length) +
-                                " characters");
+    throw Error(Error_kind::bad_input,
+                "a number of " + std::to_string(text.size()) + " characters ('" + text.substr(0, 20) +
+                    "...') is longer than the limit of " + std::to_string(limits::max_number_length) + " characters");
   std::string s = text;
   // Trim spaces.
   std::size_t b = 0, e = s.size();
@@ -50,7 +53,7 @@ Rational parse_rational(const std::string& text) {
     if (db < s.size() && s[db] == '+') ++db;
     if (!all_digits(s, db, s.size())) bad(text);
     CGAL::Gmpz d(s.substr(db).c_str(), 10);
-    if (d == 0) throw std::invalid_argument("'" + text + "' has a zero denominator");
+    if (d == 0) throw Error(Error_kind::bad_input, "'" + text + "' has a zero denominator");
     return Rational(n, d);
   }
   // Decimal: [sign] digits [. digits] [e|E [sign] digits]
@@ -78,7 +81,7 @@ Rational parse_rational(const std::string& text) {
     if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
     if (!all_digits(s, i, s.size())) bad(text);
     while (i + 1 < s.size() && s[i] == '0') ++i;  // leading zeros of the exponent
-    if (s.size() - i > 6) throw std::invalid_argument("'" + text + "' has an exponent too large to handle");
+    if (s.size() - i > 6) throw Error(Error_kind::bad_input, "'" + text + "' has an exponent too large to handle");
     exp10 = std::stol(s.substr(eb));
     i = s.size();
   }
@@ -93,8 +96,8 @@ Rational parse_rational(const std::string& text) {
     bool zero = true;
     for (char c : mant) zero = zero && c == '0';
     if (zero) return Rational(0);
-    throw std::invalid_argument("'" + text + "' is too large or too small in magnitude (its power of ten, " +
-                                std::to_string(shift) + ", is beyond +-" + std::to_string(max_shift) + ")");
+    throw Error(Error_kind::bad_input, "'" + text + "' is too large or too small in magnitude (its power of ten, " +
+                                       std::to_string(shift) + ", is beyond +-" + std::to_string(max_shift) + ")");
   }
   CGAL::Gmpz p10;
   mpz_ui_pow_ui(p10.mpz(), 10, static_cast<unsigned long>(shift < 0 ? -shift : shift));
@@ -142,7 +145,7 @@ std::vector<CGAL::Gmpz> scaled_to_integers(const Rational* c, std::size_t n) {
 }
 
 Rational simplest_rational(const Rational& lo, const Rational& hi) {
-  if (hi < lo) throw std::invalid_argument("simplest_rational: empty interval");
+  if (hi < lo) throw Error(Error_kind::internal, "simplest_rational: empty interval");
   if (lo <= 0 && 0 <= hi) return Rational(0);
   if (hi < 0) return -simplest_rational(-hi, -lo);
   // 0 < lo <= hi: continued-fraction descent.

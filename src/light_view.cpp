@@ -4,6 +4,8 @@
 // classifier itself (construction, classify) is src/view.cpp; what both share, view_detail.h.
 #include "penumbra/view.h"
 
+#include "penumbra/error.h"
+
 #include "view_detail.h"
 
 #include <CGAL/FPU.h>
@@ -157,7 +159,7 @@ std::vector<View_classifier::Image_point> image_points(const std::vector<P2<Rati
 
 View_classifier::Local View_classifier::local_visibility(int light, const Rational& x, const Rational& y,
                                                          const Vector_3& d, const Rational& r) const {
-  if (d.z() <= 0) throw std::invalid_argument("local_visibility: the direction must point away from the plane");
+  if (d.z() <= 0) throw Error(Error_kind::bad_input, "local_visibility: the direction must point away from the plane");
   const Impl::Light& L = impl_->lights.at(light);
   std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
   const Rational cx = d.x() / d.z(), cy = d.y() / d.z();
@@ -276,6 +278,6 @@ std::vector<View_classifier::Half_plane_2> View_classifier::not_fully_lit_region
       for (const Half_plane& h : p.region) out.push_back({h.a, h.b, h.c});
       return out;
     }
-  throw std::invalid_argument("not_fully_lit_region: no such occluder");
+  throw Error(Error_kind::bad_input, "not_fully_lit_region: no such occluder");
 }
 }  // namespace penumbra

@@ -104,11 +104,10 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
   } catch (const Inconsistent_shadows& e) {
     throw Error(Error_kind::not_supported, inconsistency_message(scene, sk, e));  // names what causes it
   } catch (const Error& e) {
+    // Bad input or not supported (say a degenerate family of traces, traces.cpp): named after
+    // the scene. An internal error as it is.
     if (e.kind() == Error_kind::internal) throw;
     throw Error(e.kind(), scene.source + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    // A degenerate family of traces (traces.cpp, not yet on penumbra::Error): not supported.
-    throw Error(Error_kind::not_supported, scene.source + ": " + e.what());
   }
   if (!sk.degeneracies.empty()) {
     std::string w = scene.source + ": warning: the skeleton skipped " + std::to_string(sk.degeneracies.size()) +

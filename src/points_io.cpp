@@ -28,7 +28,7 @@ Rational coordinate(const std::string& text, const std::string& where) {
   Rational r;
   try {
     r = parse_rational(text);
-  } catch (const std::invalid_argument& e) {
+  } catch (const Error& e) {  // bad input: the only error parse_rational throws
     throw Error(Error_kind::bad_input, where + e.what());
   }
   const Rational a = CGAL::abs(r);

@@ -1,5 +1,7 @@
 #include "penumbra/polytope.h"
 
+#include "penumbra/error.h"
+
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Projection_traits_xy_3.h>
 #include <CGAL/Projection_traits_xz_3.h>
@@ -55,13 +57,13 @@ void build_edges(Polytope& P) {
         if (e.v0 == b && e.v1 == a && e.face_right < 0) {
           e.face_right = f;
         } else {
-          throw std::logic_error("make_polytope: hull faces are not consistently oriented");
+          throw Error(Error_kind::internal, "make_polytope: hull faces are not consistently oriented");
         }
       }
     }
   }
   for (const Edge& e : P.edges)
-    if (e.face_right < 0) throw std::logic_error("make_polytope: hull is not closed");
+    if (e.face_right < 0) throw Error(Error_kind::internal, "make_polytope: hull is not closed");
 }
 
 template <class Traits>
@@ -79,7 +81,7 @@ Polytope make_flat(const std::vector<Point_3>& pts, const Vector_3& n) {
     ring = hull_2<CGAL::Projection_traits_xz_3<Kernel>>(pts);
   else
     ring = hull_2<CGAL::Projection_traits_yz_3<Kernel>>(pts);
-  if (ring.size() < 3) throw std::invalid_argument("fewer than 3 non-collinear points");
+  if (ring.size() < 3) throw Error(Error_kind::bad_input, "fewer than 3 non-collinear points");
   // Orient the ring counter-clockwise around n.
   const Vector_3 turn = CGAL::cross_product(ring[1] - ring[0], ring[2] - ring[1]);
   if (turn * n < 0) std::reverse(ring.begin(), ring.end());
@@ -113,7 +115,7 @@ Polytope make_solid(const std::vector<Point_3>& pts) {
   for (auto e : mesh.edges()) {
     auto h = mesh.halfedge(e);
     auto o = mesh.opposite(h);
-    if (mesh.is_border(h) || mesh.is_border(o)) throw std::logic_error("make_polytope: open hull");
+    if (mesh.is_border(h) || mesh.is_border(o)) throw Error(Error_kind::internal, "make_polytope: open hull");
     const Point_3& p = mesh.point(mesh.source(h));
     const Point_3& q = mesh.point(mesh.target(h));
     const Point_3& r = mesh.point(mesh.target(mesh.next(h)));
@@ -138,7 +140,7 @@ Polytope make_solid(const std::vector<Point_3>& pts) {
     do {
       cyc.push_back(v);
       v = nxt.at(v);
-      if (cyc.size() > nxt.size()) throw std::logic_error("make_polytope: face boundary is not a cycle");
+      if (cyc.size() > nxt.size()) throw Error(Error_kind::internal, "make_polytope: face boundary is not a cycle");
     } while (v != start);
     // Drop vertices that lie on a straight side of the face.
     std::vector<int> corners;
@@ -288,16 +290,16 @@ static std::vector<Point_3> hull_candidates(const std::vector<Point_3>& pts) {
 
 Polytope make_polytope(const std::vector<Point_3>& points) {
   // Find three non-collinear points, then a fourth point off their plane.
-  if (points.size() < 3) throw std::invalid_argument("fewer than 3 points");
+  if (points.size() < 3) throw Error(Error_kind::bad_input, "fewer than 3 points");
   const Point_3& a = points[0];
   std::size_t ib = 0;
   for (std::size_t i = 1; i < points.size(); ++i)
     if (points[i] != a) { ib = i; break; }
-  if (ib == 0) throw std::invalid_argument("all points coincide");
+  if (ib == 0) throw Error(Error_kind::bad_input, "all points coincide");
   std::size_t ic = 0;
   for (std::size_t i = 1; i < points.size(); ++i)
     if (!CGAL::collinear(a, points[ib], points[i])) { ic = i; break; }
-  if (ic == 0) throw std::invalid_argument("fewer than 3 non-collinear points (all points are collinear)");
+  if (ic == 0) throw Error(Error_kind::bad_input, "fewer than 3 non-collinear points (all points are collinear)");
   bool coplanar = true;
   for (const Point_3& p : points)
     if (CGAL::orientation(a, points[ib], points[ic], p) != CGAL::COPLANAR) { coplanar = false; break; }

@@ -96,7 +96,7 @@ struct Reader {
     Rational x;
     try {
       x = parse_rational(n.text);
-    } catch (const std::invalid_argument& e) {
+    } catch (const Error& e) {  // bad input: the only error parse_rational throws
       fail(n, what + ": " + e.what());
     }
     const std::string bad = coordinate_bound_problem(x);
@@ -125,7 +125,7 @@ struct Reader {
                            const std::string& t) const {
     try {
       return parse_rational(t);
-    } catch (const std::invalid_argument& e) {
+    } catch (const Error& e) {  // bad input: the only error parse_rational throws
       mesh_fail(n, what, file, line, e.what());
     }
   }
@@ -474,7 +474,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   Json_node root;
   try {
     root = detail::parse_json(text);
-  } catch (const std::runtime_error& e) {
+  } catch (const Error& e) {  // bad input: the only error parse_json throws
     throw Scene_error(source + ": malformed JSON: " + e.what());
   }
   if (root.kind != Json_node::Kind::object) r.fail(root, "the scene must be a JSON object");
@@ -554,7 +554,8 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   detail::parallel_for(points.size(), [&](std::size_t i) {
     try {
       scene.objects[i].shape = make_polytope(points[i]);
-    } catch (const std::invalid_argument& e) {
+    } catch (const Error& e) {
+      if (e.kind() != Error_kind::bad_input) throw;  // a broken hull invariant stays internal
       hull_error[i] = e.what();
     }
   });

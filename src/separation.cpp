@@ -1,5 +1,7 @@
 #include "penumbra/separation.h"
 
+#include "penumbra/error.h"
+
 #include <CGAL/Polytope_distance_d.h>
 #include <CGAL/Polytope_distance_d_traits_3.h>
 
@@ -73,7 +75,7 @@ Separation separate(const Polytope& a, const Polytope& b) {
   const Point_3 pa(p[0] / p[3], p[1] / p[3], p[2] / p[3]);
   const Point_3 qb(q[0] / q[3], q[1] / q[3], q[2] / q[3]);
   if (try_axis(a, b, qb - pa, out)) return out;
-  throw std::logic_error("separate: the closest-point axis of disjoint hulls does not separate them");
+  throw Error(Error_kind::internal, "separate: the closest-point axis of disjoint hulls does not separate them");
 }
 
 }  // namespace penumbra

@@ -4,6 +4,8 @@
 // themselves are members of Builder (skeleton_builder.h), one file per phase.
 #include "penumbra/skeleton.h"
 
+#include "penumbra/error.h"
+
 #include "parallel.h"
 #include "phase_timer.h"
 #include "skeleton_builder.h"
@@ -208,7 +210,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   if (opt.scope == Skeleton_scope::shadows) {
     const int light_rank = opt.light_rank;
     if (light_rank >= static_cast<int>(scene.light_indices().size()))
-      throw std::invalid_argument("compute_skeleton: no light number " + std::to_string(light_rank));
+      throw Error(Error_kind::bad_input, "compute_skeleton: no light number " + std::to_string(light_rank));
     scope.reset(new detail::Shadow_scope(scene, light_rank));
     main.shadows = scope.get();
   }

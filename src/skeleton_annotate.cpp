@@ -37,7 +37,7 @@ void annotate_germs(const Scene& scene, const Skeleton& sk, Skeleton_arc& a, std
     a.germ[0] = g[0];
     a.germ[1] = g[1];
     a.germ_known = true;
-  } catch (const std::invalid_argument& e) {
+  } catch (const Precondition_error& e) {
     a.germ_known = false;
     degeneracies.push_back({"arc-germ-degenerate", arc_descriptor(scene, sk, a) + ": " + e.what()});
   }

@@ -4,6 +4,8 @@
 // Members of Builder (skeleton_builder.h).
 #include "skeleton_builder.h"
 
+#include "penumbra/error.h"
+
 #include <algorithm>
 
 namespace penumbra::detail {
@@ -100,7 +102,7 @@ Rational Builder::between(const Root& lo, const Root& hi) {
     else if (!(rm < hi)) U = m;
     else return m;
   }
-  throw std::logic_error("between: no rational found");
+  throw Error(Error_kind::internal, "between: no rational found");
 }
 
 std::string Builder::joint_key(const Family& F, int slot, int face, int other_edge) {
@@ -388,7 +390,7 @@ bool Builder::may_be_window(const Family& F, std::vector<Cut> cuts, const std::v
     try {
       const Oriented_line ray{Point_3(P[0], P[1], P[2]), Vector_3(d[0], d[1], d[2])};
       if (eee_germ(scene, ray, fs[0], fs[1], fs[2]) == Germ::eee_W) return true;
-    } catch (const std::invalid_argument&) {
+    } catch (const Precondition_error&) {  // a degenerate configuration: keep the window
       return true;
     }
   }

@@ -1,5 +1,6 @@
 #include "penumbra/traces.h"
 
+#include "penumbra/error.h"
 #include "penumbra/germs.h"
 #include "parallel.h"
 #include "reach.h"
@@ -44,7 +45,7 @@ Poly_t operator*(const Rational& a, const Poly_t& p) {
 }
 // Product of two polynomials whose degrees add up to at most 2.
 Poly_t operator*(const Poly_t& p, const Poly_t& q) {
-  if (p.degree() + q.degree() > 2) throw std::logic_error("traces: product of degree > 2");
+  if (p.degree() + q.degree() > 2) throw Error(Error_kind::internal, "traces: product of degree > 2");
   Poly_t r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; i + j < 3; ++j) r.c[i + j] += p.c[i] * q.c[j];
@@ -158,7 +159,7 @@ Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const 
 
 std::pair<Rational, Rational> enclose(const Quadratic_number& q) {
   if (q.b == 0 || q.d == 0) return {q.a, q.a};
-  if (q.d < 0) throw std::invalid_argument("enclose: negative radicand");
+  if (q.d < 0) throw Error(Error_kind::internal, "enclose: negative radicand");
   // sqrt(n / m) = sqrt(n m) / m; with an integer square root of n m 4^k:
   // isqrt(n m 4^k) / (m 2^k) <= sqrt(d) < (isqrt(n m 4^k) + 1) / (m 2^k). k grows until the
   // width |b| / (m 2^k) is at most 2^-60 (1 + |a| + |b| lo).
@@ -346,7 +347,9 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
   Trace base = e.proto;
   // Divide out a common factor of X, Y, W.
   const Poly_t g = gcd(gcd(base.X, base.Y), base.W);
-  if (g.degree() < 0) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has no trace (every line lies in the plane)");
+  if (g.degree() < 0)
+    throw Error(Error_kind::not_supported, "traces: the family " + family_name(scene, base.family) +
+                                               " has no trace (every line lies in the plane)");
   if (g.degree() > 0) {
     Poly_t q, r;
     divide(base.X, g, q, r);
@@ -378,8 +381,8 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
   }
   const int deg = std::max({base.X.degree(), base.Y.degree(), base.W.degree()});
   if (deg <= 0)
-    throw std::invalid_argument("traces: the family " + family_name(scene, base.family) +
-                                " traces a single point (its lines all meet on the plane)");
+    throw Error(Error_kind::not_supported, "traces: the family " + family_name(scene, base.family) +
+                                           " traces a single point (its lines all meet on the plane)");
   // Supporting curve.
   std::vector<std::pair<Rational, Rational>> pts;
   for (int k = 0; pts.size() < 7 && k < 40; ++k) {
@@ -393,7 +396,9 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
     base.linear = false;
   } else {
     // A line: through two distinct trace points.
-    if (pts.size() < 2) throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a degenerate trace");
+    if (pts.size() < 2)
+      throw Error(Error_kind::not_supported,
+                  "traces: the family " + family_name(scene, base.family) + " has a degenerate trace");
     const auto& [x0, y0] = pts[0];
     const auto& [x1, y1] = pts[1];
     c = {Rational(0), Rational(0), Rational(0), y1 - y0, x0 - x1, x1 * y0 - x0 * y1};
@@ -403,7 +408,8 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
   base.conic = c;
   for (const auto& p : pts)
     if (conic_value(c, p.first, p.second) != 0)
-      throw std::invalid_argument("traces: the family " + family_name(scene, base.family) + " has a trace off its supporting curve");
+      throw Error(Error_kind::not_supported,
+                  "traces: the family " + family_name(scene, base.family) + " has a trace off its supporting curve");
   // Merge the overlapping parameter intervals.
   std::sort(e.ranges.begin(), e.ranges.end());
   std::size_t i = 0;

@@ -4,6 +4,7 @@
 // what both share, view_detail.h.
 #include "penumbra/view.h"
 
+#include "penumbra/error.h"
 #include "penumbra/separation.h"
 #include "parallel.h"
 #include "view_detail.h"
@@ -246,8 +247,9 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       Impl::Pair& p = L.pairs[i];
       const int o = p.object;
       const Separation sep = separate(scene.objects[o].shape, scene.objects[l].shape);
-      if (!sep.disjoint) throw std::invalid_argument("View_classifier: objects '" + scene.objects[o].name + "' and '" +
-                                                     scene.objects[l].name + "' are not disjoint");
+      if (!sep.disjoint)
+        throw Error(Error_kind::bad_input, "View_classifier: objects '" + scene.objects[o].name + "' and '" +
+                                               scene.objects[l].name + "' are not disjoint");
       p.sa = sep.plane.a();
       p.sb = sep.plane.b();
       p.sc = sep.plane.d();
@@ -262,8 +264,8 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       for (int v = 0; v < static_cast<int>(OP.vertices.size()); ++v)
         for (const Edge& e : LP.edges) try_plane(*impl_, l, o, o, v, l, e.v0, e.v1, scene, hp, p.never);
       if (!p.never && hp.empty())
-        throw std::logic_error("View_classifier: no separating plane found for '" + scene.objects[o].name + "' and '" +
-                               scene.objects[l].name + "'");
+        throw Error(Error_kind::internal, "View_classifier: no separating plane found for '" + scene.objects[o].name +
+                                              "' and '" + scene.objects[l].name + "'");
       for (const auto& [a, b, c] : hp)
         p.region.push_back({a, b, c, to_interval(a), to_interval(b), to_interval(c)});
       if (!p.never) bound_region(p, M);

@@ -14,7 +14,6 @@
 #include <iostream>
 #include <map>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -384,26 +383,18 @@ TEST(GenerateTest, LargeScene) {
 }
 
 TEST(GenerateTest, BadOptionsThrow) {
-  EXPECT_THROW(generate_scene(options(Scene_family::cube, 10, 3, 1)), std::invalid_argument);
-  EXPECT_THROW(generate_scene(options(Scene_family::cube, 0, 8, 1)), std::invalid_argument);
-  EXPECT_THROW(generate_scene(options(Scene_family::slices, -1, 8, 1)), std::invalid_argument);
-  EXPECT_THROW(generate_scene(options(Scene_family::cone, 1, 8, 1)), std::invalid_argument);
-  EXPECT_THROW(generate_scene(options(Scene_family::cube, 5, 8, 1, 0)), std::invalid_argument);
-  EXPECT_THROW(generate_scene(options(Scene_family::cube, 5, 8, 1, 6)), std::invalid_argument);
-  EXPECT_THROW(generate_scene(options(Scene_family::cone, 5, 8, 1, 6)), std::invalid_argument);
+  const auto bad = [](const Generator_options& o, const std::string& part) {
+    testing::expect_error_kind([&] { generate_scene(o); }, Error_kind::bad_input, part);
+  };
+  bad(options(Scene_family::cube, 10, 3, 1), "p must be at least 4");
+  bad(options(Scene_family::cube, 0, 8, 1), "k must be at least 1");
+  bad(options(Scene_family::slices, -1, 8, 1), "k must be at least 1");
+  bad(options(Scene_family::cone, 1, 8, 1), "k >= 2");
+  bad(options(Scene_family::cube, 5, 8, 1, 0), "lights must be between 1 and k");
+  bad(options(Scene_family::cube, 5, 8, 1, 6), "lights must be between 1 and k");
+  bad(options(Scene_family::cone, 5, 8, 1, 6), "lights must be between 1 and k");
   EXPECT_NO_THROW(generate_scene(options(Scene_family::cube, 5, 4, 1, 5)));
-  try {
-    generate_scene(options(Scene_family::cube, 10, 2, 1));
-    FAIL() << "p = 2 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("p must be at least 4"), std::string::npos) << e.what();
-  }
-  try {
-    generate_scene(options(Scene_family::cone, 1, 8, 1));
-    FAIL() << "cone k = 1 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("k >= 2"), std::string::npos) << e.what();
-  }
+  bad(options(Scene_family::cube, 10, 2, 1), "p must be at least 4");
 }
 
 TEST(GenerateTest, FamilyNames) {
@@ -413,15 +404,9 @@ TEST(GenerateTest, FamilyNames) {
   for (Scene_family f : {Scene_family::cube, Scene_family::slices, Scene_family::cone})
     EXPECT_EQ(parse_family(family_name(f)), f);
   for (const std::string bad : {"", "Cube", "slice", "sphere", "cone "}) {
-    try {
-      parse_family(bad);
-      FAIL() << "accepted '" << bad << "'";
-    } catch (const std::invalid_argument& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("cube"), std::string::npos) << m;
-      EXPECT_NE(m.find("slices"), std::string::npos) << m;
-      EXPECT_NE(m.find("cone"), std::string::npos) << m;
-    }
+    SCOPED_TRACE("'" + bad + "'");
+    testing::expect_error_kind([&] { parse_family(bad); }, Error_kind::bad_input,
+                               "'" + bad + "' (expected one of: cube, slices, cone)");
   }
 }
 

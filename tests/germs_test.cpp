@@ -3,7 +3,7 @@
 // 1. Hand-made scenes (tests/data/germs/*.json), one per germ: the germ, its type, the germ of the
 //    reversed ray, invariance under the order of the edges, the ray's point, positive scaling of
 //    the direction and rational affine maps (orientation-preserving or not).
-// 2. Preconditions: every violated one throws std::invalid_argument with a message naming it.
+// 2. Preconditions: every violated one throws Precondition_error with a message naming it.
 // 3. An independent brute-force check of what the germs mean: exact rational ray casting against
 //    the closed convex objects, (a) of the picture at the event (origin on the line, samples on a
 //    small square around the direction) and (b) of the change of the picture when the origin moves
@@ -783,15 +783,10 @@ TEST(Germs, IntervalFilterAgreesWithExactSigns) {
 }
 
 namespace {
-// Expects fn() to throw std::invalid_argument whose message contains `part`.
+// Expects fn() to throw a Precondition_error (bad input) whose message contains `part`.
 template <class F>
 void expect_rejected(F fn, const std::string& part) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception; expected one mentioning '" << part << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
+  penumbra::testing::expect_error_kind<Precondition_error>(fn, Error_kind::bad_input, part);
 }
 }  // namespace
 

@@ -19,6 +19,7 @@
 #include <limits>
 
 using namespace penumbra;
+using penumbra::testing::expect_error_kind;
 
 namespace {
 
@@ -104,7 +105,7 @@ TEST(Hardening, DeeplyNestedJsonIsRefusedWithoutCrashing) {
 TEST(Hardening, JsonDepthLimitIsExact) {
   const int d = limits::max_json_depth;
   EXPECT_NO_THROW(detail::parse_json(std::string(d, '[') + std::string(d, ']')));
-  EXPECT_THROW(detail::parse_json(std::string(d + 1, '[') + std::string(d + 1, ']')), std::runtime_error);
+  expect_error_kind([&] { detail::parse_json(std::string(d + 1, '[') + std::string(d + 1, ']')); }, Error_kind::bad_input);
 }
 
 TEST(Hardening, DeepJsonTreeIsDestroyedWithoutRecursion) {
@@ -132,16 +133,17 @@ TEST(Hardening, LongNumbersAreRefusedQuickly) {
                                                     R"(, 0, 5], [1, 0, 5], [0, 1, 5]]})"));
   expect_has(msg, {"t.json", "malformed JSON", "number overflow"});
   EXPECT_LT(msg.size(), 400u) << msg;
-  EXPECT_THROW(parse_rational(std::string(limits::max_number_length + 1, '1')), std::invalid_argument);
+  expect_error_kind([&] { parse_rational(std::string(limits::max_number_length + 1, '1')); }, Error_kind::bad_input,
+                    "is longer than the limit");
   EXPECT_NO_THROW(parse_rational("0." + std::string(limits::max_number_length - 2, '1')));
   EXPECT_LT(seconds_since(t0), 2.0);
 }
 
 TEST(Hardening, HugeExponentsAreRefusedQuickly) {
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_THROW(parse_rational("1e-99999"), std::invalid_argument);
-  EXPECT_THROW(parse_rational("1e99999"), std::invalid_argument);
-  EXPECT_THROW(parse_rational("1e-00000000099999"), std::invalid_argument);
+  expect_error_kind([] { parse_rational("1e-99999"); }, Error_kind::bad_input, "too large or too small");
+  expect_error_kind([] { parse_rational("1e99999"); }, Error_kind::bad_input, "too large or too small");
+  expect_error_kind([] { parse_rational("1e-00000000099999"); }, Error_kind::bad_input, "too large or too small");
   EXPECT_EQ(parse_rational("0e-99999"), Rational(0));
   EXPECT_EQ(parse_rational("1e-0000000001"), Rational(1, 10));
   // 1,000 objects with 1e-99999 coordinates: refused at the first one, at once.
@@ -404,16 +406,11 @@ TEST(Hardening, ManyObjectsAreValidatedWithoutTestingEveryPair) {
 TEST(Hardening, GenerateIsBounded) {
   Generator_options o;
   o.k = 100000;
-  EXPECT_THROW(generate_scene(o), std::invalid_argument);
+  expect_error_kind([&] { generate_scene(o); }, Error_kind::bad_input, "k must be at most");
   o.k = 10;
   o.p = 1000000;
-  EXPECT_THROW(generate_scene(o), std::invalid_argument);
-  try {
-    o.k = limits::max_generate_k;
-    o.p = limits::max_generate_p;
-    generate_scene(o);
-    ADD_FAILURE() << "accepted";
-  } catch (const std::invalid_argument& e) {
-    expect_has(e.what(), {"k * p"});
-  }
+  expect_error_kind([&] { generate_scene(o); }, Error_kind::bad_input, "p must be at most");
+  o.k = limits::max_generate_k;
+  o.p = limits::max_generate_p;
+  expect_error_kind([&] { generate_scene(o); }, Error_kind::bad_input, "k * p");
 }

@@ -1,9 +1,11 @@
 // Exact number parsing and printing.
 #include "penumbra/kernel.h"
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
 using namespace penumbra;
+using penumbra::testing::expect_error_kind;
 
 TEST(Kernel, ParsesIntegersDecimalsFractionsExactly) {
   EXPECT_EQ(parse_rational("7"), Rational(7));
@@ -24,7 +26,8 @@ TEST(Kernel, ParsesIntegersDecimalsFractionsExactly) {
 TEST(Kernel, RejectsWhatIsNotAnExactNumber) {
   for (const char* bad : {"", "inf", "-inf", "nan", "NaN", "abc", "1/0", "1/", "/2", "1.2.3", "0x10", "1e", "e5", "--1",
                           "1/2/3", "1.5/2", "."}) {
-    EXPECT_THROW(parse_rational(bad), std::invalid_argument) << "'" << bad << "'";
+    SCOPED_TRACE(std::string("'") + bad + "'");
+    expect_error_kind([&] { parse_rational(bad); }, Error_kind::bad_input, "'" + std::string(bad) + "'");
   }
 }
 

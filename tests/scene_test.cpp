@@ -11,6 +11,7 @@
 #include <set>
 
 using namespace penumbra;
+using penumbra::testing::expect_error_kind;
 
 namespace {
 std::vector<Point_3> cube_points(const Rational& lo, const Rational& hi, const Rational& z0, const Rational& z1) {
@@ -65,9 +66,10 @@ TEST(Polytope, FlatPolygonHasTwoOppositeFaces) {
 }
 
 TEST(Polytope, RejectsDegeneratePointSets) {
-  EXPECT_THROW(make_polytope({{0, 0, 1}, {1, 1, 1}}), std::invalid_argument);
-  EXPECT_THROW(make_polytope({{0, 0, 1}, {1, 1, 1}, {2, 2, 1}, {3, 3, 1}}), std::invalid_argument);
-  EXPECT_THROW(make_polytope({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}}), std::invalid_argument);
+  expect_error_kind([] { make_polytope({{0, 0, 1}, {1, 1, 1}}); }, Error_kind::bad_input, "fewer than 3 points");
+  expect_error_kind([] { make_polytope({{0, 0, 1}, {1, 1, 1}, {2, 2, 1}, {3, 3, 1}}); }, Error_kind::bad_input,
+                    "collinear");
+  expect_error_kind([] { make_polytope({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}}); }, Error_kind::bad_input, "all points coincide");
 }
 
 TEST(Separation, DisjointBoxesGetAStrictlySeparatingPlane) {

@@ -1,13 +1,18 @@
-// Test helpers: test data paths, an independent brute-force visibility oracle, running the CLI.
+// Test helpers: test data paths, an independent brute-force visibility oracle, running the CLI,
+// expectations on penumbra::Error.
 #pragma once
 
+#include "penumbra/error.h"
 #include "penumbra/generate.h"
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 #include "penumbra/view.h"
 #include "penumbra/window.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
+#include <exception>
 #include <random>
 #include <string>
 #include <vector>
@@ -51,4 +56,23 @@ std::string temp_dir();  // a fresh directory under /tmp
 // n rational points drawn uniformly in the window (odd numerators over 2000002: off the grid of
 // short rationals that curves and window sides go through).
 std::vector<std::pair<Rational, Rational>> random_points(const Window& w, int n, std::mt19937& rng);
+
+// Expects fn() to throw an E (penumbra::Error or a subclass) of kind `kind` whose message
+// contains `part`; fails the test (ADD_FAILURE) on no exception, another type, another kind or
+// another message. Returns the message.
+template <class E = Error, class F>
+std::string expect_error_kind(F&& fn, Error_kind kind, const std::string& part = "") {
+  try {
+    fn();
+  } catch (const E& e) {
+    EXPECT_EQ(error_kind_name(e.kind()), std::string(error_kind_name(kind))) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << "'" << part << "' not in: " << e.what();
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "an exception of another type: " << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "no exception; expected a " << error_kind_name(kind) << " error mentioning '" << part << "'";
+  return "";
+}
 }  // namespace penumbra::testing

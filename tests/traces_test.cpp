@@ -818,7 +818,7 @@ TEST(Traces, EncloseBracketsExactly) {
   bad.a = 1;
   bad.b = 1;
   bad.d = -2;
-  EXPECT_THROW(enclose(bad), std::invalid_argument);
+  penumbra::testing::expect_error_kind([&] { enclose(bad); }, Error_kind::internal, "negative radicand");
 }
 
 TEST(Traces, EncloseWidthMeetsTheDocumentedBound) {

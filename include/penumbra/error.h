@@ -9,8 +9,15 @@
 //   internal       an invariant of penumbra itself failed: a bug.
 // The kind is mapped once to an exit status (exit_status: 2, 2, 1; the CLI) and once to a
 // Python exception (ValueError, ValueError, RuntimeError; src/python/module.cpp).
-// Errors of other types escaping the library (std::bad_alloc, a CGAL precondition) are
-// internal errors.
+// The library throws nothing else of its own (no std::invalid_argument, std::logic_error,
+// std::runtime_error): a function that rejects its arguments throws bad_input, a broken
+// invariant internal. Errors of other types escaping the library (std::bad_alloc, a CGAL
+// precondition) are internal errors.
+//
+// Subclasses carry what a caller needs to catch distinctly: Scene_error (scene.h),
+// Output_error (files.h), Inconsistent_shadows (shadows.h) and Precondition_error (below).
+// A caller that turns one kind of failure into control flow catches its subclass, or catches
+// Error and rethrows the kinds it does not handle.
 #pragma once
 
 #include <stdexcept>
@@ -27,6 +34,15 @@ class Error : public std::runtime_error {
 
  private:
   Error_kind kind_;
+};
+
+// A violated precondition of a predicate given a configuration (the germs, germs.h: the ray is
+// not tangent, two contacts coincide, ...): bad input to that function. The skeleton probes
+// configurations with these predicates and catches exactly this type (a degenerate
+// configuration), letting every other error through.
+class Precondition_error : public Error {
+ public:
+  explicit Precondition_error(const std::string& what) : Error(Error_kind::bad_input, what) {}
 };
 
 // "bad input", "not supported", "internal error".

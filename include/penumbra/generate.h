@@ -53,7 +53,7 @@ struct Generator_options {
   int lights = 1;          // 1 <= lights <= k
 };
 
-// "cube" | "slices" | "cone"; anything else throws std::invalid_argument listing the three.
+// "cube" | "slices" | "cone"; anything else throws Error (bad input) listing the three.
 Scene_family parse_family(const std::string& name);
 std::string family_name(Scene_family family);
 
@@ -64,8 +64,8 @@ struct Generated_scene {
   std::vector<Point_3> centres;
 };
 
-// Throws std::invalid_argument for bad options (p < 4, k < 1, cone with k < 2, lights outside
-// [1, k]) and std::runtime_error when the rejection sampling gives up (cannot happen for the
+// Throws Error (error.h): bad input for bad options (p < 4, k < 1, cone with k < 2, lights
+// outside [1, k]), not supported when the rejection sampling gives up (cannot happen for the
 // densities above in practice).
 Generated_scene generate_scene_with_centres(const Generator_options& opt);
 Scene generate_scene(const Generator_options& opt);

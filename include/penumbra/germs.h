@@ -14,11 +14,12 @@
 //       eee-F1, eee-F2 the other sign patterns     -> type 4 (a T-junction jumps)
 // Exact: every germ is decided by signs of rational polynomials in the ray's rational data
 // (through an interval filter with exact fallback; see ev_germs_exact and eee_germs_exact).
-// Invariants / preconditions (checked, std::invalid_argument otherwise): the line is tangent to
+// Invariants / preconditions (checked, Precondition_error otherwise, error.h): the line is tangent to
 // each named object at the named feature, the features are on distinct objects, and the
 // configuration is generic (no sign is zero). Feature and Oriented_line: features.h.
 #pragma once
 
+#include "penumbra/error.h"
 #include "penumbra/features.h"
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"

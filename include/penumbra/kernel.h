@@ -34,7 +34,7 @@ using Interval = CGAL::Interval_nt<false>;
 
 // Parses an exact rational from text: an integer ("-12"), a decimal with optional exponent
 // ("0.125", "-3.5e-2", "1E3"), or a fraction of two integers ("1/3", "-4/6").
-// Throws std::invalid_argument with a message naming the text if it is none of these
+// Throws Error (bad input, error.h) with a message naming the text if it is none of these
 // (including "inf", "nan", "0x1p3", empty text, or a zero denominator).
 Rational parse_rational(const std::string& text);
 

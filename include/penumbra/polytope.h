@@ -44,7 +44,7 @@ struct Polytope {
   std::vector<std::array<Interval, 3>> ivertices;
 };
 
-// Builds the exact convex hull of `points`. Throws std::invalid_argument when the points do
+// Builds the exact convex hull of `points`. Throws Error (bad input, error.h) when the points do
 // not contain three non-collinear points.
 Polytope make_polytope(const std::vector<Point_3>& points);
 

@@ -79,8 +79,8 @@ Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const 
 // of that light, type 2 with the light last to (b); type 3 goes to (a) of every light that a half-line past the farthest contact
 // may reach (the ray past the three occluders can end on different objects along one arc: only
 // lights proved out of reach, by an interval Fourier-Motzkin test against their bounding boxes,
-// are left out); an arc whose germ is degenerate goes everywhere. Throws
-// std::invalid_argument naming the family when it is degenerate in a way the traces cannot
+// are left out); an arc whose germ is degenerate goes everywhere. Throws Error (not
+// supported, error.h) naming the family when it is degenerate in a way the traces cannot
 // represent (which general position excludes).
 std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light_rank = -1);
 

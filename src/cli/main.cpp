@@ -114,7 +114,7 @@ int to_int(const std::string& s, const std::string& what) {
 Rational to_rational(const std::string& s, const std::string& what) {
   try {
     return parse_rational(s);
-  } catch (const std::invalid_argument& e) {
+  } catch (const Error& e) {  // bad input: the only error parse_rational throws
     throw Usage_error(what + ": " + e.what());
   }
 }
@@ -226,7 +226,7 @@ int cmd_generate(int argc, char** argv) {
   Generator_options g;
   try {
     g.family = parse_family(a.positional[0]);
-  } catch (const std::invalid_argument& e) {
+  } catch (const Error& e) {  // bad input: the only error parse_family throws
     throw Usage_error(e.what());
   }
   if (const std::string* s = opt1(a, "--k")) g.k = to_int(*s, "--k");
@@ -238,7 +238,8 @@ int cmd_generate(int argc, char** argv) {
   Scene s;
   try {
     s = generate_scene(g);
-  } catch (const std::invalid_argument& e) {
+  } catch (const Error& e) {
+    if (e.kind() != Error_kind::bad_input) throw;  // bad options are a usage error; the rest as they are
     throw Usage_error(e.what());
   }
   write_file_atomically(*out, scene_to_json(s));

@@ -55,7 +55,7 @@ Rational exact(const nb::handle& v, const char* what) {
   if (nb::isinstance<nb::str>(v)) {
     try {
       return penumbra::parse_rational(text_of(v));
-    } catch (const std::invalid_argument& e) {
+    } catch (const penumbra::Error& e) {  // bad input: the only error parse_rational throws
       throw penumbra::Error(penumbra::Error_kind::bad_input, std::string(what) + ": " + e.what());
     }
   }
