@@ -1,9 +1,9 @@
 #include "penumbra/separation.h"
 
+#include "penumbra/error.h"
+
 #include <CGAL/Polytope_distance_d.h>
 #include <CGAL/Polytope_distance_d_traits_3.h>
-
-#include "penumbra/error.h"
 
 #include <vector>
 

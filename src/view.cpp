@@ -4,6 +4,7 @@
 // what both share, view_detail.h.
 #include "penumbra/view.h"
 
+#include "penumbra/error.h"
 #include "penumbra/separation.h"
 #include "parallel.h"
 #include "view_detail.h"
@@ -270,8 +271,8 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       // parallel to z = 0 with the receiving plane on O's side (a light resting on a wider box),
       // O hides part of L from every point: NF(O, L) is the whole plane (no half-plane).
       if (!p.never && hp.empty() && sep.kind == Contact_kind::disjoint)
-        throw std::logic_error("View_classifier: no separating plane found for '" + scene.objects[o].name + "' and '" +
-                               scene.objects[l].name + "'");
+        throw Error(Error_kind::internal, "View_classifier: no separating plane found for '" + scene.objects[o].name +
+                                              "' and '" + scene.objects[l].name + "'");
       for (const auto& [a, b, c] : hp)
         p.region.push_back({a, b, c, to_interval(a), to_interval(b), to_interval(c)});
       if (!p.never) bound_region(p, M);
