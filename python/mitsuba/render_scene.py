@@ -180,21 +180,61 @@ def mitsuba_mesh(mi, obj):
     return m
 
 
-def light_samples(obj, n, seed):
-    """n stratified area-uniform points on the light's surface, with their face normals."""
-    from scipy.stats import qmc
+def points_on_light(obj, u):
+    """Area-uniform points on the light's triangulated surface from uniform numbers u in [0, 1)^3.
 
+    u has shape (..., 3); returns the points and their face normals (both of shape (..., 3)) and
+    the light's total area. u[..., 0] picks the triangle (by area), u[..., 1:] the point in it."""
     V, F, N = obj["V"], obj["F"], obj["N"]
     a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
     areas = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
     total = areas.sum()
-    u = qmc.Sobol(d=3, scramble=True, seed=seed).random(n)
     cdf = np.cumsum(areas) / total
-    tri = np.minimum(np.searchsorted(cdf, u[:, 0], side="right"), len(F) - 1)
-    s1 = np.sqrt(u[:, 1])
-    w0, w1, w2 = 1 - s1, s1 * (1 - u[:, 2]), s1 * u[:, 2]
-    P = w0[:, None] * a[tri] + w1[:, None] * b[tri] + w2[:, None] * c[tri]
+    tri = np.minimum(np.searchsorted(cdf, u[..., 0], side="right"), len(F) - 1)
+    s1 = np.sqrt(u[..., 1])
+    w0, w1, w2 = 1 - s1, s1 * (1 - u[..., 2]), s1 * u[..., 2]
+    P = w0[..., None] * a[tri] + w1[..., None] * b[tri] + w2[..., None] * c[tri]
     return P, N[tri], total
+
+
+def light_samples(obj, n, seed):
+    """n stratified area-uniform points on the light's surface, with their face normals."""
+    from scipy.stats import qmc
+
+    return points_on_light(obj, qmc.Sobol(d=3, scramble=True, seed=seed).random(n))
+
+
+def shadow_terms(mi, blockers, q, P, Nrm, flat):
+    """Per-sample terms of the irradiance estimator at the points q (m, 3) of the plane z = 0.
+
+    P, Nrm: the light samples and their face normals, shape (S, 3) (the same for every q) or
+    (m, S, 3) (a set per q). Returns (facing, unblocked, g), each of shape (m, S): facing = the
+    sample's face looks at q (always true for a flat light, which emits from both sides),
+    unblocked = facing and the shadow ray q -> p is not blocked by `blockers` (a Mitsuba scene, or
+    None), g = cos(q) |cos(p)| / r^2 (the integrand of E = int cos dw over the light's area)."""
+    m = len(q)
+    if P.ndim == 2:
+        P = np.broadcast_to(P, (m,) + P.shape)
+        Nrm = np.broadcast_to(Nrm, (m,) + Nrm.shape)
+    S = P.shape[1]
+    d = P - q[:, None, :]  # (m, S, 3)
+    r = np.linalg.norm(d, axis=2)
+    cos_p = -np.einsum("msk,msk->ms", d, Nrm) / r
+    facing = np.ones_like(r, dtype=bool) if flat else cos_p > 0
+    idx = np.nonzero(facing.ravel())[0]
+    o = np.repeat(q, S, axis=0)[idx]
+    dirs = (d / r[:, :, None]).reshape(-1, 3)[idx]
+    if blockers is None or len(idx) == 0:
+        hit = np.zeros(len(idx), dtype=bool)
+    else:
+        ray = mi.Ray3f(mi.Point3f(o.T.astype(np.float32)), mi.Vector3f(dirs.T.astype(np.float32)))
+        ray.maxt = mi.Float((r.ravel()[idx] * (1 - 1e-5)).astype(np.float32))
+        hit = np.array(blockers.ray_test(ray), dtype=bool)
+    unb = np.zeros(r.size, dtype=bool)
+    unb[idx[~hit]] = True
+    unb = unb.reshape(r.shape)
+    g = (d[:, :, 2] / r) * np.abs(cos_p) / r ** 2
+    return facing, unb, g
 
 
 def visibility(mi, dr, blockers, P, Nrm, area, flat, qx, qy, batch_rays=1 << 21):
@@ -207,27 +247,22 @@ def visibility(mi, dr, blockers, P, Nrm, area, flat, qx, qy, batch_rays=1 << 21)
     for start in range(0, M, per):
         sl = slice(start, min(M, start + per))
         q = np.stack([qx[sl], qy[sl], np.zeros(sl.stop - sl.start)], axis=1)
-        d = Pf[None, :, :] - q[:, None, :]  # (m, S, 3)
-        r = np.linalg.norm(d, axis=2)
-        cos_p = -np.einsum("msk,sk->ms", d, Nrm) / r
-        facing = np.ones_like(r, dtype=bool) if flat else cos_p > 0
-        idx = np.nonzero(facing.ravel())[0]
-        o = np.repeat(q, S, axis=0)[idx]
-        dirs = (d / r[:, :, None]).reshape(-1, 3)[idx]
-        ray = mi.Ray3f(mi.Point3f(o.T.astype(np.float32)), mi.Vector3f(dirs.T.astype(np.float32)))
-        ray.maxt = mi.Float((r.ravel()[idx] * (1 - 1e-5)).astype(np.float32))
-        if blockers is None:
-            hit = np.zeros(len(idx), dtype=bool)
-        else:
-            hit = np.array(blockers.ray_test(ray), dtype=bool)
-        unb = np.zeros(r.size, dtype=bool)
-        unb[idx[~hit]] = True
-        unb = unb.reshape(r.shape)
+        facing, unb, g = shadow_terms(mi, blockers, q, Pf, Nrm, flat)
         nf = facing.sum(axis=1)
         frac[sl] = unb.sum(axis=1) / np.maximum(nf, 1)
-        cos_q = d[:, :, 2] / r
-        irr[sl] = (unb * cos_q * np.abs(cos_p) / r ** 2).sum(axis=1) * area / S
+        irr[sl] = (unb * g).sum(axis=1) * area / S
     return frac, irr
+
+
+def blocker_scene(mi, objects, light):
+    """A Mitsuba scene of every object but `light` (occluders and other lights), or None."""
+    others = [o for o in objects if o is not light]
+    if not others:
+        return None
+    sd = {"type": "scene"}
+    for j, o in enumerate(others):
+        sd[f"o{j}"] = mitsuba_mesh(mi, o)
+    return mi.load_dict(sd)
 
 
 def write_ply(fn, V, F):
@@ -415,14 +450,7 @@ def main(argv=None):
     import time
     t0 = time.time()
     for k, L in enumerate(lights):
-        others = [o for o in objects if o is not L]
-        if others:
-            sd = {"type": "scene"}
-            for j, o in enumerate(others):
-                sd[f"o{j}"] = mitsuba_mesh(mi, o)
-            blockers[k] = mi.load_dict(sd)
-        else:
-            blockers[k] = None
+        blockers[k] = blocker_scene(mi, objects, L)
         P, Nrm, area = light_samples(L, args.spp, seed=1234 + k)
         fracs[L["name"]], irrs[L["name"]] = visibility(mi, dr, blockers[k], P, Nrm, area,
                                                        L["flat"], qx, qy)
