@@ -4,6 +4,7 @@
 usage: irradiance_convergence.py SCENE.json --window X0 Y0 X1 Y1 --size W [H] --out DIR
                                  [--spp-list 16,64,...,65536] [--seed S] [--variant V]
                                  [--threads N] [--convention C] [--name NAME]
+       irradiance_convergence.py SCENE.json --out DIR --replot
 
 The exact image: penumbra's Python module, `Scene.irradiance_image(window, [W, H])` (the total
 irradiance, certified to 1e-9 relative, docs/irradiance.md) at the pixel centres
@@ -28,6 +29,7 @@ estimated from the per-pixel sample variance.
 
 --convention (default `docs`) swaps in a deliberately wrong rule, to see that a mismatch shows as
 an error that stops falling: `flat-both-faces` (a flat light's two faces both counted: x2),
+`flat-one-side` (a flat light emits from one side only, that of its hull's normal),
 `solid-all-faces` (a solid light's back faces counted too), `no-light-cosine` (the emitter's
 cos(p) left out).
 
@@ -36,7 +38,8 @@ version and variant, the exact image's time; then one line per spp: spp, mae, rm
 mean relative error where E > 0, rms / mean(E), mean standard error, mean of (error / standard
 error)^2 over the pixels with a positive standard error: about 1 when unbiased), convergence.png (log-log
 MAE and RMS vs spp, the fitted slope of log MAE vs log spp, a 1/sqrt(spp) reference line),
-side_by_side.png (exact | Mitsuba at the highest spp | |difference|, one colour scale),
+side_by_side.png (exact | Mitsuba at the highest spp | |difference|, one colour scale; then the
+difference magnified by a power of ten),
 exact.npy and mitsuba.npy (float64 images). Prints the table and the fitted slope (which should
 be close to -0.5). Exit status 0, 2 on bad input.
 """
@@ -56,7 +59,7 @@ REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, HERE)
 import render_scene as rs  # noqa: E402  (scene reading, hulls, Mitsuba meshes, the estimator)
 
-CONVENTIONS = ["docs", "flat-both-faces", "solid-all-faces", "no-light-cosine"]
+CONVENTIONS = ["docs", "flat-both-faces", "flat-one-side", "solid-all-faces", "no-light-cosine"]
 
 
 def import_penumbra():
@@ -118,7 +121,10 @@ class Estimator:
         uniform numbers u (m, S, 3)."""
         L = self.lights[k]
         P, Nrm, area = rs.points_on_light(L, u)
-        flat = L["flat"] or (self.convention == "solid-all-faces")
+        if self.convention == "flat-one-side":
+            flat = False  # a flat light emits only towards its (arbitrary) hull normal
+        else:
+            flat = L["flat"] or (self.convention == "solid-all-faces")
         _, unb, g = rs.shadow_terms(self.mi, self.blockers[k], q, P, Nrm, flat)
         f = area * unb * g
         if self.convention == "flat-both-faces" and L["flat"]:
@@ -222,6 +228,8 @@ def plot_convergence(fn, rows, slope, icpt, title):
 
 
 def plot_side_by_side(fn, window, exact, mitsuba, spp, title):
+    """exact | Mitsuba | |difference| on one colour scale, and |difference| magnified by a power
+    of ten (same colour map) so that its pattern shows."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -229,25 +237,52 @@ def plot_side_by_side(fn, window, exact, mitsuba, spp, title):
     x0, y0, x1, y1 = (float(Fraction(str(c))) for c in window)
     vmax = float(max(exact.max(), mitsuba.max(), 1e-300))
     diff = np.abs(mitsuba - exact)
-    fig, axs = plt.subplots(1, 3, figsize=(8.4, 3.0), dpi=100)
+    k = 10 ** max(0, int(np.floor(np.log10(vmax / max(4 * diff.mean(), 1e-300)))))
+    fig, axs = plt.subplots(1, 4, figsize=(10.0, 2.9), dpi=90, layout="constrained")
     panels = [(exact, "penumbra (exact)"), (mitsuba, f"Mitsuba, {spp} spp"),
-              (diff, f"|difference| (max {diff.max():.2g})")]
+              (diff, f"|difference|, max {diff.max():.2g}"), (k * diff, f"|difference| x {k}")]
     for ax, (img, name) in zip(axs, panels):
         im = ax.imshow(img, extent=(x0, x1, y0, y1), origin="upper", cmap="inferno", vmin=0,
                        vmax=vmax, interpolation="nearest")
         ax.set_title(name, fontsize=9)
         ax.tick_params(labelsize=7)
-    fig.colorbar(im, ax=axs, shrink=0.85, label="E (radiance 1)")
+    fig.colorbar(im, ax=axs, shrink=0.9, label="E (radiance 1)")
     fig.suptitle(title, fontsize=9)
     fig.savefig(fn)
     plt.close(fig)
 
 
+def replot(out):
+    """Redraw convergence.png and side_by_side.png from DIR's convergence.csv and .npy files."""
+    rows, head = [], {}
+    with open(os.path.join(out, "convergence.csv")) as f:
+        for line in f:
+            if line.startswith("# scene "):
+                a, b, c = line[len("# scene "):].strip().split("; ")
+                head["name"], head["window"] = a, b.split()[1:]
+                W, _, H = c.split()[:3]
+                head["size"] = (int(W), int(H))
+            elif line.startswith("# Mitsuba "):
+                head["convention"] = line.split("convention ")[1].split(";")[0]
+            elif line[0].isdigit():
+                v = line.strip().split(",")
+                rows.append({"spp": int(v[0]), "mae": float(v[1]), "rms": float(v[2])})
+    W, H = head["size"]
+    slope, icpt = fit_slope([r["spp"] for r in rows], [r["mae"] for r in rows])
+    title = f"{head['name']}, {W}x{H} px" + ("" if head["convention"] == "docs"
+                                              else f", convention {head['convention']}")
+    plot_convergence(os.path.join(out, "convergence.png"), rows, slope, icpt, title)
+    plot_side_by_side(os.path.join(out, "side_by_side.png"), head["window"],
+                      np.load(os.path.join(out, "exact.npy")),
+                      np.load(os.path.join(out, "mitsuba.npy")), rows[-1]["spp"], title)
+    print(f"redrew {out}/convergence.png and side_by_side.png (fitted slope {slope:.4f})")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("scene")
-    ap.add_argument("--window", nargs=4, required=True, metavar=("X0", "Y0", "X1", "Y1"))
-    ap.add_argument("--size", nargs="+", type=int, required=True, metavar="W [H]")
+    ap.add_argument("--window", nargs=4, metavar=("X0", "Y0", "X1", "Y1"))
+    ap.add_argument("--size", nargs="+", type=int, metavar="W [H]")
     ap.add_argument("--spp-list", default="16,64,256,1024,4096,16384,65536")
     ap.add_argument("--out", required=True)
     ap.add_argument("--seed", type=int, default=1)
@@ -255,7 +290,14 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=0, help="penumbra's threads (0: all cores)")
     ap.add_argument("--convention", default="docs", choices=CONVENTIONS)
     ap.add_argument("--name", default=None, help="title of the plots (default: the scene's file)")
+    ap.add_argument("--replot", action="store_true",
+                    help="only redraw the two pictures from --out's CSV and .npy files")
     args = ap.parse_args(argv)
+    if args.replot:
+        replot(args.out)
+        return 0
+    if not args.window or not args.size:
+        ap.error("--window and --size are required")
     try:
         window = [c.strip() for c in args.window]
         x0, y0, x1, y1 = (Fraction(c) for c in window)  # exact decimals or p/q
