@@ -15,6 +15,10 @@ deps:
 	  python3 -m pip install -q nanobind || echo "penumbra: nanobind not installed: the Python module will not be built"
 	@python3 -c "import numpy" 2>/dev/null || python3 -m pip install -q --break-system-packages numpy 2>/dev/null || \
 	  python3 -m pip install -q numpy || echo "penumbra: numpy not installed: Scene.irradiance_image will not work"
+	@python3 -c "import mitsuba, scipy, PIL, matplotlib" 2>/dev/null || \
+	  python3 -m pip install -q --break-system-packages -r python/mitsuba/requirements.txt 2>/dev/null || \
+	  python3 -m pip install -q -r python/mitsuba/requirements.txt || \
+	  echo "penumbra: mitsuba not installed: the Mitsuba cross-checks (tests/python/test_mitsuba_irradiance.py) will be skipped"
 
 $(BUILD)/CMakeCache.txt: CMakeLists.txt | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
