@@ -14,6 +14,7 @@
 #include <cmath>
 #include <deque>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -47,6 +48,48 @@ Poly_t scaled(const Poly_t& a, const Rational& k) {
   Poly_t r;
   for (int i = 0; i < 3; ++i) r.c[i] = a.c[i] * k;
   return r;
+}
+
+// floor(log2 |q|) within one: the bit length of q's numerator minus that of its denominator
+// (q != 0), so |q| / 2^e lies in (1/2, 2).
+long binary_exponent(const Rational& q) {
+  return static_cast<long>(mpz_sizeinbase(mpq_numref(q.mpq()), 2)) - static_cast<long>(mpz_sizeinbase(mpq_denref(q.mpq()), 2));
+}
+
+// 2^-e for the largest binary_exponent e of the non-zero c[i] (1 when all are zero): the c[i]
+// times it have their largest magnitude in (1/2, 2). Exact.
+Rational normalising_factor(const Rational* c, std::size_t n) {
+  bool any = false;
+  long e = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (c[i] != 0) {
+      const long k = binary_exponent(c[i]);
+      if (!any || k > e) e = k;
+      any = true;
+    }
+  if (!any || e == 0) return Rational(1);
+  const CGAL::Gmpz p = CGAL::Gmpz(1) << static_cast<unsigned long>(e > 0 ? e : -e);
+  return e > 0 ? Rational(CGAL::Gmpz(1), p) : Rational(p);
+}
+
+// The support of a conic trace, its equation and its parametrisation each scaled by a power of
+// two first (exact: neither the curve, nor P(t) = (X / W, Y / W), nor a sign changes). Scene
+// coordinates with many digits give traces with coefficients of thousands of bits (100-digit
+// decimals: about 2,000), beyond the range of doubles; scaled, the support's interval filters,
+// its points' boxes and their approximations stay finite.
+arc::Support_ptr normalised_support(const Trace& tr) {
+  arc::Conic F = tr.conic;
+  const Rational kf = normalising_factor(F.data(), F.size());
+  for (Rational& c : F) c *= kf;
+  std::array<Rational, 3> X = tr.X.c, Y = tr.Y.c, W = tr.W.c;
+  const Rational all[9] = {X[0], X[1], X[2], Y[0], Y[1], Y[2], W[0], W[1], W[2]};
+  const Rational kp = normalising_factor(all, 9);
+  for (int i = 0; i < 3; ++i) {
+    X[i] *= kp;
+    Y[i] *= kp;
+    W[i] *= kp;
+  }
+  return arc::make_support(F, X, Y, W);
 }
 
 // X' W - X W' (degree <= 2 for quadratic X, W: the cubic terms cancel).
@@ -103,7 +146,7 @@ Exact_coordinate rational_coordinate(const Rational& r) {
 // kernel's refinement to width 2^-64 when there is none.
 std::pair<Rational, Rational> isolating_interval(const Alg& a) {
   double lo, hi;
-  if (arc::double_bracket(a, lo, hi)) return {Rational(lo), Rational(hi)};
+  if (arc::double_bracket(a, lo, hi) && std::isfinite(lo) && std::isfinite(hi)) return {Rational(lo), Rational(hi)};
   return arc::kernel().approximate_absolute_1_object()(a, 64);
 }
 
@@ -273,8 +316,7 @@ struct Plane_arrangement::Impl {
       if (!p) throw Error(Error_kind::internal, "arrangement: trace point at infinity");
       return *p;
     };
-    const arc::Support_ptr support =
-        tr.linear ? nullptr : arc::make_support(tr.conic, tr.X.c, tr.Y.c, tr.W.c);
+    const arc::Support_ptr support = tr.linear ? nullptr : normalised_support(tr);
 
     for (std::size_t i = 0; i + 1 < nodes.size(); ++i) {
       const Rational tm = rational_between(nodes[i].first, nodes[i + 1].first);
@@ -371,6 +413,18 @@ struct Plane_arrangement::Impl {
     return Base_xcv(s, Point(a.first, a.second), Point(b.first, b.second), CGAL::sign(s->F[4]));
   }
 
+  // Whether the face of the window-side halfedge h (the face on its left) is inside the window,
+  // exactly: from the side it lies on and its direction (CGAL orders a vertical curve bottom to
+  // top). (Was the sign of a cross product in doubles, which is noise on a window edge 1e-25
+  // long between two curves crossing a side at almost one point: the unbounded face was taken
+  // for an inner one and label_faces crashed on it.)
+  bool inner_side(Arr::Halfedge_const_handle h) const {
+    const Point& s = h->source()->point();
+    const bool l2r = h->direction() == CGAL::ARR_LEFT_TO_RIGHT;
+    if (h->curve().is_vertical()) return (arc::compare_x(s, Point(window.x1, window.y0)) == 0) == l2r;  // right side: upwards
+    return (arc::compare_y(s, Point(window.x0, window.y0)) == 0) == l2r;                                // bottom side: rightwards
+  }
+
   // Faces inside the window: reached from the inner side of the window's sides.
   std::vector<Arr::Face_handle> inside_faces() {
     for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) f->set_data(-3);
@@ -378,15 +432,7 @@ struct Plane_arrangement::Impl {
     for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
       if (!is_window_edge(e)) continue;
       for (Arr::Halfedge_handle h : {Arr::Halfedge_handle(e), Arr::Halfedge_handle(e->twin())}) {
-        // Inner side: a sample point just off the edge, decided from the edge's end points.
-        const Point& s = h->source()->point();
-        const Point& t = h->target()->point();
-        const auto ps = approx(s), pt = approx(t);
-        // Left of s -> t (the face of h) is inside iff the window centre is on that side.
-        const double cx = 0.5 * (CGAL::to_double(window.x0) + CGAL::to_double(window.x1));
-        const double cy = 0.5 * (CGAL::to_double(window.y0) + CGAL::to_double(window.y1));
-        const double cross = (pt[0] - ps[0]) * (cy - ps[1]) - (pt[1] - ps[1]) * (cx - ps[0]);
-        if (cross > 0 && h->face()->data() == -3) {
+        if (inner_side(h) && h->face()->data() == -3) {
           h->face()->set_data(-4);
           queue.push_back(h->face());
         }
@@ -464,6 +510,52 @@ struct Plane_arrangement::Impl {
     return true;
   }
 
+  // A rational point strictly inside the face of the non-vertical halfedge h (on its left:
+  // above h when h runs left to right, below it otherwise), constructed exactly: at a rational
+  // x strictly inside h's x-range, strictly between h's point there and the nearest point of any
+  // other edge on that vertical line beyond it (the window's sides close the face, so there is
+  // one). No edge crosses the open vertical segment between the two (an edge through it would
+  // give a nearer point; no vertex lies inside h), so the point is in h's face, however thin
+  // the face is. Nothing if h is vertical. Costs one exact pass over the edges.
+  std::optional<std::pair<Rational, Rational>> exact_sample_point(Arr::Halfedge_const_handle h) const {
+    if (h->curve().is_vertical()) return std::nullopt;
+    const Point &pa = h->source()->point(), &pb = h->target()->point();
+    const bool l2r = h->direction() == CGAL::ARR_LEFT_TO_RIGHT;
+    const Rational xm = l2r ? arc::rational_between_x(pa, pb) : arc::rational_between_x(pb, pa);
+    Point on;
+    if (const Curve_info* line = linear_curve(h)) {
+      const auto& c = line->conic;
+      on = Point(xm, -(c[3] * xm + c[5]) / c[4]);
+    } else {
+      on = static_cast<const Base_xcv&>(h->curve()).point_at_x(xm);
+    }
+    std::optional<Point> best;  // the nearest point beyond `on` (above it when l2r)
+    const auto consider = [&](const Point& p) {
+      const int s = arc::compare_y(p, on);
+      if (l2r ? s <= 0 : s >= 0) return;
+      if (!best || (l2r ? arc::compare_y(p, *best) < 0 : arc::compare_y(p, *best) > 0)) best = p;
+    };
+    const Point q(xm, Rational(0));
+    const auto xi = CGAL::to_interval(xm);
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      if (Arr::Halfedge_const_handle(e) == h || Arr::Halfedge_const_handle(e->twin()) == h) continue;
+      const Base_xcv& c = e->curve();
+      const auto& b = c.bbox();
+      if (b[1].sup() < xi.first || b[0].inf() > xi.second) continue;
+      if (arc::compare_x(q, c.left()) < 0 || arc::compare_x(q, c.right()) > 0) continue;
+      if (c.is_vertical()) {
+        // Wholly above or below `on` (it cannot cross h inside h): its nearer end counts.
+        consider(c.left());
+        consider(c.right());
+        continue;
+      }
+      consider(c.point_at_x(xm));
+    }
+    if (!best) return std::nullopt;
+    const Rational y = l2r ? rational_between(on.y(), best->y()) : rational_between(best->y(), on.y());
+    return std::make_pair(xm, y);
+  }
+
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
     std::vector<Arr::Face_handle> inside = inside_faces();
     // Candidate halfedges per face: those of its outer boundary, longest x-extent first.
@@ -499,7 +591,7 @@ struct Plane_arrangement::Impl {
       } while (++c != first);
       std::stable_sort(hs.begin(), hs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       for (std::size_t k = 0; k < hs.size() && k < 4; ++k) j.hs.push_back(hs[k].second);
-      j.size = std::max(1e-300, xmax - xmin);
+      j.size = std::isfinite(xmax - xmin) ? std::max(1e-300, xmax - xmin) : 0;  // 0: exact sample only
       jobs.push_back(std::move(j));
     }
     // Each candidate (x, y) lies just above (below) a left-to-right (right-to-left) halfedge h of
@@ -507,7 +599,7 @@ struct Plane_arrangement::Impl {
     // from h's curve to it meets no other edge, which is checked exactly (edges whose boxes miss
     // the segment are skipped), so no point location is needed.
     for (Job& j : jobs) {
-      for (int round = 0; round < 24 && !j.done; ++round) {
+      for (int round = 0; round < 24 && !j.done && j.size > 0; ++round) {
         const Rational delta = Rational(j.size / 4) / Rational(CGAL::Gmpz(1) << (3 * round));
         for (Arr::Halfedge_handle h : j.hs) {
           const Point &pa = h->source()->point(), &pb = h->target()->point();
@@ -543,12 +635,20 @@ struct Plane_arrangement::Impl {
         }
       }
     }
+    // A face thinner than the candidates reach (a sliver between nearly touching curves):
+    // the exact construction, which always succeeds.
+    for (Job& j : jobs)
+      for (std::size_t k = 0; k < j.hs.size() && !j.done; ++k)
+        if (const auto p = exact_sample_point(j.hs[k])) {
+          j.point = *p;
+          j.done = true;
+        }
     for (const Job& j : jobs) {
       if (!j.done) {
         const double a = j.hs.empty() ? 0.0 : xapprox(j.hs[0]->source());
         std::ostringstream os;
         os << "arrangement: no interior sample point found for a face near x = " << a
-           << ": the face is thinner than the sampling reaches";
+           << ": no edge of its outer boundary has a free vertical segment";
         throw Error(Error_kind::internal, os.str());
       }
     }
@@ -594,16 +694,30 @@ struct Plane_arrangement::Impl {
     }
   }
 
-  // Polyline of the edge of halfedge h, from its left (xy-smaller) end to its right end.
+  // At most this many pieces in one edge's polyline: 64 + 8 sqrt(diagonal / tol), and at most
+  // 8,192 (also for a tolerance that is 0, negative or NaN). An x-monotone conic piece inside the
+  // window turns by at most pi and is at most about 3 diagonals long, so about
+  // sqrt(2.4 diagonal / tol) chords follow it within tol: the budget binds only near vertical
+  // tangents at tiny tolerances, and then the worst pieces are split first.
+  std::size_t polyline_budget(double tol) const {
+    const double diag = std::hypot(CGAL::to_double(window.x1 - window.x0), CGAL::to_double(window.y1 - window.y0));
+    const double n = 64 + 8 * std::sqrt(diag / tol);
+    return n >= 8192 || !std::isfinite(n) ? 8192 : static_cast<std::size_t>(n);
+  }
+
+  // Polyline of the edge of halfedge h, from its left (xy-smaller) end to its right end: each
+  // chord is split at its middle x while the curve (in doubles, from conic_doubles) deviates from
+  // it by more than tol / 2, at most 30 times, and at most polyline_budget(tol) pieces in all,
+  // the worst first; a middle point that is not finite is not used. Bounded whatever the
+  // tolerance or the coefficients; for drawing only.
   Polyline_2 polyline(Arr::Halfedge_const_handle h, double tol) const {
     const auto vl = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->source() : h->target();
     const auto vr = h->direction() == CGAL::ARR_LEFT_TO_RIGHT ? h->target() : h->source();
     const auto a = approx_vertex(vl), b = approx_vertex(vr);
     const int id = first_curve(h);
     if (id < 0 || curves[id].linear || h->curve().is_vertical()) return {a, b};
-    const auto& c = curves[id].conic;
-    const double r = CGAL::to_double(c[0]), s = CGAL::to_double(c[1]), t = CGAL::to_double(c[2]),
-                 u = CGAL::to_double(c[3]), v = CGAL::to_double(c[4]), w = CGAL::to_double(c[5]);
+    const auto c = conic_doubles(curves[id].conic);
+    const double r = c[0], s = c[1], t = c[2], u = c[3], v = c[4], w = c[5];
     // y on the branch of the arc at x: the root of s y^2 + (t x + v) y + (r x^2 + u x + w).
     int branch = 0;
     const auto y_at = [&](double x, int br) {
@@ -616,25 +730,64 @@ struct Plane_arrangement::Impl {
     // points over each x (s != 0; the discriminant vanishes only at vertical tangents, which are
     // edge ends), and arc number 0 is the lower one, the root with -sign(s) sqrt(disc).
     if (s != 0) branch = h->curve().branch();
-    Polyline_2 out{a};
-    std::function<void(std::array<double, 2>, std::array<double, 2>, int)> rec = [&](std::array<double, 2> p,
-                                                                                      std::array<double, 2> q, int depth) {
-      const double xm = 0.5 * (p[0] + q[0]);
-      const std::array<double, 2> m{xm, y_at(xm, branch)};
-      const double dx = q[0] - p[0], dy = q[1] - p[1], len = std::hypot(dx, dy);
-      const double dev = len > 0 ? std::abs(dx * (m[1] - p[1]) - dy * (m[0] - p[0])) / len : std::hypot(m[0] - p[0], m[1] - p[1]);
-      if (depth < 30 && (dev > tol / 2 || !std::isfinite(dev))) {
-        rec(p, m, depth + 1);
-        rec(m, q, depth + 1);
-      } else {
-        out.push_back(q);
-      }
+    using P = std::array<double, 2>;
+    struct Piece {
+      P p, q, m;
+      double dev;
+      int depth;
     };
-    rec(a, b, 0);
+    const auto piece = [&](const P& p, const P& q, int depth) {
+      const double xm = 0.5 * (p[0] + q[0]);
+      const P m{xm, y_at(xm, branch)};
+      const double dx = q[0] - p[0], dy = q[1] - p[1], len = std::hypot(dx, dy);
+      double dev = len > 0 ? std::abs(dx * (m[1] - p[1]) - dy * (m[0] - p[0])) / len : std::hypot(m[0] - p[0], m[1] - p[1]);
+      if (!std::isfinite(m[0]) || !std::isfinite(m[1]) || !std::isfinite(dev)) dev = 0;  // the chord
+      return Piece{p, q, m, dev, depth};
+    };
+    const auto splits = [&](const Piece& x) { return x.depth < 30 && !(x.dev <= tol / 2); };
+    const std::size_t budget = polyline_budget(tol);
+    std::vector<Piece> pieces{piece(a, b, 0)};
+    for (;;) {
+      std::vector<std::size_t> todo;
+      for (std::size_t i = 0; i < pieces.size(); ++i)
+        if (splits(pieces[i])) todo.push_back(i);
+      if (todo.empty() || pieces.size() >= budget) break;
+      const std::size_t room = budget - pieces.size();
+      if (todo.size() > room) {
+        // The worst first (ties by position: deterministic).
+        std::partial_sort(todo.begin(), todo.begin() + room, todo.end(), [&](std::size_t x, std::size_t y) {
+          return pieces[x].dev != pieces[y].dev ? pieces[x].dev > pieces[y].dev : x < y;
+        });
+        todo.resize(room);
+        std::sort(todo.begin(), todo.end());
+      }
+      std::vector<Piece> next;
+      next.reserve(pieces.size() + todo.size());
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        if (k < todo.size() && todo[k] == i) {
+          ++k;
+          next.push_back(piece(pieces[i].p, pieces[i].m, pieces[i].depth + 1));
+          next.push_back(piece(pieces[i].m, pieces[i].q, pieces[i].depth + 1));
+        } else {
+          next.push_back(pieces[i]);
+        }
+      }
+      pieces.swap(next);
+    }
+    Polyline_2 out{a};
+    for (const Piece& x : pieces) out.push_back(x.q);
     out.back() = b;
     return out;
   }
 };
+
+std::array<double, 6> conic_doubles(const std::array<Rational, 6>& c) {
+  const Rational k = normalising_factor(c.data(), c.size());
+  std::array<double, 6> out;
+  for (int i = 0; i < 6; ++i) out[i] = CGAL::to_double(c[i] * k);
+  return out;
+}
 
 Plane_arrangement::Plane_arrangement(const Window& window) : impl_(std::make_unique<Impl>(window)) {}
 Plane_arrangement::~Plane_arrangement() = default;

@@ -38,17 +38,19 @@ constexpr int kUmbra = static_cast<int>(Label::umbra);
 constexpr int kPenumbra = static_cast<int>(Label::penumbra);
 constexpr int kFull = static_cast<int>(Label::full);
 
+// floor(x d) / d - 1 / d (ceil(x d) / d + 1 / d): a multiple of 1 / d one step beyond x, exactly
+// (integer division of x d's numerator by its denominator: no double, at any magnitude).
 Rational floor_to(const Rational& x, int denominator) {
-  const double d = std::floor(CGAL::to_double(x) * denominator) - 1;
-  Rational r = Rational(d) / denominator;
-  while (r > x) r -= Rational(1, denominator);
-  return r;
+  const Rational y = x * denominator;
+  CGAL::Gmpz q;
+  mpz_fdiv_q(q.mpz(), y.numerator().mpz(), y.denominator().mpz());
+  return Rational(q - 1, CGAL::Gmpz(denominator));
 }
 Rational ceil_to(const Rational& x, int denominator) {
-  const double d = std::ceil(CGAL::to_double(x) * denominator) + 1;
-  Rational r = Rational(d) / denominator;
-  while (r < x) r += Rational(1, denominator);
-  return r;
+  const Rational y = x * denominator;
+  CGAL::Gmpz q;
+  mpz_cdiv_q(q.mpz(), y.numerator().mpz(), y.denominator().mpz());
+  return Rational(q + 1, CGAL::Gmpz(denominator));
 }
 
 std::string point_text(const Rational& x, const Rational& y) {
@@ -83,7 +85,7 @@ std::vector<Shadow_layer::Marked_curve> edge_polylines(const Plane_arrangement& 
     Shadow_layer::Marked_curve m;
     m.polyline = e.polyline;
     const Curve_info& c = arr.curves().at(e.curve);
-    for (int i = 0; i < 6; ++i) m.conic[i] = CGAL::to_double(c.conic[i]);
+    m.conic = conic_doubles(c.conic);  // scaled by a power of two: finite for any coefficients
     m.lit_side = c.lit_side;
     out.push_back(std::move(m));
   }
@@ -371,6 +373,11 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   if (!(w.x0 < w.x1) || !(w.y0 < w.y1))
     throw Error(Error_kind::bad_input, "shadows: the window is empty (x0 < x1 and y0 < y1 are needed)");
   const double diag = std::hypot(CGAL::to_double(w.x1 - w.x0), CGAL::to_double(w.y1 - w.y0));
+  // Doubles of the window (the tolerance, the side marks' offset, drawing) must be finite and
+  // non-zero; shadows_of_scene's window limits keep far inside this.
+  if (!std::isfinite(diag) || !(diag > 0) || !std::isfinite(CGAL::to_double(w.x0)) || !std::isfinite(CGAL::to_double(w.x1)) ||
+      !std::isfinite(CGAL::to_double(w.y0)) || !std::isfinite(CGAL::to_double(w.y1)))
+    throw Error(Error_kind::bad_input, "shadows: the window is beyond the range of double-precision numbers");
   res.tolerance = opt.tolerance > 0 ? opt.tolerance : diag / 2000;
   res.skeleton_arcs = sk.arcs.size();
   res.skeleton_nodes = sk.nodes.size();

@@ -13,6 +13,8 @@
 #include <fstream>
 #include <limits>
 
+#include <sys/wait.h>
+
 using penumbra::testing::run_cli;
 
 namespace {
@@ -129,5 +131,60 @@ TEST(CliHardening, HugeGenerateOptionsAreRefused) {
     EXPECT_EQ(r.status, 2) << opts << ": " << r.err;
     EXPECT_NE(r.err.find("limit"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/g.json"));
+  }
+}
+
+// Accepted scenes that `shadows` used to fail on (tests/data/hardening/, each file's comment says
+// how): exit 0, well inside a few seconds, a result without non-finite numbers, and pictures.
+// The tool's own self-check (a 40 x 40 grid of the maps against the exact classifier) runs on
+// each; hardening_test checks the maps against the classifier at more points.
+class CliHardeningScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CliHardeningScene, ShadowsExitZero) {
+  const std::string f = penumbra::testing::data(std::string("hardening/") + GetParam());
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run_cli("shadows " + f + " -o " + dir + "/result.json --svg " + dir + "/s.svg --curves");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 30.0);  // each takes under a second; the failures ran 20 s into bad_alloc
+  std::ifstream in(dir + "/result.json");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"regions\""), std::string::npos);
+  for (const char* bad : {"nan", "NaN", "inf"}) EXPECT_EQ(text.find(bad), std::string::npos) << bad;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/s.svg"));
+  // classify reads the scene and answers a few points.
+  const auto c = run_cli("classify " + f, "0 0\n1/3 -1/7\n2.5 2.5\n");
+  EXPECT_EQ(c.status, 0) << c.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(AcceptedScenes, CliHardeningScene,
+                         ::testing::Values("digits28_cube.json", "digits100_cube.json", "fractions10_cube.json",
+                                           "sliver_face.json", "sliver_faces_conic.json", "sliver_window_side.json"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           std::string n = i.param;
+                           n = n.substr(0, n.find('.'));
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+
+// The benchmarks' numeric options (bench/bench_common.h): a bad number is a message and exit 2
+// (was an uncaught std::invalid_argument from std::stoi, or "12abc" read as 12).
+TEST(CliHardening, BenchmarkOptionsAreChecked) {
+  const std::string bench = std::filesystem::path(PENUMBRA_BINARY).parent_path().string() + "/bench/classify_bench";
+  if (!std::filesystem::exists(bench)) GTEST_SKIP() << "no " << bench;
+  const std::string dir = penumbra::testing::temp_dir();
+  for (const char* opts : {"--k abc", "--k 12abc", "--k 0", "--p 99999999999", "--seed -1", "--threads x", "--points 1e6",
+                           "--family sphere", "--k 5000 --p 10", "--k"}) {
+    const std::string cmd = bench + " " + opts + " >" + dir + "/out 2>" + dir + "/err";
+    const int st = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(st)) << opts;
+    EXPECT_EQ(WEXITSTATUS(st), 2) << opts;
+    std::ifstream in(dir + "/err");
+    const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(err.rfind("classify_bench: ", 0), 0u) << opts << ": " << err;
+    EXPECT_EQ(err.find("terminate"), std::string::npos) << err;
   }
 }

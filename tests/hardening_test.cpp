@@ -2,10 +2,14 @@
 // names the file, the object and the bound; nothing crashes, nothing runs away. Deep or huge
 // inputs are generated here, never stored.
 #include "json_tree.h"
+#include "penumbra/arrangements.h"
 #include "penumbra/error.h"
 #include "penumbra/generate.h"
 #include "penumbra/io.h"
 #include "penumbra/limits.h"
+#include "penumbra/pipeline.h"
+#include "penumbra/traces.h"
+#include "penumbra/view.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +21,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
+#include <set>
 
 using namespace penumbra;
 
@@ -416,4 +422,192 @@ TEST(Hardening, GenerateIsBounded) {
   } catch (const std::invalid_argument& e) {
     expect_has(e.what(), {"k * p"});
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Accepted scenes that `shadows` failed on (tests/data/hardening/, each file says what it was):
+// huge conic coefficients from many-digit coordinates (bad_alloc, SIGFPE), slivers between
+// nearly coincident traces (no interior sample point, SIGSEGV). Each must now compute, and the
+// maps must agree with the exact classifier: at a 60 x 60 grid (the pipeline's self-check) and at
+// 300 random points of the window, for every light's map and the combined one.
+
+class HardeningScene : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(HardeningScene, ShadowsComputeAndAgreeWithTheClassifier) {
+  const std::string name = GetParam();
+  const Scene scene = read_scene(penumbra::testing::data("hardening/" + name));
+  Pipeline_options po;
+  po.threads = 1;
+  po.verify_grid = 60;
+  const auto t0 = std::chrono::steady_clock::now();
+  Shadow_result res;
+  ASSERT_NO_THROW(res = shadows_of_scene(scene, po)) << name;
+  EXPECT_LT(seconds_since(t0), 30.0) << name;
+  const View_classifier vc(scene);
+  std::mt19937 rng(14);
+  const auto pts = penumbra::testing::random_points(res.window, 300, rng);
+  ASSERT_EQ(res.maps.size(), scene.light_indices().size() + 1);
+  std::size_t checked = 0;
+  for (std::size_t m = 0; m < res.maps.size(); ++m) {
+    const bool combined = m + 1 == res.maps.size();
+    const std::vector<int> got = res.maps[m].labels_at(pts);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (got[i] < 0) continue;  // on an edge
+      const Label want = combined ? vc.classify(pts[i].first, pts[i].second).combined
+                                  : vc.classify_light(static_cast<int>(m), pts[i].first, pts[i].second);
+      if (want == Label::penumbra_full) continue;
+      EXPECT_EQ(got[i], static_cast<int>(want)) << name << ", map " << m << ", point " << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 300u);
+  // Every polyline finite (drawing doubles from scaled coefficients).
+  for (const Shadow_layer& l : res.layers)
+    for (const auto* cs : {&l.umbra_penumbra, &l.penumbra_full, &l.umbra_full})
+      for (const Shadow_boundary_curve& c : *cs)
+        for (const auto& p : c.polyline) ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1])) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(AcceptedScenes, HardeningScene,
+                         ::testing::Values("digits28_cube.json", "digits100_cube.json", "fractions10_cube.json",
+                                           "sliver_face.json", "sliver_faces_conic.json", "sliver_window_side.json"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           std::string n = i.param;
+                           n = n.substr(0, n.find('.'));
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+namespace {
+
+Poly_t poly(const Rational& c0, const Rational& c1 = 0, const Rational& c2 = 0) {
+  Poly_t p;
+  p.c = {c0, c1, c2};
+  return p;
+}
+
+// The line a + t (b - a), t in [-10, 10], as a trace with its equation u x + v y + w = 0.
+Trace line_trace(const Rational& ax, const Rational& ay, const Rational& bx, const Rational& by) {
+  Trace tr;
+  tr.linear = true;
+  tr.X = poly(ax, bx - ax);
+  tr.Y = poly(ay, by - ay);
+  tr.W = poly(1);
+  tr.conic = {Rational(0), Rational(0), Rational(0), by - ay, ax - bx, bx * ay - ax * by};
+  tr.t0 = -10;
+  tr.t1 = 10;
+  return tr;
+}
+
+Rational pow2(int e) { return e >= 0 ? Rational(CGAL::Gmpz(1) << e) : Rational(CGAL::Gmpz(1), CGAL::Gmpz(1) << -e); }
+
+}  // namespace
+
+// Two lines 2e-40 to 8e-40 apart across the window (they meet at x = -5, outside it): the face
+// between them is far thinner than the cheap candidates reach (24 rounds down to 2^-71 of the
+// face's width: "no interior sample point"), and they cross the window's left side 2e-40 apart
+// (a window edge whose inner side a double cross product got wrong). Every face gets a sample
+// point that lies in it (located there again), and the sliver's sign pattern is among them.
+TEST(Hardening, SliverFacesGetExactSamplePoints) {
+  Rational eps(1);
+  for (int i = 0; i < 40; ++i) eps /= 10;
+  const Window w{Rational(-3), Rational(-3), Rational(3), Rational(3)};
+  // L1: y = x / 3 + 1/7; L2: y = x / 3 + 1/7 + eps (x + 5).
+  const Trace l1 = line_trace(Rational(0), Rational(1, 7), Rational(1), Rational(1, 3) + Rational(1, 7));
+  const Trace l2 = line_trace(Rational(0), Rational(1, 7) + 5 * eps, Rational(1), Rational(1, 3) + Rational(1, 7) + 6 * eps);
+  for (int order = 0; order < 2; ++order) {
+    Plane_arrangement arr(w);
+    arr.insert_traces(order == 0 ? std::vector<Trace>{l1, l2} : std::vector<Trace>{l2, l1});
+    const auto pattern = [&](const Rational& x, const Rational& y) {
+      const int a = CGAL::sign(conic_value(l1.conic, x, y)), b = CGAL::sign(conic_value(l2.conic, x, y));
+      EXPECT_NE(a, 0);
+      EXPECT_NE(b, 0);
+      return (a > 0 ? 1 : 0) + (b > 0 ? 2 : 0);
+    };
+    std::vector<std::pair<Rational, Rational>> samples;
+    std::vector<int> labels;
+    ASSERT_NO_THROW(arr.label_faces([&](const Rational& x, const Rational& y) {
+      samples.emplace_back(x, y);
+      labels.push_back(pattern(x, y));
+      return labels.back();
+    }));
+    // Three faces inside the window: below both lines, between them, above both.
+    EXPECT_EQ(samples.size(), 3u);
+    EXPECT_EQ(std::set<int>(labels.begin(), labels.end()).size(), 3u);
+    for (const auto& [x, y] : samples) EXPECT_TRUE(w.x0 < x && x < w.x1 && w.y0 < y && y < w.y1);
+    // Each sample lies strictly inside a face carrying its label.
+    const std::vector<int> again = arr.labels_at(samples);
+    for (std::size_t i = 0; i < samples.size(); ++i) EXPECT_EQ(again[i], labels[i]);
+    // Outside the window: -1.
+    EXPECT_EQ(arr.labels_at({{Rational(-4), Rational(0)}})[0], -1);
+  }
+}
+
+// conic_doubles: the same curve scaled by a power of two, finite for any coefficients.
+TEST(Hardening, ConicDoublesAreFiniteAtAnyScale) {
+  for (int e : {-3000, -1100, 0, 1100, 3000}) {
+    const std::array<Rational, 6> c{3 * pow2(e), -pow2(e - 2), Rational(0), 5 * pow2(e + 1), pow2(e - 2000), -7 * pow2(e)};
+    const auto d = conic_doubles(c);
+    double big = 0;
+    for (double x : d) {
+      ASSERT_TRUE(std::isfinite(x)) << e;
+      big = std::max(big, std::abs(x));
+    }
+    EXPECT_GE(big, 0.5);
+    EXPECT_LT(big, 2.0);
+    EXPECT_EQ(d[2], 0.0);
+    EXPECT_EQ(d[4], 0.0);                   // 2^-2000 of the largest: below doubles
+    EXPECT_DOUBLE_EQ(d[0] / d[5], -3.0 / 7);  // the ratios are the curve's
+    EXPECT_DOUBLE_EQ(d[3] / d[5], -10.0 / 7);
+  }
+  const std::array<Rational, 6> zero{};
+  for (double x : conic_doubles(zero)) EXPECT_EQ(x, 0.0);
+}
+
+// The hyperbola x y = 1 as a trace (t, 1 / t) = (t^2, 1) / t, with every coefficient of its
+// parametrisation and of its equation times 2^e (the same curve and points).
+Trace scaled_hyperbola(int e) {
+  const Rational k = pow2(e);
+  Trace tr;
+  tr.linear = false;
+  tr.X = poly(0, 0, k);
+  tr.Y = poly(k);
+  tr.W = poly(0, k);
+  tr.conic = {Rational(0), Rational(0), k, Rational(0), Rational(0), -k};
+  tr.t0 = Rational(1, 10);
+  tr.t1 = 10;
+  return tr;
+}
+
+// Coefficients far beyond the range of doubles (2^+-1500) give the same arrangement as the plain
+// curve, finite polylines, and labels; polylines stay bounded at any tolerance (0, NaN, 1e-300).
+TEST(Hardening, HugeCoefficientsAndTinyTolerancesKeepPolylinesBounded) {
+  const Window w{Rational(-3), Rational(-3), Rational(3), Rational(3)};
+  const auto label = [](const Rational& x, const Rational& y) { return x * y > 1 ? 1 : 0; };
+  std::vector<std::size_t> points;
+  for (int e : {0, 1500, -1500}) {
+    Plane_arrangement arr(w);
+    arr.insert_traces({scaled_hyperbola(e)});
+    ASSERT_NO_THROW(arr.label_faces(label)) << e;
+    const auto edges = arr.edges(1e-3);
+    ASSERT_EQ(edges.size(), 1u) << e;
+    for (const auto& p : edges[0].polyline) ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1])) << e;
+    // Within the tolerance of y = 1 / x.
+    for (const auto& p : edges[0].polyline) EXPECT_NEAR(p[0] * p[1], 1.0, 1e-2) << e;
+    points.push_back(edges[0].polyline.size());
+    EXPECT_EQ(arr.labels_at({{Rational(2), Rational(2)}, {Rational(-1), Rational(1)}}), (std::vector<int>{1, 0})) << e;
+    for (double tol : {0.0, std::nan(""), 1e-300, -1.0}) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto es = arr.edges(tol, false);
+      ASSERT_EQ(es.size(), 1u);
+      EXPECT_LE(es[0].polyline.size(), 8193u) << e << " " << tol;
+      EXPECT_GT(es[0].polyline.size(), 100u) << e << " " << tol;
+      for (const auto& p : es[0].polyline) ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]));
+      EXPECT_LT(seconds_since(t0), 5.0);
+    }
+  }
+  // The scale changes no double: the same polyline.
+  EXPECT_EQ(points[0], points[1]);
+  EXPECT_EQ(points[0], points[2]);
 }

@@ -71,6 +71,14 @@ struct Boundary_edge {
   Polyline_2 polyline;            // from source to target, within the tolerance of the exact curve
 };
 
+// The coefficients c divided, exactly, by one power of two that brings the largest magnitude
+// into (1/2, 2), then rounded to doubles: the same curve (a positive scale does not change it or
+// the signs of c), and no coefficient of a scene's curve, however many digits it has, overflows
+// to infinity or turns a double computation into NaN (coefficients below about 2^-1074 of the
+// largest become 0). Rounding commutes with powers of two: for coefficients within the range of
+// doubles, the ratios of the results are those of plain to_double. For drawing only.
+std::array<double, 6> conic_doubles(const std::array<Rational, 6>& c);
+
 class Plane_arrangement {
  public:
   // Throws a bad-input Error for an empty window.
@@ -91,9 +99,9 @@ class Plane_arrangement {
   Arrangement_stats stats() const;
 
   // Labels each face inside the window with label(x, y) (>= 0) at one rational point strictly
-  // inside it; faces outside the window get -1. Throws an internal Error if a face is so thin
-  // that no sample point is found (it reports the face's position; shadows_of_scene bounds the
-  // window so that this does not happen on valid input).
+  // inside it; faces outside the window get -1. The point is found for every face, however thin:
+  // cheap candidates first, then an exact construction (between an edge of the face and the
+  // nearest edge above or below it on one vertical line).
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label);
   // Deletes the edges whose two faces carry the same label, then joins the two edges at each
   // vertex of degree 2 that lie on one curve (with the same curve data); returns how many edges
