@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   long points = 1000000;
   if (!bench::parse_args(argc, argv, "classify_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] [--threads T] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
-                           if (a == "--points") points = std::stol(next());
+                           if (a == "--points") points = bench::int_option<long>("classify_bench", a, next(), 1, 100000000);
                            else return false;
                            return true;
                          }))

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   bool full_skeleton = false;
   if (!bench::parse_args(argc, argv, "shadows_bench", true, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--lights L] [--threads T] [--raster N] [--full-skeleton] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
-                           if (a == "--raster") raster = std::stoi(next());
+                           if (a == "--raster") raster = bench::int_option<int>("shadows_bench", a, next(), 0, 16384);
                            else if (a == "--full-skeleton") full_skeleton = true;
                            else return false;
                            return true;
