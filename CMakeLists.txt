@@ -142,8 +142,16 @@ if(PENUMBRA_BUILD_TESTS)
   # The Python tools (python/): matplotlib pictures of result.json and of benchmark CSV.
   find_program(PENUMBRA_PYTHON3 python3)
   if(PENUMBRA_PYTHON3)
-    add_test(NAME python_tools COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh)
+    add_test(NAME python_tools COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh test_tools.py matplotlib numpy)
     set_tests_properties(python_tools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+    # The Dask sweep runner (python/sweep.py) on a 2-worker LocalCluster, against this build's CLI.
+    # Not under the sanitizers: its memory-limit test caps the address space (RLIMIT_AS), which
+    # AddressSanitizer's shadow memory cannot live in.
+    if(NOT PENUMBRA_SANITIZE)
+      add_test(NAME python_sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh test_sweep.py dask.distributed)
+      set_tests_properties(python_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT
+        "PENUMBRA_BINARY=$<TARGET_FILE:penumbra>")
+    endif()
   endif()
   if(PENUMBRA_PYTHON_MODULE)
     add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)

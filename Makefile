@@ -42,13 +42,24 @@ plots:
 
 # The paper's experiments (docs/experiments.md): gain1, gain2, gain3 on the three random scene
 # families, k = 10, 30, 50, p = 4 ... MAX_P (ten cube scenes and one of each other family per
-# (k, p)); CSV into docs/experiments/, the figure into docs/figures/paper_gains.png.
+# (k, p)), run by the Dask sweep runner python/sweep.py on every core (docs/experiments.md,
+# "Running sweeps (Dask)"). Its table $(EXPERIMENTS_DIR)/paper-runs.csv is resumed: tasks with a
+# row are not rerun (a larger MAX_P runs only the new p; SWEEP_ARGS=--fresh starts over, e.g.
+# after a change of the library; SWEEP_ARGS=--retry-failed reruns the failed tasks). Exported to
+# $(EXPERIMENTS_DIR)/paper-skeleton.csv and paper-shadows.csv (bench/paper_sweep.sh's formats),
+# the figure into $(EXPERIMENTS_FIGURES)/paper_gains.png, the table of means into gains.md.
 MAX_P ?= 16
+EXPERIMENTS_DIR ?= docs/experiments
+EXPERIMENTS_FIGURES ?= docs/figures
+SWEEP_ARGS ?=
 experiments: build
-	mkdir -p docs/experiments
-	bash bench/paper_sweep.sh $(BUILD) $(MAX_P) docs/experiments/paper
 	python3 -m pip install -q --break-system-packages -r python/requirements.txt || python3 -m pip install -q -r python/requirements.txt
-	python3 python/plot_experiments.py docs/experiments/paper-skeleton.csv docs/experiments/paper-shadows.csv --out docs/figures --table docs/experiments/gains.md
+	mkdir -p $(EXPERIMENTS_DIR) $(EXPERIMENTS_FIGURES)
+	python3 python/sweep.py --penumbra $(BUILD)/penumbra --families cube:1-10 slices:1 cone:1 --k 10 30 50 \
+	  --max-p $(MAX_P) --measurements classical shadows --out $(EXPERIMENTS_DIR)/paper-runs.csv \
+	  --export $(EXPERIMENTS_DIR)/paper $(SWEEP_ARGS)
+	python3 python/plot_experiments.py $(EXPERIMENTS_DIR)/paper-skeleton.csv $(EXPERIMENTS_DIR)/paper-shadows.csv \
+	  --out $(EXPERIMENTS_FIGURES) --table $(EXPERIMENTS_DIR)/gains.md
 
 # ccache keys without the checkout's absolute path, so that fresh clones (CI) reuse the cache.
 export CCACHE_BASEDIR ?= $(CURDIR)
