@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Draw the paper's experiments: the gains gain1, gain2 and gain3 of penumbra on the three random
-scene families, from the CSVs that bench/paper_sweep.sh writes (skeleton_bench --classical and
-shadows_bench output; see docs/experiments.md).
+scene families, from the CSVs that python/sweep.py --export or bench/paper_sweep.sh writes (the
+formats of skeleton_bench --classical and shadows_bench; see docs/experiments.md).
 
 usage: plot_experiments.py SKELETON_CSV SHADOWS_CSV --out DIR [--table FILE.md]
 
