@@ -279,11 +279,11 @@ Image_polygon polygon_of(const std::vector<View_classifier::Image_point>& ring) 
 
 }  // namespace
 
-Light_irradiance light_irradiance(const View_classifier& vc, int light, const Rational& x, const Rational& y,
+Light_irradiance light_irradiance(const View_classifier& vc, int light_rank, const Rational& x, const Rational& y,
                                   View_classifier::Tier start) {
   using Tier = View_classifier::Tier;
   Light_irradiance out;
-  View_classifier::Visible_pieces vp = vc.visible_pieces(light, x, y, start);
+  View_classifier::Visible_pieces vp = vc.visible_pieces(light_rank, x, y, start);
   out.label = vp.label;
   const auto no_area = [](const View_classifier::Visible_pieces& v) {
     return v.boxes.empty() && v.fine_boxes.empty() && v.pieces.empty();
@@ -302,7 +302,7 @@ Light_irradiance light_irradiance(const View_classifier& vc, int light, const Ra
       out.precision = 53;
       return out;
     }
-    vp = vc.visible_pieces(light, x, y, Tier::mpfi);  // the enclosures are too wide
+    vp = vc.visible_pieces(light_rank, x, y, Tier::mpfi);  // the enclosures are too wide
     if (no_area(vp))
       throw Error(Error_kind::internal, "irradiance: the finer visible part lost the area of the filtered one");
   }
@@ -318,7 +318,7 @@ Light_irradiance light_irradiance(const View_classifier& vc, int light, const Ra
       out.precision = static_cast<int>(kExactPrecision);
       return out;
     }
-    vp = vc.visible_pieces(light, x, y, Tier::exact);  // still too wide: exact vertices
+    vp = vc.visible_pieces(light_rank, x, y, Tier::exact);  // still too wide: exact vertices
     if (no_area(vp))
       throw Error(Error_kind::internal, "irradiance: the exact visible part lost the area of the filtered one");
   }
@@ -352,10 +352,10 @@ Irradiance irradiance(const View_classifier& vc, const Rational& x, const Ration
   return out;
 }
 
-std::vector<Image_polygon_with_holes> visible_part(const View_classifier& vc, int light, const Rational& x,
+std::vector<Image_polygon_with_holes> visible_part(const View_classifier& vc, int light_rank, const Rational& x,
                                                    const Rational& y) {
   std::vector<Image_polygon_with_holes> out;
-  const View_classifier::Light_view lv = vc.light_view(light, x, y);
+  const View_classifier::Light_view lv = vc.light_view(light_rank, x, y);
   if (lv.light.size() < 3) return out;  // a flat light seen edge-on: no area
   CGAL::Polygon_set_2<Kernel> S(polygon_of(lv.light));
   if (!lv.fronts.empty()) {

@@ -157,10 +157,10 @@ std::vector<View_classifier::Image_point> image_points(const std::vector<P2<Rati
 }
 }  // namespace
 
-View_classifier::Local View_classifier::local_visibility(int light, const Rational& x, const Rational& y,
+View_classifier::Local View_classifier::local_visibility(int light_rank, const Rational& x, const Rational& y,
                                                          const Vector_3& d, const Rational& r) const {
   if (d.z() <= 0) throw Error(Error_kind::bad_input, "local_visibility: the direction must point away from the plane");
-  const Impl::Light& L = impl_->lights.at(light);
+  const Impl::Light& L = impl_->lights.at(light_rank);
   std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
   const Rational cx = d.x() / d.z(), cy = d.y() / d.z();
   const P2<Rational> corner[4] = {{cx - r, cy - r}, {cx + r, cy - r}, {cx + r, cy + r}, {cx - r, cy + r}};
@@ -190,10 +190,10 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
   return covered(P, fronts) ? Local::hidden : Local::partly;
 }
 
-View_classifier::Light_view View_classifier::light_view(int light, const Rational& x, const Rational& y) const {
+View_classifier::Light_view View_classifier::light_view(int light_rank, const Rational& x, const Rational& y) const {
   Light_view out;
-  out.label = classify_light(light, x, y);
-  const Impl::Light& L = impl_->lights.at(light);
+  out.label = classify_light(light_rank, x, y);
+  const Impl::Light& L = impl_->lights.at(light_rank);
   const std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
   out.light = image_points(P);
   if (out.label == Label::full || out.label == Label::penumbra_full) return out;
@@ -202,12 +202,12 @@ View_classifier::Light_view View_classifier::light_view(int light, const Rationa
   return out;
 }
 
-View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const Rational& x, const Rational& y,
+View_classifier::Visible_pieces View_classifier::visible_pieces(int light_rank, const Rational& x, const Rational& y,
                                                                 Tier start) const {
   Visible_pieces out;
-  out.label = classify_light(light, x, y);
+  out.label = classify_light(light_rank, x, y);
   if (out.label == Label::umbra) return out;
-  const Impl::Light& L = impl_->lights.at(light);
+  const Impl::Light& L = impl_->lights.at(light_rank);
   const bool partial = out.label == Label::penumbra;
   const std::vector<Candidate> cands = partial ? candidates_at(L, x, y) : std::vector<Candidate>{};
   if (start == Tier::double_interval) {
@@ -269,8 +269,8 @@ View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const
   return out;
 }
 
-std::vector<View_classifier::Half_plane_2> View_classifier::not_fully_lit_region(int light, int object, bool& never) const {
-  const Impl::Light& L = impl_->lights.at(light);
+std::vector<View_classifier::Half_plane_2> View_classifier::not_fully_lit_region(int light_rank, int object, bool& never) const {
+  const Impl::Light& L = impl_->lights.at(light_rank);
   for (const Impl::Pair& p : L.pairs)
     if (p.object == object) {
       never = p.never;

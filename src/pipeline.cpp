@@ -63,7 +63,7 @@ void validate_pipeline_options(const Pipeline_options& o) {
     bad("threads: " + std::to_string(o.threads) + " is not 0 (every core) or 1 .. " + std::to_string(limits::max_threads));
   if (!std::isfinite(o.tolerance) || o.tolerance < 0)
     bad("tolerance: " + number_text(o.tolerance) + " is not a finite positive number (0: the default)");
-  if (o.light < -1) bad("light: " + std::to_string(o.light) + " is not a light's rank");
+  if (o.light_rank < -1) bad("light: " + std::to_string(o.light_rank) + " is not a light's rank");
   if (o.verify_grid < 0 || o.verify_grid > 1000)
     bad("verify grid: " + std::to_string(o.verify_grid) + " is not 0 (off) or 1 .. 1000");
   if (o.window) {
@@ -76,15 +76,15 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
   validate_pipeline_options(o);
   const std::vector<int> lights = scene.light_indices();
   if (lights.empty()) bad(scene.source + ": the scene has no light (set \"light\": true on an object)");
-  if (o.light >= static_cast<int>(lights.size()))
-    bad("light: rank " + std::to_string(o.light) + " but " + scene.source + " has " + std::to_string(lights.size()) + " light(s)");
+  if (o.light_rank >= static_cast<int>(lights.size()))
+    bad("light: rank " + std::to_string(o.light_rank) + " but " + scene.source + " has " + std::to_string(lights.size()) + " light(s)");
 
   const View_classifier vc(scene);
   Shadow_options so;
   so.window = o.window ? *o.window : default_window(vc);
   validate_tolerance(o.tolerance, *so.window);
   so.tolerance = o.tolerance;
-  so.light = o.light;
+  so.light_rank = o.light_rank;
   so.keep_arrangement_curves = o.keep_arrangement_curves;
   so.verify_grid = o.verify_grid;
   so.progress = o.progress;
@@ -92,7 +92,7 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
   Skeleton_options sko;
   sko.threads = o.threads;
   sko.scope = o.full_skeleton ? Skeleton_scope::full : Skeleton_scope::shadows;
-  sko.light_rank = o.light;  // the skeleton of that light's shadows only (shadows scope)
+  sko.light_rank = o.light_rank;  // the skeleton of that light's shadows only (shadows scope)
   if (o.progress) o.progress("skeleton of " + std::to_string(scene.objects.size()) + " objects");
   const auto t0 = std::chrono::steady_clock::now();
   const Skeleton sk = compute_skeleton(scene, sko);

@@ -25,7 +25,7 @@ Raster rasterize(const View_classifier& vc, const Raster_options& opt) {
   if (opt.width <= 0 || opt.height <= 0) throw Error(Error_kind::bad_input, "raster size must be positive");
   if (!(opt.x0 < opt.x1) || !(opt.y0 < opt.y1))
     throw Error(Error_kind::bad_input, "raster window must have x0 < x1 and y0 < y1");
-  if (opt.light >= static_cast<int>(vc.lights().size())) throw Error(Error_kind::bad_input, "no such light");
+  if (opt.light_rank >= static_cast<int>(vc.lights().size())) throw Error(Error_kind::bad_input, "no such light");
   if (opt.threads < 0 || opt.threads > limits::max_threads)
     throw Error(Error_kind::bad_input, "threads: " + std::to_string(opt.threads) + " is not 0 (every core) or 1 .. " +
                                            std::to_string(limits::max_threads));
@@ -44,7 +44,7 @@ Raster rasterize(const View_classifier& vc, const Raster_options& opt) {
       for (int i = 0; i < opt.width; ++i) {
         const auto [x, y] = pixel_centre(opt, i, j);
         r.labels[static_cast<std::size_t>(j) * opt.width + i] =
-            opt.light < 0 ? vc.classify(x, y).combined : vc.classify_light(opt.light, x, y);
+            opt.light_rank < 0 ? vc.classify(x, y).combined : vc.classify_light(opt.light_rank, x, y);
       }
       bar.advance();
     }

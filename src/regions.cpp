@@ -6,15 +6,15 @@
 
 namespace penumbra {
 
-Region_set not_fully_lit(const View_classifier& vc, int light, const Window& w) {
+Region_set not_fully_lit(const View_classifier& vc, int light_rank, const Window& w) {
   using P2 = Kernel::Point_2;
   if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw Error(Error_kind::bad_input, "not_fully_lit: empty window");
   Region_set out;
-  const int light_object = vc.lights().at(light);
+  const int light_object = vc.lights().at(light_rank);
   for (int o = 0; o < static_cast<int>(vc.scene().objects.size()); ++o) {
     if (o == light_object) continue;
     bool never = false;
-    const auto hp = vc.not_fully_lit_region(light, o, never);
+    const auto hp = vc.not_fully_lit_region(light_rank, o, never);
     if (never) continue;
     const std::vector<P2> poly = clip_to_half_planes(w, hp);
     if (poly.size() < 3) continue;

@@ -144,10 +144,10 @@ struct Light_traces {
 
 // Stage "traces": the traces of every light at once (one pass over the skeleton's arcs,
 // traces_on_plane), then split by light position. Relies on: the skeleton was computed for
-// the same scene (and light, when opt.light >= 0).
+// the same scene (and light, when opt.light_rank >= 0).
 std::vector<std::vector<Trace>> traces_stage(const Stage_context& c, std::size_t lights) {
   std::vector<std::vector<Trace>> by_light(lights);
-  for (Trace& t : traces_on_plane(c.scene, c.sk, c.opt.light)) by_light.at(t.light).push_back(std::move(t));
+  for (Trace& t : traces_on_plane(c.scene, c.sk, c.opt.light_rank)) by_light.at(t.light_rank).push_back(std::move(t));
   return by_light;
 }
 
@@ -300,7 +300,7 @@ Plane_arrangement combine_stage(const Stage_context& c, const std::vector<Plane_
       combined,
       [&](const Rational& x, const Rational& y) {
         if (single) {
-          const int li = c.opt.light >= 0 ? c.opt.light : 0;
+          const int li = c.opt.light_rank >= 0 ? c.opt.light_rank : 0;
           return checked(c.vc.classify_light(li, x, y), x, y, "the combined map");
         }
         return checked(c.vc.classify(x, y).combined, x, y, "the combined map");
@@ -379,13 +379,13 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   detail::Phase_timer timer;
 
   const std::vector<int> lights = scene.light_indices();
-  if (opt.light >= static_cast<int>(lights.size())) throw Error(Error_kind::bad_input, "shadows: no such light");
+  if (opt.light_rank >= static_cast<int>(lights.size())) throw Error(Error_kind::bad_input, "shadows: no such light");
   std::vector<std::vector<Trace>> by_light = traces_stage(c, lights.size());
   timer.lap("traces");
 
   std::vector<Plane_arrangement> maps;
   for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
-    if (opt.light >= 0 && li != opt.light) continue;
+    if (opt.light_rank >= 0 && li != opt.light_rank) continue;
     Shadow_layer layer;
     layer.light = scene.objects[lights[li]].name;
     Light_traces t = trim_stage(c, by_light[li], layer);
@@ -430,7 +430,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
 
   Shadow_layer all;
   all.light = "*";
-  const bool single = opt.light >= 0 || lights.size() == 1;
+  const bool single = opt.light_rank >= 0 || lights.size() == 1;
   Plane_arrangement combined = combine_stage(c, maps, single, all);
   timer.lap("combined");
   if (single) {

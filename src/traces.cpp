@@ -454,7 +454,7 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
         if (it == families.end()) {
           Family_entry e;
           e.proto.arrangement = which;
-          e.proto.light = li;
+          e.proto.light_rank = li;
           e.proto.family = p.family;
           e.proto.X = p.X;
           e.proto.Y = p.Y;
@@ -625,7 +625,7 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
     const Interval w = ev(it.W);
     if (w.inf() <= 0 && w.sup() >= 0) return false;
     const Interval x = ev(it.X) / w, y = ev(it.Y) / w;
-    for (const Point_light_shadows& sh : shadows[tr.light]) {
+    for (const Point_light_shadows& sh : shadows[tr.light_rank]) {
       if (tr.arrangement == Trace_arrangement::a) {
         // Umbra boundary: in the closure of the umbra, where no point of the light is seen. A
         // point that sees this vertex past every occluder sees the light (the first point of

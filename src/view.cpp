@@ -67,7 +67,7 @@ int plane_side(const Point_3& v, const Point_3& e0, const Point_3& e1, const Poi
 
 // Tries the plane through vertex v of `vobj` and edge (e0, e1) of `eobj`: if it weakly separates
 // the light from the occluder, appends the half-plane of z = 0 on the occluder's closed side.
-void try_plane(const Impl& impl, int light, int occ, int vobj, int vi, int eobj, int e0i, int e1i,
+void try_plane(const Impl& impl, int light_object, int occ, int vobj, int vi, int eobj, int e0i, int e1i,
                const Scene& scene, std::set<std::tuple<Rational, Rational, Rational>>& out, bool& never) {
   const Polytope& V = scene.objects[vobj].shape;
   const Polytope& E = scene.objects[eobj].shape;
@@ -113,7 +113,7 @@ void try_plane(const Impl& impl, int light, int occ, int vobj, int vi, int eobj,
     }
     return true;
   };
-  if (!scan(light, light_side) || !scan(occ, occ_side)) return;
+  if (!scan(light_object, light_side) || !scan(occ, occ_side)) return;
   if (light_side != 0 && occ_side != 0 && light_side == occ_side) return;
   if (light_side == 0 && occ_side == 0) return;  // impossible for solid disjoint objects
   // Orient: occluder negative.
@@ -285,8 +285,8 @@ std::size_t View_classifier::region_half_planes() const {
   return n;
 }
 
-Label View_classifier::classify_light(int light, const Rational& x, const Rational& y) const {
-  const Impl::Light& L = impl_->lights.at(light);
+Label View_classifier::classify_light(int light_rank, const Rational& x, const Rational& y) const {
+  const Impl::Light& L = impl_->lights.at(light_rank);
   const Interval ix = to_interval(x), iy = to_interval(y);
   CGAL::Protect_FPU_rounding<true> guard;  // interval arithmetic needs rounding towards +infinity
   std::vector<Candidate> cands;

@@ -47,14 +47,14 @@ double square_closed_form(double a, double h) {
   return 4 * c * std::atan(c);
 }
 
-Light_irradiance at(const View_classifier& vc, const char* x, const char* y, int light = 0, bool exact = false) {
-  return light_irradiance(vc, light, R(x), R(y), exact ? View_classifier::Tier::exact : View_classifier::Tier::double_interval);
+Light_irradiance at(const View_classifier& vc, const char* x, const char* y, int light_rank = 0, bool exact = false) {
+  return light_irradiance(vc, light_rank, R(x), R(y), exact ? View_classifier::Tier::exact : View_classifier::Tier::double_interval);
 }
 
 // The visible part as a polygon set, then Lambert on it: the second path.
-Irradiance_interval by_polygon_set(const View_classifier& vc, int light, const Rational& x, const Rational& y,
+Irradiance_interval by_polygon_set(const View_classifier& vc, int light_rank, const Rational& x, const Rational& y,
                                    double rel = kIrradianceRelativeWidth) {
-  return lambert(vc.scene().plane, visible_part(vc, light, x, y), rel);
+  return lambert(vc.scene().plane, visible_part(vc, light_rank, x, y), rel);
 }
 
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n).
@@ -349,16 +349,16 @@ struct Quadrature {
   double value = 0, uncertain = 0;
 };
 
-Quadrature quadrature(const Scene& s, int light, const Rational& x, const Rational& y, int m) {
+Quadrature quadrature(const Scene& s, int light_object, const Rational& x, const Rational& y, int m) {
   const Point_3 qc(x, y, 0);
   const Point_3 qw = s.plane.to_world(qc);
   const Vector_3 nw = CGAL::cross_product(s.plane.u, s.plane.v);
   const double nlen = std::sqrt(to_double(nw.squared_length()));
   const double N[3] = {to_double(nw.x()) / nlen, to_double(nw.y()) / nlen, to_double(nw.z()) / nlen};
-  const Polytope& L = s.objects[light].shape;
+  const Polytope& L = s.objects[light_object].shape;
   std::vector<int> others;
   for (int o = 0; o < static_cast<int>(s.objects.size()); ++o)
-    if (o != light) others.push_back(o);
+    if (o != light_object) others.push_back(o);
   auto visible = [&](const Point_3& p) {
     double lo[3], hi[3];
     for (int i = 0; i < 3; ++i) {
@@ -431,7 +431,7 @@ TEST(Irradiance, AgreesWithAnIndependentQuadratureOfTheVisiblePart) {
   for (int seed : {1, 2, 4}) {
     const Scene s = generate_scene(penumbra::testing::generator_options(Scene_family::cube, 6, 8, seed, 1));
     const View_classifier vc(s);
-    const int light = vc.lights()[0];
+    const int light_object = vc.lights()[0];
     int here = 0;
     for (const auto& [x, y] : penumbra::testing::random_points(Window{-2, -2, 9, 9}, 400, rng)) {
       const Label lab = vc.classify_light(0, x, y);
@@ -439,7 +439,7 @@ TEST(Irradiance, AgreesWithAnIndependentQuadratureOfTheVisiblePart) {
       if (lab != Label::penumbra && here % 4 != 0) continue;  // mostly penumbra points
       if (++here > 6) break;
       const Light_irradiance e = light_irradiance(vc, 0, x, y);
-      const Quadrature qd = quadrature(s, light, x, y, m);
+      const Quadrature qd = quadrature(s, light_object, x, y, m);
       // The smooth part's error of the centroid rule: measured below 2e-4 relative on full-light
       // points of these scenes; the cut cells' total weight bounds the visibility error.
       const double tol = qd.uncertain + 2e-3 * qd.value + 1e-12;

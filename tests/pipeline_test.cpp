@@ -149,7 +149,7 @@ TEST(Pipeline, ASceneOutOfGeneralPositionIsNotSupported) {
 TEST(Pipeline, ALightRankOutOfRangeIsBadInput) {
   const Scene scene = load("four_triangles.json");
   Pipeline_options o;
-  o.light = 1;
+  o.light_rank = 1;
   EXPECT_EQ(error_of([&] { shadows_of_scene(scene, o); }).first, Error_kind::bad_input);
 }
 

@@ -449,7 +449,7 @@ TEST(Shadows, OneLightOfTwo) {
   const Skeleton sk = compute_skeleton(s, Skeleton_options());
   View_classifier vc(s);
   Shadow_options o;
-  o.light = 1;
+  o.light_rank = 1;
   const Shadow_result r = compute_shadows(s, sk, vc, o);
   ASSERT_EQ(r.layers.size(), 2u);
   EXPECT_EQ(r.layers[0].light, s.objects[s.light_indices()[1]].name);
@@ -471,7 +471,7 @@ TEST(Shadows, OneLightOfTwo) {
   EXPECT_THROW(
       {
         Shadow_options bad;
-        bad.light = 2;
+        bad.light_rank = 2;
         compute_shadows(s, sk, vc, bad);
       },
       penumbra::Error);

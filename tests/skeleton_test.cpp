@@ -400,7 +400,6 @@ TEST(Skeleton, GermTypesAgreeWithTheClassifiersLocalView) {
       const Scene s = generate_scene(g);
       const Skeleton sk = compute_skeleton(s);
       const View_classifier vc(s);
-      const int light = vc.lights()[0];
       // The local window must be small against the configuration (other visible parts of the
       // light must stay out of it): 10^-6 in projected coordinates, offsets of 10^-10.
       const Rational r(1, 1000000), delta(1, 10000000000LL);

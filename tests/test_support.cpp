@@ -85,13 +85,13 @@ bool segment_hits(const Point_3& q, const Point_3& l, const std::vector<std::pai
 
 }  // namespace
 
-Brute_result brute_force(const Scene& scene, int light, const Rational& x, const Rational& y, int samples,
+Brute_result brute_force(const Scene& scene, int light_object, const Rational& x, const Rational& y, int samples,
                          std::mt19937& rng) {
   const Point_3 q(x, y, 0);
-  const Polytope& L = scene.objects[light].shape;
+  const Polytope& L = scene.objects[light_object].shape;
   std::vector<std::vector<std::pair<Vector_3, Rational>>> others;
   for (int o = 0; o < static_cast<int>(scene.objects.size()); ++o)
-    if (o != light) others.push_back(inequalities(scene.objects[o].shape));
+    if (o != light_object) others.push_back(inequalities(scene.objects[o].shape));
   // Faces of L that face q (for a flat light: its polygon).
   std::vector<const Face*> faces;
   for (const Face& f : L.faces)

@@ -421,7 +421,7 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
       std::set<std::tuple<int, int, std::vector<Feature>>> keys;
       for (int ti : ts) {
         const Trace& tr = c.traces[ti];
-        EXPECT_TRUE(keys.insert({static_cast<int>(tr.arrangement), tr.light, tr.family}).second)
+        EXPECT_TRUE(keys.insert({static_cast<int>(tr.arrangement), tr.light_rank, tr.family}).second)
             << what << ": listed by two traces of one (arrangement, light, family)";
         int found = 0;
         for (const Part& p : parts) {
@@ -444,7 +444,7 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
         int found = 0;
         for (int ti : ts) {
           const Trace& tr = c.traces[ti];
-          if (tr.family == p.family && tr.arrangement == which && tr.light == li) ++found;
+          if (tr.family == p.family && tr.arrangement == which && tr.light_rank == li) ++found;
         }
         EXPECT_EQ(found, 1) << what << ": relevant for arrangement " << (which == Trace_arrangement::a ? "a" : "b")
                             << " light " << li << " but covered there by " << found << " traces";
@@ -460,7 +460,7 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
         const Skeleton_arc& arc = c.sk.arcs[a];
         const bool rel = (arc.relevant_a || arc.relevant_b) && arc.up >= 0 && arc.light_object >= 0 && arc.germ_known &&
                          (arc.relevant_a ? Trace_arrangement::a : Trace_arrangement::b) == tr.arrangement &&
-                         lights[tr.light] == arc.light_object;
+                         lights[tr.light_rank] == arc.light_object;
         if (!rel) all_relevant = false;
         else types.insert(germ_type(arc.germ[arc.up]));
       }
@@ -541,7 +541,7 @@ TEST(Traces, MergedIntervalsHaveNoGaps) {
 // A trace as comparable text (its identity and extent), independent of the output order.
 std::string trace_key(const Trace& tr) {
   std::ostringstream os;
-  os << static_cast<int>(tr.arrangement) << " L" << tr.light << " [";
+  os << static_cast<int>(tr.arrangement) << " L" << tr.light_rank << " [";
   for (const Feature& f : tr.family) os << f.object << (f.is_vertex ? "v" : "e") << f.index << " ";
   os << "] " << tr.t0 << " " << tr.t1 << " arcs";
   std::vector<int> a = tr.arcs;
@@ -558,7 +558,7 @@ TEST(Traces, PerLightTracesPartitionTheTracesOfAllLights) {
     const int nl = static_cast<int>(c.scene.light_indices().size());
     for (int l = 0; l < nl; ++l)
       for (const Trace& tr : traces_on_plane(c.scene, c.sk, l)) {
-        EXPECT_EQ(tr.light, l) << c.name;
+        EXPECT_EQ(tr.light_rank, l) << c.name;
         joined.insert(trace_key(tr));
       }
     EXPECT_EQ(all, joined) << c.name;
@@ -572,7 +572,7 @@ TEST(Traces, PerLightTracesPartitionTheTracesOfAllLights) {
 // (a piece past a joint whose lines cannot reach a light).
 std::string trace_content(const Trace& tr) {
   std::ostringstream os;
-  os << static_cast<int>(tr.arrangement) << " L" << tr.light << " type " << tr.type << " [";
+  os << static_cast<int>(tr.arrangement) << " L" << tr.light_rank << " type " << tr.type << " [";
   for (const Feature& f : tr.family) os << f.object << (f.is_vertex ? "v" : "e") << f.index << " ";
   os << "] " << tr.t0 << " " << tr.t1 << " " << conic_str(tr.conic);
   for (const Poly_t* p : {&tr.X, &tr.Y, &tr.W}) os << " (" << p->c[0] << "," << p->c[1] << "," << p->c[2] << ")";
@@ -582,7 +582,7 @@ std::string trace_content(const Trace& tr) {
 // Whether the line of eee trace `tr` at parameter t (through the point t of the first edge and
 // the trace point) meets a light's bounding box outside the segment between its extreme contacts
 // with the family's three edge lines (exact slab test).
-bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t, int only_light = -1) {
+bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t, int only_light_rank = -1) {
   const auto [a0, u0] = edge_of(s, tr.family[0]);
   const V3 p = add(a0, V3{u0[0] * t, u0[1] * t, u0[2] * t});
   const Rational w = tr.W(t);
@@ -598,7 +598,7 @@ bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t
   }
   const std::vector<int> lights = s.light_indices();
   for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
-    if (only_light >= 0 && li != only_light) continue;
+    if (only_light_rank >= 0 && li != only_light_rank) continue;
     const auto& vs = s.objects[lights[li]].shape.vertices;
     V3 lo = v3(vs[0]), hi = lo;
     for (const Point_3& x : vs)
@@ -625,28 +625,28 @@ bool line_reaches_a_light_box(const Scene& s, const Trace& tr, const Rational& t
   return false;
 }
 
-// Compares the traces of light `light` (-1: every light) from the full skeleton (`full`) and
-// from a shadows-scope one.
-void compare_scoped(const Case& c, const std::vector<Trace>& full_traces, const Skeleton& small, int light,
+// Compares the traces of the light of rank `light_rank` (-1: every light) from the full skeleton
+// (`full`) and from a shadows-scope one.
+void compare_scoped(const Case& c, const std::vector<Trace>& full_traces, const Skeleton& small, int light_rank,
                     std::size_t& missing_checked) {
-  const std::string what = c.name + (light >= 0 ? " light " + std::to_string(light) : "");
+  const std::string what = c.name + (light_rank >= 0 ? " light " + std::to_string(light_rank) : "");
   std::multiset<std::string> full, part;
   for (const Trace& tr : full_traces) full.insert(trace_content(tr));
-  for (const Trace& tr : traces_on_plane(c.scene, small, light)) part.insert(trace_content(tr));
+  for (const Trace& tr : traces_on_plane(c.scene, small, light_rank)) part.insert(trace_content(tr));
   for (const std::string& k : part) EXPECT_TRUE(full.count(k)) << what << ": extra trace " << k;
   const std::vector<int> lights = c.scene.light_indices();
   for (const Trace& tr : full_traces) {
     if (part.count(trace_content(tr))) continue;
     bool light_feature = false;  // a feature of a light the scope is for
     for (const Feature& f : tr.family)
-      light_feature = light_feature || (c.scene.objects[f.object].light && (light < 0 || lights[light] == f.object));
+      light_feature = light_feature || (c.scene.objects[f.object].light && (light_rank < 0 || lights[light_rank] == f.object));
     EXPECT_FALSE(light_feature) << what << ": missing trace " << trace_content(tr);
     EXPECT_EQ(tr.type, 3) << what << ": missing trace " << trace_content(tr);
     // And its lines cannot reach the light: at sampled parameters, the line of the family meets
     // the light's bounding box (if at all) only between its extreme contacts.
     for (const Rational& t : sample_params(tr)) {
       ++missing_checked;
-      EXPECT_FALSE(line_reaches_a_light_box(c.scene, tr, t, light)) << what << ": missing trace " << trace_content(tr) << " at t = " << t;
+      EXPECT_FALSE(line_reaches_a_light_box(c.scene, tr, t, light_rank)) << what << ": missing trace " << trace_content(tr) << " at t = " << t;
     }
   }
 }
@@ -715,14 +715,14 @@ TEST(Traces, TrimmingByLightVerticesDropsOnlyWhatCannotBeABoundary) {
     std::map<std::string, std::vector<const Trace*>> by_curve;
     for (const Trace& t : trimmed) {
       std::ostringstream k;
-      k << static_cast<int>(t.arrangement) << " " << t.light << " " << conic_str(t.conic);
+      k << static_cast<int>(t.arrangement) << " " << t.light_rank << " " << conic_str(t.conic);
       for (const Feature& f : t.family) k << " " << f.object << "." << f.index;
       by_curve[k.str()].push_back(&t);
     }
     for (const Trace& tr : c.traces) {
       ++traces_seen;
       std::ostringstream k;
-      k << static_cast<int>(tr.arrangement) << " " << tr.light << " " << conic_str(tr.conic);
+      k << static_cast<int>(tr.arrangement) << " " << tr.light_rank << " " << conic_str(tr.conic);
       for (const Feature& f : tr.family) k << " " << f.object << "." << f.index;
       const auto& pieces = by_curve[k.str()];
       for (const Trace* p : pieces) {
@@ -731,7 +731,7 @@ TEST(Traces, TrimmingByLightVerticesDropsOnlyWhatCannotBeABoundary) {
         EXPECT_EQ(p->X.c, tr.X.c);
         EXPECT_EQ(p->W.c, tr.W.c);
       }
-      const int L = s.light_indices()[tr.light];
+      const int L = s.light_indices()[tr.light_rank];
       for (int i = 1; i < 10; ++i) {
         const Rational t = tr.t0 + (tr.t1 - tr.t0) * Rational(i, 10) + (tr.t1 - tr.t0) * Rational(1, 977);
         if (t >= tr.t1 || tr.W(t) == 0) continue;

@@ -12,8 +12,8 @@ using penumbra::testing::consistent;
 using penumbra::testing::load;
 
 namespace {
-Label at(const View_classifier& vc, const char* x, const char* y, int light = 0) {
-  return vc.classify_light(light, parse_rational(x), parse_rational(y));
+Label at(const View_classifier& vc, const char* x, const char* y, int light_rank = 0) {
+  return vc.classify_light(light_rank, parse_rational(x), parse_rational(y));
 }
 Label combined(const View_classifier& vc, const char* x, const char* y) {
   return vc.classify(parse_rational(x), parse_rational(y)).combined;

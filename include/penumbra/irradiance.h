@@ -61,17 +61,17 @@ constexpr double kIrradianceRelativeWidth = 1e-9;
 // The irradiance at the plane point (x, y) from every light, and the total.
 Irradiance irradiance(const View_classifier& vc, const Rational& x, const Rational& y);
 
-// The irradiance at (x, y) from light number `light` (a position in Scene::light_indices()).
+// The irradiance at (x, y) from the light of rank `light_rank` (a position in Scene::light_indices()).
 // The visible part is computed in double intervals first, then in 128-bit MPFI intervals, then in
 // rationals, each tier used when the previous one has an uncertain sign or gives too wide an
 // enclosure; `start` skips the first tiers (for tests: the same enclosure property either way).
-Light_irradiance light_irradiance(const View_classifier& vc, int light, const Rational& x, const Rational& y,
+Light_irradiance light_irradiance(const View_classifier& vc, int light_rank, const Rational& x, const Rational& y,
                                   View_classifier::Tier start = View_classifier::Tier::double_interval);
 
-// The exact visible part of light `light` from (x, y) in image coordinates: proj(L) minus the
+// The exact visible part of the light of rank `light_rank` from (x, y) in image coordinates: proj(L) minus the
 // union of the projections of the objects in front of it, as CGAL::Polygon_set_2 over rationals
 // computes it (empty when q is in the umbra or sees a flat light edge-on).
-std::vector<Image_polygon_with_holes> visible_part(const View_classifier& vc, int light, const Rational& x,
+std::vector<Image_polygon_with_holes> visible_part(const View_classifier& vc, int light_rank, const Rational& x,
                                                    const Rational& y);
 
 // Lambert's formula, certified, for polygons with holes in image coordinates of the scene's plane

@@ -39,7 +39,7 @@ constexpr double min_tolerance_ratio = 1e-7;
 struct Pipeline_options {
   std::optional<Window> window;  // default: default_window (shadows.h)
   double tolerance = 0;          // polyline tolerance in plane units; 0: 1/2000 of the window's diagonal
-  int light = -1;                // a light's rank (a position in Scene::light_indices()), -1 for every light
+  int light_rank = -1;           // a light's rank (a position in Scene::light_indices()), -1 for every light
   int threads = 0;               // skeleton threads: 0 for every core, or 1 .. limits::max_threads
   bool full_skeleton = false;    // Skeleton_scope::full (gain2 in the stats) instead of Skeleton_scope::shadows
   bool keep_arrangement_curves = false;  // Shadow_options::keep_arrangement_curves (pictures with --curves)

@@ -19,7 +19,7 @@ namespace penumbra {
 struct Raster_options {
   Rational x0 = -1, y0 = -1, x1 = 1, y1 = 1;
   int width = 256, height = 256;
-  int light = -1;        // a position in Scene::light_indices(), or -1 for the combined labels
+  int light_rank = -1;   // a light's rank (a position in Scene::light_indices()), or -1 for the combined labels
   int threads = 0;       // 0: all hardware threads
   bool progress = false; // draw a progress bar on standard error (when it is a terminal)
 };

@@ -21,10 +21,10 @@ namespace penumbra {
 
 using Region_set = CGAL::Polygon_set_2<Kernel>;
 
-// The part of the window from which light `light` (a position in classifier.lights()) is not
+// The part of the window from which the light of rank `light_rank` (a position in classifier.lights()) is not
 // fully visible: the union of the not-fully-lit regions of every other object. Closed: its
 // boundary points are exactly on the penumbra/full-light boundary (or on the window's edge).
 // Throws a bad-input Error for an empty window.
-Region_set not_fully_lit(const View_classifier& classifier, int light, const Window& window);
+Region_set not_fully_lit(const View_classifier& classifier, int light_rank, const Window& window);
 
 }  // namespace penumbra

@@ -33,7 +33,7 @@ namespace penumbra {
 struct Shadow_options {
   std::optional<Window> window;  // default: default_window()
   double tolerance = 0;          // polyline tolerance in plane units; 0: 1/2000 of the window's diagonal
-  int light = -1;                // a position in Scene::light_indices(), -1 for every light
+  int light_rank = -1;           // a light's rank (a position in Scene::light_indices()), -1 for every light
   // Keep the unfiltered (a) and (b) edges as polylines, and compute the side marks of every
   // trace (Trace::lit_side: two exact local views per trace, which costs seconds on large scenes).
   bool keep_arrangement_curves = false;

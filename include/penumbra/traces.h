@@ -44,7 +44,7 @@ enum class Trace_arrangement { a, b };
 
 struct Trace {
   Trace_arrangement arrangement = Trace_arrangement::a;
-  int light = -1;                 // the light's rank: its position in Scene::light_indices()
+  int light_rank = -1;            // the light's rank: its position in Scene::light_indices()
   std::vector<int> arcs;          // the skeleton arcs (indices) this trace covers
   std::vector<Feature> family;    // {vertex, edge} or the three edges, parametrised by family[1] / family[0]
   bool linear = false;

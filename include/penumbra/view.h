@@ -52,24 +52,26 @@ class View_classifier {
 
   // Exact classification of the plane point (x, y). Thread-safe (const; no shared mutable state).
   Classification classify(const Rational& x, const Rational& y) const;
-  // Only light number `light` (a position in Scene::light_indices()).
-  Label classify_light(int light, const Rational& x, const Rational& y) const;
+  // Only the light of rank `light_rank` (a position in Scene::light_indices()).
+  Label classify_light(int light_rank, const Rational& x, const Rational& y) const;
 
   // The light as seen from (x, y) near one direction: the part of proj(L) inside the square of
   // half-size r around the image (d.x/d.z, d.y/d.z) of direction d (d.z > 0) in the projection
   // plane, decided exactly like classify_light: no_light (that part has no area), hidden
   // (covered by the objects in front), partly, fully (no object in front hides any of it).
   enum class Local { no_light, hidden, partly, fully };
-  Local local_visibility(int light, const Rational& x, const Rational& y, const Vector_3& d, const Rational& r) const;
+  Local local_visibility(int light_rank, const Rational& x, const Rational& y, const Vector_3& d,
+                         const Rational& r) const;
 
-  // The closed region of the plane from which object `object` hides part of light `light` (a
-  // position in lights()): the intersection of the half-planes a x + b y + c <= 0 returned, or the
-  // empty set when `never` is set. Exact (docs/method.md section 2); used by the classifier's filter
-  // and as the independent second path to the penumbra/full-light boundary (regions.h).
+  // The closed region of the plane from which object `object` (an object index) hides part of
+  // the light of rank `light_rank` (a position in lights()): the intersection of the half-planes
+  // a x + b y + c <= 0 returned, or the empty set when `never` is set. Exact (docs/method.md
+  // section 2); used by the classifier's filter and as the independent second path to the
+  // penumbra/full-light boundary (regions.h).
   struct Half_plane_2 {
     Rational a, b, c;
   };
-  std::vector<Half_plane_2> not_fully_lit_region(int light, int object, bool& never) const;
+  std::vector<Half_plane_2> not_fully_lit_region(int light_rank, int object, bool& never) const;
 
   // The light as seen from q = (x, y), for the irradiance (irradiance.h, docs/irradiance.md). Image
   // coordinates (s, t) are the classifier's central projection in the canonical frame: a point P
@@ -78,7 +80,7 @@ class View_classifier {
   using Image_point = std::array<Rational, 2>;
   using Image_box = std::array<Interval, 2>;  // an interval enclosure of an image point
   struct Light_view {
-    Label label = Label::full;  // classify_light(light, x, y)
+    Label label = Label::full;  // classify_light(light_rank, x, y)
     // proj(L): the strictly convex hull of the projected vertices, counter-clockwise (the outline
     // of a solid light, the polygon of a flat one; a segment or a point when q sees it edge-on).
     std::vector<Image_point> light;
@@ -89,7 +91,7 @@ class View_classifier {
     std::vector<std::vector<Image_point>> fronts;
   };
   // Exact (rationals throughout). Thread-safe.
-  Light_view light_view(int light, const Rational& x, const Rational& y) const;
+  Light_view light_view(int light_rank, const Rational& x, const Rational& y) const;
 
   // The visible part of proj(L), proj(L) minus the union of the fronts, as interior-disjoint
   // convex polygons with area, counter-clockwise (none when label is umbra or q sees L
@@ -109,7 +111,8 @@ class View_classifier {
     std::vector<std::vector<Image_fine_box>> fine_boxes;
     std::vector<std::vector<Image_point>> pieces;
   };
-  Visible_pieces visible_pieces(int light, const Rational& x, const Rational& y, Tier start = Tier::double_interval) const;
+  Visible_pieces visible_pieces(int light_rank, const Rational& x, const Rational& y,
+                                Tier start = Tier::double_interval) const;
 
   const Scene& scene() const { return scene_; }
   const std::vector<int>& lights() const { return lights_; }

@@ -208,7 +208,7 @@ int cmd_raster(int argc, char** argv) {
   Raster_options o = window_options(a);
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
-  if (const std::string* l = opt1(a, "--light")) o.light = light_position(scene, *l);
+  if (const std::string* l = opt1(a, "--light")) o.light_rank = light_position(scene, *l);
   o.progress = true;
   View_classifier vc(scene);
   Raster r = rasterize(vc, o);
@@ -350,7 +350,7 @@ Shadow_result run_shadows(const Scene& scene, Pipeline_options po, const Shadow_
   std::vector<std::pair<std::string, std::string>> out;
   if (!files.json.empty()) out.emplace_back(files.json, shadows_to_json(res));
   if (!files.svg.empty() || !files.png.empty()) {
-    const Drawing d = shadows_drawing(res, po.light >= 0 ? res.layers.front().light : res.layers.back().light, files.curves);
+    const Drawing d = shadows_drawing(res, po.light_rank >= 0 ? res.layers.front().light : res.layers.back().light, files.curves);
     if (!files.svg.empty()) out.emplace_back(files.svg, drawing_to_svg(d));
     if (!files.png.empty()) out.emplace_back(files.png, drawing_to_png(d));
   }
@@ -409,7 +409,7 @@ int cmd_shadows(int argc, char** argv) {
   validate_pipeline_options(po);  // before reading the scene: a bad option costs nothing
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
-  if (const std::string* l = opt1(a, "--light")) po.light = light_position(scene, *l);
+  if (const std::string* l = opt1(a, "--light")) po.light_rank = light_position(scene, *l);
   const Shadow_result res = run_shadows(scene, po, files);
   print_shadow_summary(res, files);
   return 0;

@@ -110,7 +110,7 @@ nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& w
                    const std::optional<std::string>& light, int threads, bool full_skeleton) {
   const Scene& scene = ps.scene;
   penumbra::Pipeline_options po;
-  po.light = light_position(scene, light);
+  po.light_rank = light_position(scene, light);
   po.tolerance = tolerance;
   po.threads = threads;
   po.full_skeleton = full_skeleton;
