@@ -50,14 +50,14 @@ Irradiance_image irradiance_image(const View_classifier& vc, const Raster_option
   if (!(grid.x0 < grid.x1) || !(grid.y0 < grid.y1))
     throw Error(Error_kind::bad_input, "irradiance image window must have x0 < x1 and y0 < y1");
   const int nl = static_cast<int>(vc.lights().size());
-  if (grid.light >= nl) throw Error(Error_kind::bad_input, "no such light");
+  if (grid.light_rank >= nl) throw Error(Error_kind::bad_input, "no such light");
   if (grid.threads < 0 || grid.threads > limits::max_threads)
     throw Error(Error_kind::bad_input, "threads: " + std::to_string(grid.threads) + " is not 0 (every core) or 1 .. " +
                                            std::to_string(limits::max_threads));
   const Scene& scene = vc.scene();
   std::vector<int> ranks;
   for (int l = 0; l < nl; ++l)
-    if (grid.light < 0 || grid.light == l) ranks.push_back(l);
+    if (grid.light_rank < 0 || grid.light_rank == l) ranks.push_back(l);
   Irradiance_image img;
   img.width = grid.width;
   img.height = grid.height;

@@ -131,15 +131,15 @@ TEST(IrradianceImage, TwoLightsOneLightAndThreads) {
     sum += two.total[k];
   }
   EXPECT_GT(sum, 0);
-  o.light = 1;
+  o.light_rank = 1;
   const Irradiance_image only = irradiance_image(vc, o);
   ASSERT_EQ(only.per_light.size(), 1u);
   EXPECT_EQ(only.light_names[0], two.light_names[1]);
   EXPECT_EQ(only.per_light[0], two.per_light[1]);
   EXPECT_EQ(only.total, two.per_light[1]);
-  o.light = 2;
+  o.light_rank = 2;
   EXPECT_THROW(irradiance_image(vc, o), Error);
-  o.light = -1;
+  o.light_rank = -1;
   o.width = 0;
   EXPECT_THROW(irradiance_image(vc, o), Error);
 }

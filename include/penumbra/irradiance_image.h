@@ -21,13 +21,13 @@ namespace penumbra {
 struct Irradiance_image {
   int width = 0, height = 0;
   std::vector<std::string> light_names;       // the channels' lights, in Scene::light_indices() order
-  std::vector<std::vector<float>> per_light;  // one image per light (all of them, or the one of grid.light)
+  std::vector<std::vector<float>> per_light;  // one image per light (all of them, or the one of grid.light_rank)
   std::vector<float> total;                   // the sum over those lights
   std::vector<float> error;                   // upper bound of |exact total - total|, per pixel
   float max_total() const;
 };
 
-// The irradiance at every pixel centre of `grid` (grid.light >= 0: that light only; the same
+// The irradiance at every pixel centre of `grid` (grid.light_rank >= 0: that light only; the same
 // validation as rasterize: a bad-input Error for a bad size, window, light or thread count).
 // grid.progress draws a progress bar on standard error when it is a terminal.
 Irradiance_image irradiance_image(const View_classifier& vc, const Raster_options& grid);

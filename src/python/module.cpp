@@ -145,7 +145,7 @@ nb::ndarray<nb::numpy, float, nb::ndim<2>> irradiance_image(Py_scene& ps, const 
   o.height = size.size() > 1 ? size[1] : size[0];
   if (o.width <= 0 || o.height <= 0 || o.width > 20000 || o.height > 20000)
     throw penumbra::Error(penumbra::Error_kind::bad_input, "size: width and height must be between 1 and 20000");
-  o.light = light_position(ps.scene, light);
+  o.light_rank = light_position(ps.scene, light);
   o.threads = threads;
   const penumbra::View_classifier& vc = ps.classifier();  // built with the GIL held
   auto* data = new std::vector<float>();
@@ -162,7 +162,7 @@ nb::object shadows(Py_scene& ps, const std::optional<std::vector<nb::object>>& w
                    const std::optional<std::string>& light, int threads, bool full_skeleton) {
   const Scene& scene = ps.scene;
   penumbra::Pipeline_options po;
-  po.light = light_position(scene, light);
+  po.light_rank = light_position(scene, light);
   po.tolerance = tolerance;
   po.threads = threads;
   po.full_skeleton = full_skeleton;
