@@ -4,6 +4,8 @@
 #include "penumbra/traces.h"
 
 #include "arc_traits.h"
+#include "arrangements_detail.h"
+#include "box_index.h"
 
 #include <CGAL/Arr_batched_point_location.h>
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
@@ -172,6 +174,7 @@ struct Plane_arrangement::Impl {
   Arr arr;
   std::vector<Curve_info> curves;
   std::size_t inserted = 0;
+  bool all_pairs_sample_search = false;  // tests: segment_is_free tries every edge (no index)
 
   explicit Impl(const Window& w) : window(w) {
     if (!(w.x0 < w.x1) || !(w.y0 < w.y1)) throw Error(Error_kind::bad_input, "arrangement: empty window");
@@ -439,33 +442,68 @@ struct Plane_arrangement::Impl {
     return out;
   }
 
+  // The edges of the arrangement with their curves' boxes in a Box_index (box_index.h), for
+  // segment_is_free: built by label_faces, which does not change the edges.
+  struct Edge_index {
+    std::vector<Arr::Halfedge_const_handle> edges;
+    std::vector<detail::Box2> box_of;  // of edges[i]'s curve
+    detail::Box_index boxes;
+  };
+  Edge_index edge_index() const {
+    Edge_index ix;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      const auto& b = e->curve().bbox();
+      ix.edges.push_back(e);
+      ix.box_of.push_back({b[0].inf(), b[1].sup(), b[2].inf(), b[3].sup()});
+    }
+    ix.boxes = detail::Box_index(ix.box_of);
+    return ix;
+  }
+
   // Whether the vertical segment from `on` (a point of h's curve, excluded) up (`up`) or down to
   // s (included) meets no edge other than h. Exact; an edge that might touch it counts as a hit.
-  bool segment_is_free(Arr::Halfedge_const_handle h, const Point& on, const Point& s, bool up) const {
+  // Only the edges whose boxes meet the segment's box can meet it: `ix` lists them, and they are
+  // tried in the arrangement's edge order, as a loop over every edge would (the exact tests
+  // refine the points' cached boxes, which later choices of sample points read: the same tests
+  // in the same order keep every sample point, and so every output, as it was).
+  bool segment_is_free(const Edge_index& ix, Arr::Halfedge_const_handle h, const Point& on, const Point& s, bool up,
+                       std::vector<std::size_t>& candidates) const {
     const auto sb = s.box(), ob = on.box();
     const double x_lo = sb[0].inf(), x_hi = sb[0].sup();
     const double y_lo = std::min(sb[1].inf(), ob[1].inf()), y_hi = std::max(sb[1].sup(), ob[1].sup());
-    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
-      if (Arr::Halfedge_const_handle(e) == h || Arr::Halfedge_const_handle(e->twin()) == h) continue;
+    const auto free_of = [&](std::size_t id) {
+      const Arr::Halfedge_const_handle e = ix.edges[id];
+      if (e == h || e->twin() == h) return true;
       const Base_xcv& c = e->curve();
-      const auto& b = c.bbox();
-      if (b[1].sup() < x_lo || b[0].inf() > x_hi || b[3].sup() < y_lo || b[2].inf() > y_hi) continue;
-      if (c.is_vertical()) {
-        if (arc::compare_x(s, c.left()) == 0) return false;
-        continue;
-      }
-      if (arc::compare_x(s, c.left()) < 0 || arc::compare_x(s, c.right()) > 0) continue;
+      if (c.is_vertical()) return arc::compare_x(s, c.left()) != 0;
+      if (arc::compare_x(s, c.left()) < 0 || arc::compare_x(s, c.right()) > 0) return true;
       const int ys = arc::compare_y_at_x(s, c);
       if (ys == 0) return false;
       const int yo = arc::compare_y_at_x(on, c);
       // Blocked iff c's y at x lies in (on, s]: s above c and on at or below c (mirrored down).
-      if (up ? (ys > 0 && yo <= 0) : (ys < 0 && yo >= 0)) return false;
+      return !(up ? (ys > 0 && yo <= 0) : (ys < 0 && yo >= 0));
+    };
+    const detail::Box2 q{x_lo, x_hi, y_lo, y_hi};
+    candidates.clear();
+    if (all_pairs_sample_search) {
+      for (std::size_t id = 0; id < ix.edges.size(); ++id)  // the reference: every edge's box
+        if (detail::boxes_meet(ix.box_of[id], q)) candidates.push_back(id);
+    } else {
+      ix.boxes.for_each_meeting(q, [&](std::size_t id) {
+        candidates.push_back(id);
+        return true;
+      });
+      std::sort(candidates.begin(), candidates.end());
     }
+    for (std::size_t id : candidates)
+      if (!free_of(id)) return false;
     return true;
   }
 
   void label_faces(const std::function<int(const Rational&, const Rational&)>& label) {
     std::vector<Arr::Face_handle> inside = inside_faces();
+    const Edge_index ix = edge_index();
+    std::vector<std::size_t> candidates;
     // Candidate halfedges per face: those of its outer boundary, longest x-extent first.
     struct Job {
       Arr::Face_handle f;
@@ -535,7 +573,7 @@ struct Plane_arrangement::Impl {
               }
             y = l2r ? simplest_rational(up + delta / 2, up + delta) : simplest_rational(dn - delta, dn - delta / 2);
           }
-          if (segment_is_free(h, *on, Point(xm, y), l2r)) {
+          if (segment_is_free(ix, h, *on, Point(xm, y), l2r, candidates)) {
             j.done = true;
             j.point = {xm, y};
             break;
@@ -678,6 +716,10 @@ void Plane_arrangement::label_faces(const std::function<int(const Rational&, con
 }
 
 std::size_t Plane_arrangement::remove_unlabelled_edges() { return impl_->remove_unlabelled_edges(); }
+
+void detail::Arrangement_test_access::set_all_pairs_sample_search(Plane_arrangement& a, bool on) {
+  a.impl_->all_pairs_sample_search = on;
+}
 
 std::vector<int> Plane_arrangement::labels_at(const std::vector<std::pair<Rational, Rational>>& points) const {
   std::vector<Point> qs;

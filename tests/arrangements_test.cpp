@@ -9,6 +9,7 @@
 #include "penumbra/arrangements.h"
 #include "penumbra/traces.h"
 
+#include "arrangements_detail.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -771,4 +772,49 @@ TEST(Arrangements, KeptCurveCrossedByRemovedCurvesIsOneEdge) {
     if (F(hyper, p.first, p.second) == 0) continue;
     EXPECT_EQ(arr.labels_at({p})[0], F(hyper, p.first, p.second) > 0 ? 1 : 0);
   }
+}
+
+// label_faces finds each face's sample point among the edges a Box_index reports (the edges whose
+// boxes meet the vertical test segment), tried in edge order: on random arrangements of lines and
+// conics, the sample points (and so the labels) must be exactly those of the search over every
+// edge, and each must lie in its own face.
+TEST(Arrangements, SampleSearchWithTheIndexEqualsTheSearchOverEveryEdge) {
+  std::size_t faces = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    std::mt19937 rng(1000 + trial);
+    const auto coord = [&]() { return Rational(static_cast<int>(rng() % 57) - 28, 7); };  // [-4, 4]
+    std::vector<Trace> traces;
+    const int lines = 4 + trial * 3;
+    for (int i = 0; i < lines; ++i) {
+      const Rational ax = coord(), ay = coord(), bx = coord(), by = coord();
+      if (ax == bx && ay == by) continue;
+      traces.push_back(direct_trace(poly(ax, bx - ax), poly(ay, by - ay), poly(1),
+                                    {0, 0, 0, by - ay, ax - bx, (bx - ax) * ay - (by - ay) * ax}, 0, 1));
+    }
+    for (int i = 0; i < 2 + trial / 2; ++i) {
+      const Rational c(3, 5), sn(i % 2 ? 4 : -4, 5);
+      traces.push_back(placed_trace(ellipse(Rational(1 + i % 3, 2), Rational(1, 2 + i % 2), 1), rotation(c, sn, coord() / 2, coord() / 2), -3, 3));
+      traces.push_back(placed_trace(hyperbola(Rational(i % 2 ? 1 : -1, 2 + i)), rotation(sn, c, coord() / 2, coord() / 2), -8, 8));
+    }
+    std::vector<std::pair<Rational, Rational>> with_index, with_all;
+    std::vector<Plane_arrangement> arrs;
+    for (int mode = 0; mode < 2; ++mode) {
+      arrs.emplace_back(window3);
+      Plane_arrangement& arr = arrs.back();
+      arr.insert_traces(traces);
+      detail::Arrangement_test_access::set_all_pairs_sample_search(arr, mode == 1);
+      auto& points = mode == 0 ? with_index : with_all;
+      arr.label_faces([&](const Rational& x, const Rational& y) {
+        points.emplace_back(x, y);
+        return static_cast<int>(points.size()) - 1;  // each face its own label
+      });
+    }
+    ASSERT_EQ(with_index.size(), with_all.size()) << "trial " << trial;
+    EXPECT_TRUE(with_index == with_all) << "trial " << trial << ": the sample points differ";
+    // Each face's point lies in that face: its label is the point's rank.
+    const std::vector<int> got = arrs[0].labels_at(with_all);
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], static_cast<int>(i)) << "trial " << trial << ", face " << i;
+    faces += got.size();
+  }
+  EXPECT_GT(faces, 500u);
 }

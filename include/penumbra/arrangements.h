@@ -37,6 +37,10 @@
 namespace penumbra {
 
 struct Trace;  // traces.h
+class Plane_arrangement;
+namespace detail {
+struct Arrangement_test_access;  // src/arrangements_detail.h (tests only)
+}
 
 // The supporting curve of a set of edges: r x^2 + s y^2 + t xy + u x + v y + w = 0.
 struct Curve_info {
@@ -113,6 +117,7 @@ class Plane_arrangement {
   std::size_t edge_count() const;  // edges that are not window sides
 
  private:
+  friend struct detail::Arrangement_test_access;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

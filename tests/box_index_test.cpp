@@ -1,0 +1,110 @@
+// The box index of src/box_index.h against the brute-force test over every box: the same set of
+// boxes for every query (random boxes of several sizes, points, boxes with infinite or NaN
+// sides, inverted boxes; random, degenerate and huge queries), and a query stopped by its
+// callback stops.
+#include "box_index.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+using penumbra::detail::Box2;
+using penumbra::detail::Box_index;
+using penumbra::detail::boxes_meet;
+
+namespace {
+
+std::vector<std::size_t> brute_force(const std::vector<Box2>& boxes, const Box2& q) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    if (boxes_meet(boxes[i], q)) out.push_back(i);
+  return out;
+}
+
+std::vector<std::size_t> indexed(const Box_index& ix, const Box2& q) {
+  std::vector<std::size_t> out;
+  EXPECT_TRUE(ix.for_each_meeting(q, [&](std::size_t i) {
+    out.push_back(i);
+    return true;
+  }));
+  std::sort(out.begin(), out.end());
+  EXPECT_TRUE(std::adjacent_find(out.begin(), out.end()) == out.end()) << "a box reported twice";
+  return out;
+}
+
+Box2 random_box(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> pos(-100, 100), size(0, 1);
+  const double x = pos(rng), y = pos(rng);
+  const double w = scale * size(rng), h = scale * size(rng);
+  return {x, x + w, y, y + h};
+}
+
+}  // namespace
+
+TEST(BoxIndex, ReportsExactlyTheBoxesMeetingTheQuery) {
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (int trial = 0; trial < 40; ++trial) {
+    std::mt19937 rng(trial);
+    const int n = trial < 5 ? trial : 20 + 37 * trial;
+    std::vector<Box2> boxes;
+    for (int i = 0; i < n; ++i) {
+      const int kind = static_cast<int>(rng() % 20);
+      if (kind < 10) boxes.push_back(random_box(rng, 2));
+      else if (kind < 14) boxes.push_back(random_box(rng, 60));  // long boxes overlapping many
+      else if (kind == 14) {
+        const Box2 b = random_box(rng, 0);  // a point
+        boxes.push_back(b);
+      } else if (kind == 15) {
+        Box2 b = random_box(rng, 5);
+        b.x1 = inf;
+        boxes.push_back(b);
+      } else if (kind == 16) {
+        boxes.push_back({-inf, inf, -inf, inf});
+      } else if (kind == 17) {
+        Box2 b = random_box(rng, 5);
+        b.y0 = nan;
+        boxes.push_back(b);
+      } else if (kind == 18) {
+        Box2 b = random_box(rng, 5);
+        std::swap(b.x0, b.x1);  // inverted
+        b.x0 += 1;
+        boxes.push_back(b);
+      } else {
+        boxes.push_back(boxes.empty() ? random_box(rng, 1) : boxes[rng() % boxes.size()]);  // a duplicate
+      }
+    }
+    const Box_index ix(boxes);
+    EXPECT_EQ(ix.size(), boxes.size());
+    for (int k = 0; k < 300; ++k) {
+      Box2 q;
+      const int kind = k % 6;
+      if (kind == 0) q = random_box(rng, 1);
+      else if (kind == 1) q = random_box(rng, 0);  // a point
+      else if (kind == 2) {
+        q = random_box(rng, 0);  // a vertical segment
+        q.y1 = q.y0 + 30;
+      } else if (kind == 3) q = random_box(rng, 80);
+      else if (kind == 4) q = {-inf, inf, -1, 1};
+      else q = n > 0 ? boxes[rng() % boxes.size()] : random_box(rng, 1);  // a box's own sides
+      EXPECT_EQ(indexed(ix, q), brute_force(boxes, q)) << "trial " << trial << ", query " << k;
+    }
+  }
+}
+
+TEST(BoxIndex, AQueryStopsWhenTheCallbackSaysSo) {
+  std::mt19937 rng(7);
+  std::vector<Box2> boxes;
+  for (int i = 0; i < 500; ++i) boxes.push_back(random_box(rng, 300));
+  const Box_index ix(boxes);
+  const Box2 q{-1, 1, -1, 1};
+  const std::size_t meeting = brute_force(boxes, q).size();
+  ASSERT_GT(meeting, 3u);
+  int calls = 0;
+  EXPECT_FALSE(ix.for_each_meeting(q, [&](std::size_t) { return ++calls < 3; }));
+  EXPECT_EQ(calls, 3);
+  EXPECT_TRUE(Box_index().for_each_meeting(q, [](std::size_t) { return false; }));
+}
