@@ -1,7 +1,9 @@
 #include "penumbra/traces.h"
 
 #include "penumbra/germs.h"
+#include "box_index.h"
 #include "parallel.h"
+#include "traces_detail.h"
 #include "reach.h"
 #include "skeleton_geometry.h"
 
@@ -489,6 +491,9 @@ struct Interval_polygon {
 struct Point_light_shadows {
   std::vector<Interval_polygon> polygons;
   bool complete = true;  // every occluder lies below the point, so `polygons` is all its shadow
+  // The polygons' boxes (unbounded ones are checked at every query): the polygons that a box of
+  // the plane can fail to be outside of, or be inside of, are among those whose boxes it meets.
+  detail::Box_index boxes;
 };
 
 // The hard shadow on z = 0 of object X from the point light l (not above all of X): the plane
@@ -570,7 +575,7 @@ bool box_inside(const Interval_polygon& P, const Interval& x, const Interval& y)
 
 }  // namespace
 
-std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces) {
+std::vector<Trace> detail::trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces, bool all_pairs) {
   const std::vector<int> lights = scene.light_indices();
   // Per light: its extreme vertices in 14 directions (the axes and the diagonals) as point lights.
   std::vector<std::vector<Point_light_shadows>> shadows(lights.size());
@@ -605,6 +610,9 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
         if (auto region = shadow_region(X, l, below)) sh.polygons.push_back(std::move(*region));
         else sh.complete = false;
       }
+      std::vector<detail::Box2> boxes;
+      for (const Interval_polygon& P : sh.polygons) boxes.push_back({P.x.inf(), P.x.sup(), P.y.inf(), P.y.sup()});
+      sh.boxes = detail::Box_index(boxes);
     });
   }
   // Whether no point of the trace over [a, b] can be on a boundary of its arrangement (proved in
@@ -619,21 +627,33 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
     const Interval w = ev(it.W);
     if (w.inf() <= 0 && w.sup() >= 0) return false;
     const Interval x = ev(it.X) / w, y = ev(it.Y) / w;
+    const detail::Box2 q{x.inf(), x.sup(), y.inf(), y.sup()};
     for (const Point_light_shadows& sh : shadows[tr.light]) {
       if (tr.arrangement == Trace_arrangement::a) {
         // Umbra boundary: in the closure of the umbra, where no point of the light is seen. A
         // point that sees this vertex past every occluder sees the light (the first point of
-        // the light on that segment), and so does everything near it.
+        // the light on that segment), and so does everything near it. A polygon whose box
+        // misses the box (x, y) is outside it (box_outside's first test): only the others need
+        // the test.
         if (!sh.complete) continue;
         bool sees = true;
-        for (const auto& P : sh.polygons) sees = sees && box_outside(P, x, y);
+        if (all_pairs)
+          for (const auto& P : sh.polygons) sees = sees && box_outside(P, x, y);
+        else
+          sees = sh.boxes.for_each_meeting(q, [&](std::size_t i) { return box_outside(sh.polygons[i], x, y); });
         if (sees) return true;
       } else {
         // Penumbra/full-light boundary: in the closure of the fully lit region. A point strictly
         // inside an occluder's shadow from this vertex does not see the vertex, nor does
-        // anything near it.
-        for (const auto& P : sh.polygons)
-          if (box_inside(P, x, y)) return true;
+        // anything near it. box_inside proves the box inside the exact polygon, which lies in
+        // the polygon's box (bounded: the hull of the projected silhouette vertices, each in the
+        // box; unbounded: the box is the whole plane), so only polygons whose boxes meet it can pass.
+        if (all_pairs) {
+          for (const auto& P : sh.polygons)
+            if (box_inside(P, x, y)) return true;
+        } else if (!sh.boxes.for_each_meeting(q, [&](std::size_t i) { return !box_inside(sh.polygons[i], x, y); })) {
+          return true;
+        }
       }
     }
     return false;
@@ -673,6 +693,10 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
       out.push_back(std::move(t));
     }
   return out;
+}
+
+std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces) {
+  return detail::trim_by_light_vertices(scene, traces, false);
 }
 
 }  // namespace penumbra

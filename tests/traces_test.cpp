@@ -14,6 +14,7 @@
 #include "penumbra/skeleton.h"
 #include "penumbra/traces.h"
 #include "test_support.h"
+#include "traces_detail.h"
 
 #include <gtest/gtest.h>
 
@@ -757,6 +758,45 @@ TEST(Traces, TrimmingByLightVerticesDropsOnlyWhatCannotBeABoundary) {
   }
   EXPECT_GT(dropped_checked, 100u);  // trimming does drop things on these scenes
   EXPECT_GT(kept_pieces, traces_seen / 4);
+}
+
+// The trim's candidate polygons from a Box_index per light point (traces.cpp) against every
+// polygon: the same pieces, on the test scenes and on two larger ones (k = 40).
+void expect_same_traces(const std::vector<Trace>& a, const std::vector<Trace>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(a[i].t0 == b[i].t0 && a[i].t1 == b[i].t1) << what << ": trace " << i;
+    EXPECT_EQ(a[i].conic, b[i].conic) << what << ": trace " << i;
+    EXPECT_EQ(a[i].light, b[i].light) << what << ": trace " << i;
+    EXPECT_EQ(a[i].arrangement, b[i].arrangement) << what << ": trace " << i;
+    EXPECT_EQ(a[i].arcs, b[i].arcs) << what << ": trace " << i;
+  }
+}
+
+TEST(Traces, TrimmingWithTheIndexEqualsTrimmingAgainstEveryPolygon) {
+  std::size_t pieces = 0;
+  for (const Case& c : cases()) {
+    const std::vector<Trace> fast = detail::trim_by_light_vertices(c.scene, c.traces, false);
+    const std::vector<Trace> all = detail::trim_by_light_vertices(c.scene, c.traces, true);
+    expect_same_traces(fast, all, c.name);
+    pieces += fast.size();
+  }
+  for (int i = 0; i < 2; ++i) {
+    Generator_options o;
+    o.family = i == 0 ? Scene_family::cube : Scene_family::slices;
+    o.k = 40;
+    o.p = 6;
+    o.seed = 31 + i;
+    o.lights = 1 + i;
+    const Scene s = generate_scene(o);
+    Skeleton_options so;
+    so.scope = Skeleton_scope::shadows;
+    const std::vector<Trace> traces = traces_on_plane(s, compute_skeleton(s, so));
+    const std::vector<Trace> fast = detail::trim_by_light_vertices(s, traces, false);
+    expect_same_traces(fast, detail::trim_by_light_vertices(s, traces, true), family_name(o.family) + " k=40");
+    pieces += fast.size();
+  }
+  EXPECT_GT(pieces, 100u);
 }
 
 namespace {
