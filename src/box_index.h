@@ -7,8 +7,9 @@
 //   !(b.x1 < q.x0 || b.x0 > q.x1 || b.y1 < q.y0 || b.y0 > q.y1)
 // (so a box with a NaN side always counts as meeting; boxes that are not finite are kept in a
 // list checked at every query), in an order that depends only on the boxes; f returns false to
-// stop the query, which then returns false. Callers use it only where their answer does not
-// depend on the order of the candidates (every decision stays their own, exact one).
+// stop the query, which then returns false. `for_each_containing(q, f)` does the same for the
+// boxes that contain q. Callers use it only where their answer does not depend on the order of
+// the candidates (every decision stays their own, exact one).
 //
 // Cost: O(n log n) to build; a query visits the nodes whose boxes meet q, O(log n + answers) for
 // boxes that do not overlap much. Only comparisons of the given doubles decide what is reported
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace penumbra::detail {
@@ -28,6 +30,8 @@ struct Box2 {
 
 // Whether b meets the closed box q (true when a comparison involves a NaN).
 inline bool boxes_meet(const Box2& b, const Box2& q) { return !(b.x1 < q.x0 || b.x0 > q.x1 || b.y1 < q.y0 || b.y0 > q.y1); }
+// Whether b contains the box q (true when a comparison involves a NaN).
+inline bool box_contains(const Box2& b, const Box2& q) { return !(b.x0 > q.x0 || b.x1 < q.x1 || b.y0 > q.y0 || b.y1 < q.y1); }
 
 class Box_index {
  public:
@@ -53,25 +57,13 @@ class Box_index {
 
   template <class F>
   bool for_each_meeting(const Box2& q, F&& f) const {
-    for (const Item& it : always_)
-      if (boxes_meet(it.box, q) && !f(it.id)) return false;
-    if (nodes_.empty()) return true;
-    // Depth-first, left child first, with an explicit stack.
-    std::size_t stack[128];
-    std::size_t top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& n = nodes_[stack[--top]];
-      if (!boxes_meet(n.box, q)) continue;
-      if (n.left == 0) {
-        for (std::size_t k = n.begin; k < n.end; ++k)
-          if (boxes_meet(items_[k].box, q) && !f(items_[k].id)) return false;
-        continue;
-      }
-      stack[top++] = n.left + 1;  // the right child, visited after the left one
-      stack[top++] = n.left;
-    }
-    return true;
+    return query(q, boxes_meet, std::forward<F>(f));
+  }
+  // The same for the boxes that contain q (box_contains): a node whose box does not contain q
+  // has none below it.
+  template <class F>
+  bool for_each_containing(const Box2& q, F&& f) const {
+    return query(q, box_contains, std::forward<F>(f));
   }
 
  private:
@@ -85,6 +77,30 @@ class Box_index {
     std::size_t left = 0;            // children at left, left + 1; 0 for a leaf
   };
   static constexpr std::size_t kLeaf = 6;
+
+  // Depth-first, left child first, with an explicit stack; `test` holds for a node's box when it
+  // holds for one of the boxes below it.
+  template <class Test, class F>
+  bool query(const Box2& q, Test test, F&& f) const {
+    for (const Item& it : always_)
+      if (test(it.box, q) && !f(it.id)) return false;
+    if (nodes_.empty()) return true;
+    std::size_t stack[128];
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (!test(n.box, q)) continue;
+      if (n.left == 0) {
+        for (std::size_t k = n.begin; k < n.end; ++k)
+          if (test(items_[k].box, q) && !f(items_[k].id)) return false;
+        continue;
+      }
+      stack[top++] = n.left + 1;  // the right child, visited after the left one
+      stack[top++] = n.left;
+    }
+    return true;
+  }
 
   // Builds the subtree of items_[begin, end) into nodes_[slot]. Median splits: the depth is at
   // most log2(n / kLeaf) + 2, well within the query's stack.

@@ -491,8 +491,9 @@ struct Interval_polygon {
 struct Point_light_shadows {
   std::vector<Interval_polygon> polygons;
   bool complete = true;  // every occluder lies below the point, so `polygons` is all its shadow
-  // The polygons' boxes (unbounded ones are checked at every query): the polygons that a box of
-  // the plane can fail to be outside of, or be inside of, are among those whose boxes it meets.
+  // The polygons' boxes (unbounded ones are checked at every query): a box of the plane can fail
+  // to be outside only of polygons whose boxes it meets, and be inside only of polygons whose
+  // boxes contain it.
   detail::Box_index boxes;
 };
 
@@ -621,14 +622,23 @@ std::vector<Trace> detail::trim_by_light_vertices(const Scene& scene, const std:
   struct Interval_trace {
     std::array<Interval, 3> X, Y, W;
   };
-  const auto droppable = [&](const Trace& tr, const Interval_trace& it, const Rational& a, const Rational& b) {
+  // `hint` (per light point of the trace's light, -1 at first): the polygon that last decided
+  // for that light point (the one that blocked it for (a), the one containing the box for (b)),
+  // tried first: neighbouring boxes of a trace mostly meet the same occluder's shadow. Only the
+  // order of the tests changes, not the answer (a conjunction over the polygons for (a), a
+  // disjunction for (b)).
+  const auto droppable = [&](const Trace& tr, const Interval_trace& it, const Rational& a, const Rational& b,
+                             std::vector<int>& hint) {
     const Interval t(to_interval(a).inf(), to_interval(b).sup());
     const auto ev = [&](const std::array<Interval, 3>& p) { return p[0] + t * (p[1] + t * p[2]); };
     const Interval w = ev(it.W);
     if (w.inf() <= 0 && w.sup() >= 0) return false;
     const Interval x = ev(it.X) / w, y = ev(it.Y) / w;
     const detail::Box2 q{x.inf(), x.sup(), y.inf(), y.sup()};
-    for (const Point_light_shadows& sh : shadows[tr.light]) {
+    const std::vector<Point_light_shadows>& points = shadows[tr.light];
+    for (std::size_t c = 0; c < points.size(); ++c) {
+      const Point_light_shadows& sh = points[c];
+      int& h = hint[c];
       if (tr.arrangement == Trace_arrangement::a) {
         // Umbra boundary: in the closure of the umbra, where no point of the light is seen. A
         // point that sees this vertex past every occluder sees the light (the first point of
@@ -637,23 +647,36 @@ std::vector<Trace> detail::trim_by_light_vertices(const Scene& scene, const std:
         // the test.
         if (!sh.complete) continue;
         bool sees = true;
-        if (all_pairs)
+        if (all_pairs) {
           for (const auto& P : sh.polygons) sees = sees && box_outside(P, x, y);
-        else
-          sees = sh.boxes.for_each_meeting(q, [&](std::size_t i) { return box_outside(sh.polygons[i], x, y); });
+        } else {
+          if (h >= 0 && !box_outside(sh.polygons[h], x, y)) continue;  // still blocked by the same polygon
+          sees = sh.boxes.for_each_meeting(q, [&](std::size_t i) {
+            if (box_outside(sh.polygons[i], x, y)) return true;
+            h = static_cast<int>(i);
+            return false;
+          });
+        }
         if (sees) return true;
       } else {
         // Penumbra/full-light boundary: in the closure of the fully lit region. A point strictly
         // inside an occluder's shadow from this vertex does not see the vertex, nor does
         // anything near it. box_inside proves the box inside the exact polygon, which lies in
         // the polygon's box (bounded: the hull of the projected silhouette vertices, each in the
-        // box; unbounded: the box is the whole plane), so only polygons whose boxes meet it can pass.
+        // box; unbounded: the box is the whole plane), so only polygons whose boxes contain the
+        // box (x, y) can pass.
         if (all_pairs) {
           for (const auto& P : sh.polygons)
             if (box_inside(P, x, y)) return true;
-        } else if (!sh.boxes.for_each_meeting(q, [&](std::size_t i) { return !box_inside(sh.polygons[i], x, y); })) {
-          return true;
+          continue;
         }
+        if (h >= 0 && box_inside(sh.polygons[h], x, y)) return true;
+        if (!sh.boxes.for_each_containing(q, [&](std::size_t i) {
+              if (!box_inside(sh.polygons[i], x, y)) return true;
+              h = static_cast<int>(i);
+              return false;
+            }))
+          return true;
       }
     }
     return false;
@@ -671,8 +694,9 @@ std::vector<Trace> detail::trim_by_light_vertices(const Scene& scene, const std:
       it.Y[k] = to_interval(tr.Y.c[k]);
       it.W[k] = to_interval(tr.W.c[k]);
     }
+    std::vector<int> hint(shadows[tr.light].size(), -1);
     std::function<void(const Rational&, const Rational&, int)> visit = [&](const Rational& a, const Rational& b, int depth) {
-      if (droppable(tr, it, a, b)) return;
+      if (droppable(tr, it, a, b, hint)) return;
       if (depth < 6) {
         const Rational m = (a + b) / 2;
         visit(a, m, depth + 1);

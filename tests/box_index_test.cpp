@@ -1,7 +1,7 @@
-// The box index of src/box_index.h against the brute-force test over every box: the same set of
-// boxes for every query (random boxes of several sizes, points, boxes with infinite or NaN
-// sides, inverted boxes; random, degenerate and huge queries), and a query stopped by its
-// callback stops.
+// The box index of src/box_index.h against the brute-force test over every box: the same sets of
+// boxes meeting and containing every query (random boxes of several sizes, points, boxes with
+// infinite or NaN sides, inverted boxes; random, degenerate and huge queries), and a query
+// stopped by its callback stops.
 #include "box_index.h"
 
 #include <gtest/gtest.h>
@@ -14,23 +14,25 @@
 
 using penumbra::detail::Box2;
 using penumbra::detail::Box_index;
+using penumbra::detail::box_contains;
 using penumbra::detail::boxes_meet;
 
 namespace {
 
-std::vector<std::size_t> brute_force(const std::vector<Box2>& boxes, const Box2& q) {
+std::vector<std::size_t> brute_force(const std::vector<Box2>& boxes, const Box2& q, bool containing = false) {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < boxes.size(); ++i)
-    if (boxes_meet(boxes[i], q)) out.push_back(i);
+    if (containing ? box_contains(boxes[i], q) : boxes_meet(boxes[i], q)) out.push_back(i);
   return out;
 }
 
-std::vector<std::size_t> indexed(const Box_index& ix, const Box2& q) {
+std::vector<std::size_t> indexed(const Box_index& ix, const Box2& q, bool containing = false) {
   std::vector<std::size_t> out;
-  EXPECT_TRUE(ix.for_each_meeting(q, [&](std::size_t i) {
+  const auto f = [&](std::size_t i) {
     out.push_back(i);
     return true;
-  }));
+  };
+  EXPECT_TRUE(containing ? ix.for_each_containing(q, f) : ix.for_each_meeting(q, f));
   std::sort(out.begin(), out.end());
   EXPECT_TRUE(std::adjacent_find(out.begin(), out.end()) == out.end()) << "a box reported twice";
   return out;
@@ -45,7 +47,7 @@ Box2 random_box(std::mt19937& rng, double scale) {
 
 }  // namespace
 
-TEST(BoxIndex, ReportsExactlyTheBoxesMeetingTheQuery) {
+TEST(BoxIndex, ReportsExactlyTheBoxesMeetingOrContainingTheQuery) {
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   for (int trial = 0; trial < 40; ++trial) {
     std::mt19937 rng(trial);
@@ -91,6 +93,7 @@ TEST(BoxIndex, ReportsExactlyTheBoxesMeetingTheQuery) {
       else if (kind == 4) q = {-inf, inf, -1, 1};
       else q = n > 0 ? boxes[rng() % boxes.size()] : random_box(rng, 1);  // a box's own sides
       EXPECT_EQ(indexed(ix, q), brute_force(boxes, q)) << "trial " << trial << ", query " << k;
+      EXPECT_EQ(indexed(ix, q, true), brute_force(boxes, q, true)) << "trial " << trial << ", query " << k << " (containing)";
     }
   }
 }
