@@ -2,7 +2,9 @@
 
 #include "penumbra/error.h"
 #include "penumbra/germs.h"
+#include "box_index.h"
 #include "parallel.h"
+#include "traces_detail.h"
 #include "reach.h"
 #include "skeleton_geometry.h"
 
@@ -495,6 +497,10 @@ struct Interval_polygon {
 struct Point_light_shadows {
   std::vector<Interval_polygon> polygons;
   bool complete = true;  // every occluder lies below the point, so `polygons` is all its shadow
+  // The polygons' boxes (unbounded ones are checked at every query): a box of the plane can fail
+  // to be outside only of polygons whose boxes it meets, and be inside only of polygons whose
+  // boxes contain it.
+  detail::Box_index boxes;
 };
 
 // The hard shadow on z = 0 of object X from the point light l (not above all of X): the plane
@@ -576,7 +582,7 @@ bool box_inside(const Interval_polygon& P, const Interval& x, const Interval& y)
 
 }  // namespace
 
-std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces) {
+std::vector<Trace> detail::trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces, bool all_pairs) {
   const std::vector<int> lights = scene.light_indices();
   // Per light: its extreme vertices in 14 directions (the axes and the diagonals) as point lights.
   std::vector<std::vector<Point_light_shadows>> shadows(lights.size());
@@ -611,6 +617,9 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
         if (auto region = shadow_region(X, l, below)) sh.polygons.push_back(std::move(*region));
         else sh.complete = false;
       }
+      std::vector<detail::Box2> boxes;
+      for (const Interval_polygon& P : sh.polygons) boxes.push_back({P.x.inf(), P.x.sup(), P.y.inf(), P.y.sup()});
+      sh.boxes = detail::Box_index(boxes);
     });
   }
   // Whether no point of the trace over [a, b] can be on a boundary of its arrangement (proved in
@@ -619,27 +628,61 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
   struct Interval_trace {
     std::array<Interval, 3> X, Y, W;
   };
-  const auto droppable = [&](const Trace& tr, const Interval_trace& it, const Rational& a, const Rational& b) {
+  // `hint` (per light point of the trace's light, -1 at first): the polygon that last decided
+  // for that light point (the one that blocked it for (a), the one containing the box for (b)),
+  // tried first: neighbouring boxes of a trace mostly meet the same occluder's shadow. Only the
+  // order of the tests changes, not the answer (a conjunction over the polygons for (a), a
+  // disjunction for (b)).
+  const auto droppable = [&](const Trace& tr, const Interval_trace& it, const Rational& a, const Rational& b,
+                             std::vector<int>& hint) {
     const Interval t(to_interval(a).inf(), to_interval(b).sup());
     const auto ev = [&](const std::array<Interval, 3>& p) { return p[0] + t * (p[1] + t * p[2]); };
     const Interval w = ev(it.W);
     if (w.inf() <= 0 && w.sup() >= 0) return false;
     const Interval x = ev(it.X) / w, y = ev(it.Y) / w;
-    for (const Point_light_shadows& sh : shadows[tr.light_rank]) {
+    const detail::Box2 q{x.inf(), x.sup(), y.inf(), y.sup()};
+    const std::vector<Point_light_shadows>& points = shadows[tr.light_rank];
+    for (std::size_t c = 0; c < points.size(); ++c) {
+      const Point_light_shadows& sh = points[c];
+      int& h = hint[c];
       if (tr.arrangement == Trace_arrangement::a) {
         // Umbra boundary: in the closure of the umbra, where no point of the light is seen. A
         // point that sees this vertex past every occluder sees the light (the first point of
-        // the light on that segment), and so does everything near it.
+        // the light on that segment), and so does everything near it. A polygon whose box
+        // misses the box (x, y) is outside it (box_outside's first test): only the others need
+        // the test.
         if (!sh.complete) continue;
         bool sees = true;
-        for (const auto& P : sh.polygons) sees = sees && box_outside(P, x, y);
+        if (all_pairs) {
+          for (const auto& P : sh.polygons) sees = sees && box_outside(P, x, y);
+        } else {
+          if (h >= 0 && !box_outside(sh.polygons[h], x, y)) continue;  // still blocked by the same polygon
+          sees = sh.boxes.for_each_meeting(q, [&](std::size_t i) {
+            if (box_outside(sh.polygons[i], x, y)) return true;
+            h = static_cast<int>(i);
+            return false;
+          });
+        }
         if (sees) return true;
       } else {
         // Penumbra/full-light boundary: in the closure of the fully lit region. A point strictly
         // inside an occluder's shadow from this vertex does not see the vertex, nor does
-        // anything near it.
-        for (const auto& P : sh.polygons)
-          if (box_inside(P, x, y)) return true;
+        // anything near it. box_inside proves the box inside the exact polygon, which lies in
+        // the polygon's box (bounded: the hull of the projected silhouette vertices, each in the
+        // box; unbounded: the box is the whole plane), so only polygons whose boxes contain the
+        // box (x, y) can pass.
+        if (all_pairs) {
+          for (const auto& P : sh.polygons)
+            if (box_inside(P, x, y)) return true;
+          continue;
+        }
+        if (h >= 0 && box_inside(sh.polygons[h], x, y)) return true;
+        if (!sh.boxes.for_each_containing(q, [&](std::size_t i) {
+              if (!box_inside(sh.polygons[i], x, y)) return true;
+              h = static_cast<int>(i);
+              return false;
+            }))
+          return true;
       }
     }
     return false;
@@ -657,8 +700,9 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
       it.Y[k] = to_interval(tr.Y.c[k]);
       it.W[k] = to_interval(tr.W.c[k]);
     }
+    std::vector<int> hint(shadows[tr.light_rank].size(), -1);
     std::function<void(const Rational&, const Rational&, int)> visit = [&](const Rational& a, const Rational& b, int depth) {
-      if (droppable(tr, it, a, b)) return;
+      if (droppable(tr, it, a, b, hint)) return;
       if (depth < 6) {
         const Rational m = (a + b) / 2;
         visit(a, m, depth + 1);
@@ -679,6 +723,10 @@ std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<
       out.push_back(std::move(t));
     }
   return out;
+}
+
+std::vector<Trace> trim_by_light_vertices(const Scene& scene, const std::vector<Trace>& traces) {
+  return detail::trim_by_light_vertices(scene, traces, false);
 }
 
 }  // namespace penumbra
