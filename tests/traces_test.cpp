@@ -767,7 +767,7 @@ void expect_same_traces(const std::vector<Trace>& a, const std::vector<Trace>& b
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_TRUE(a[i].t0 == b[i].t0 && a[i].t1 == b[i].t1) << what << ": trace " << i;
     EXPECT_EQ(a[i].conic, b[i].conic) << what << ": trace " << i;
-    EXPECT_EQ(a[i].light, b[i].light) << what << ": trace " << i;
+    EXPECT_EQ(a[i].light_rank, b[i].light_rank) << what << ": trace " << i;
     EXPECT_EQ(a[i].arrangement, b[i].arrangement) << what << ": trace " << i;
     EXPECT_EQ(a[i].arcs, b[i].arcs) << what << ": trace " << i;
   }
