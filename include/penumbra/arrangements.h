@@ -18,7 +18,8 @@
 // curve piece is rational or a vertical tangency point of its conic; window crossings in
 // Q(sqrt d) are rounded outward, which can only add edges that the labelling removes. Face sample
 // points are rational and proved to lie in their face (the vertical segment from the face's edge
-// to the point meets no other edge, an exact test). Doubles appear only in polylines (drawing),
+// to the point meets no other edge, an exact test of the edges whose boxes meet the segment's,
+// found in a box index). Doubles appear only in polylines (drawing),
 // in interval filters and in choosing candidate sample points.
 //
 // Not thread-safe: points cache refinements of their algebraic numbers. Use an arrangement and
