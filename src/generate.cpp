@@ -359,6 +359,7 @@ Generated_scene generate_scene_with_centres(const Generator_options& opt) {
                              ratio(centres[i][2], kUnit));
   }
   scene.contacts = validate_scene(scene);
+  scene.resting = resting_objects(scene);
   return out;
 }
 

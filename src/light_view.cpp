@@ -66,12 +66,39 @@ class Mp {
   mpfi_t v_;
 };
 
+// Certainly non-zero (parallel3 of view_detail.h; found by argument-dependent lookup).
+bool surely_nonzero(const Mp& v) {
+  return (mpfr_cmp_si(v.lo(), 0) > 0 && !mpfr_nan_p(v.lo())) || (mpfr_cmp_si(v.hi(), 0) < 0 && !mpfr_nan_p(v.hi()));
+}
+
 }  // namespace
 
 template <>
 P2<Mp> project(const Point_3& w, const std::array<Interval, 3>&, const Mp& qx, const Mp& qy) {
   const Mp z(w.z());
   return {(Mp(w.x()) - qx) / z, (Mp(w.y()) - qy) / z};
+}
+
+template <>
+H3<Mp> generator(const Point_3& w, const std::array<Interval, 3>&, const Mp& qx, const Mp& qy) {
+  return {Mp(w.x()) - qx, Mp(w.y()) - qy, Mp(w.z())};
+}
+
+template <>
+void outer_box(const std::vector<P2<Mp>>& P, Frame<Mp>& f) {
+  const auto down = [](mpfr_srcptr v) { return mpfr_get_d(v, MPFR_RNDD); };
+  const auto up = [](mpfr_srcptr v) { return mpfr_get_d(v, MPFR_RNDU); };
+  double lo[2] = {down(P[0].x.lo()), down(P[0].y.lo())}, hi[2] = {up(P[0].x.hi()), up(P[0].y.hi())};
+  for (const auto& p : P) {
+    lo[0] = std::min(lo[0], down(p.x.lo()));
+    hi[0] = std::max(hi[0], up(p.x.hi()));
+    lo[1] = std::min(lo[1], down(p.y.lo()));
+    hi[1] = std::max(hi[1], up(p.y.hi()));
+  }
+  double c[3];
+  if (!triangle_around(lo, hi, c)) throw Uncertain("outer_box: not finite");
+  for (int i = 0; i < 3; ++i) f.c[i] = Mp(Rational(c[i]));
+  f.has_box = true;
 }
 
 template <>
@@ -90,13 +117,13 @@ using namespace view_detail;
 template <class NT>
 std::vector<std::vector<P2<NT>>> front_projections(const Impl& impl, const Scene& scene, const Impl::Light& L,
                                                    const std::vector<Candidate>& cands, const std::vector<P2<NT>>& P,
-                                                   const NT& qx, const NT& qy) {
+                                                   const NT& qx, const NT& qy, Frame<NT>& frame) {
   std::vector<std::vector<P2<NT>>> fronts;
   for (const Candidate& c : cands) {
     const Impl::Pair& pr = L.pairs[c.pair];
     // Inside the not-fully-lit region the object is in front and overlaps (view_test).
     if (c.status != Region_status::inside && sgn(sep_value(pr, qx, qy)) >= 0) continue;  // not in front
-    std::vector<P2<NT>> Q = projection(impl, scene, pr.object, qx, qy);
+    std::vector<P2<NT>> Q = image(impl, scene, pr.object, qx, qy, frame, P);
     if (Q.size() < 3) continue;  // edge-on: hides no area
     if (c.status != Region_status::inside && overlap(P, Q) != Overlap::interior) continue;
     fronts.push_back(std::move(Q));
@@ -139,6 +166,15 @@ std::vector<Candidate> candidates_at(const Impl::Light& L, const Rational& x, co
 
 View_classifier::Image_point image_point(const P2<Rational>& p) { return {p.x, p.y}; }
 
+// The image of a light resting on the plane is unbounded in the projection plane: what is seen of
+// it is not a polygon of that plane (the classifier labels it in another chart, view_detail.h).
+void require_light_off_plane(const Impl& impl, const Scene& scene, const Impl::Light& L, const char* what) {
+  if (impl.rests[L.object])
+    throw Error(Error_kind::not_supported, std::string(what) + ": light '" + scene.objects[L.object].name +
+                                               "' rests on the receiving plane: its view from the plane is "
+                                               "unbounded (not supported; classify handles it)");
+}
+
 // The exact end points of an MPFI interval (dyadic rationals).
 std::array<Rational, 2> end_points(const Mp& v) {
   std::array<Rational, 2> out;
@@ -159,6 +195,8 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
                                                          const Vector_3& d, const Rational& r) const {
   if (d.z() <= 0) throw std::invalid_argument("local_visibility: the direction must point away from the plane");
   const Impl::Light& L = impl_->lights.at(light);
+  require_light_off_plane(*impl_, scene_, L, "local_visibility");
+  if (in_footprint(*impl_, x, y)) return Local::hidden;  // nothing reaches a footprint
   std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
   const Rational cx = d.x() / d.z(), cy = d.y() / d.z();
   const P2<Rational> corner[4] = {{cx - r, cy - r}, {cx + r, cy - r}, {cx + r, cy + r}, {cx - r, cy + r}};
@@ -167,6 +205,7 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
   P = hull(P);
   std::vector<std::vector<P2<Rational>>> fronts;
   bool occluded = false;
+  Frame<Rational> frame;
   // Occluders whose not-fully-lit region excludes (x, y) hide nothing of the light, so nothing of
   // this part of it either (the classifier's own filter).
   std::vector<const Impl::Pair*> near;
@@ -179,7 +218,7 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
   for (const Impl::Pair* prp : near) {
     const Impl::Pair& pr = *prp;
     if (sgn(sep_value(pr, x, y)) >= 0) continue;  // not in front of the light
-    std::vector<P2<Rational>> Q = projection(*impl_, scene_, pr.object, x, y);
+    std::vector<P2<Rational>> Q = image(*impl_, scene_, pr.object, x, y, frame, P);
     if (overlap(P, Q) != Overlap::interior) continue;
     occluded = true;
     if (Q.size() >= 3) fronts.push_back(std::move(Q));
@@ -190,12 +229,15 @@ View_classifier::Local View_classifier::local_visibility(int light, const Ration
 
 View_classifier::Light_view View_classifier::light_view(int light, const Rational& x, const Rational& y) const {
   Light_view out;
-  out.label = classify_light(light, x, y);
   const Impl::Light& L = impl_->lights.at(light);
+  require_light_off_plane(*impl_, scene_, L, "light_view");
+  out.label = classify_light(light, x, y);
+  if (in_footprint(*impl_, x, y)) return out;  // umbra, and nothing of the light reaches q
   const std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
   out.light = image_points(P);
   if (out.label == Label::full || out.label == Label::penumbra_full) return out;
-  for (const auto& Q : front_projections(*impl_, scene_, L, candidates_at(L, x, y), P, x, y))
+  Frame<Rational> frame;
+  for (const auto& Q : front_projections(*impl_, scene_, L, candidates_at(L, x, y), P, x, y, frame))
     out.fronts.push_back(image_points(Q));
   return out;
 }
@@ -203,9 +245,10 @@ View_classifier::Light_view View_classifier::light_view(int light, const Rationa
 View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const Rational& x, const Rational& y,
                                                                 Tier start) const {
   Visible_pieces out;
-  out.label = classify_light(light, x, y);
-  if (out.label == Label::umbra) return out;
   const Impl::Light& L = impl_->lights.at(light);
+  require_light_off_plane(*impl_, scene_, L, "visible_pieces");
+  out.label = classify_light(light, x, y);
+  if (out.label == Label::umbra) return out;  // footprints included
   const bool partial = out.label == Label::penumbra;
   const std::vector<Candidate> cands = partial ? candidates_at(L, x, y) : std::vector<Candidate>{};
   if (start == Tier::double_interval) {
@@ -215,9 +258,10 @@ View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const
         const Interval ix = to_interval(x), iy = to_interval(y);
         CGAL::Protect_FPU_rounding<true> guard;
         std::vector<P2<Interval>> P = projection(*impl_, scene_, L.object, ix, iy);
+        Frame<Interval> frame;
         if (dim(P) < 2) return out;  // edge-on: no area
         if (partial)
-          pcs = subtract(P, front_projections(*impl_, scene_, L, cands, P, ix, iy));
+          pcs = subtract(P, front_projections(*impl_, scene_, L, cands, P, ix, iy, frame));
         else
           pcs.push_back(std::move(P));
       }
@@ -235,10 +279,11 @@ View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const
     try {
       const Mp mx(x), my(y);
       std::vector<P2<Mp>> P = projection(*impl_, scene_, L.object, mx, my);
+      Frame<Mp> frame;
       if (dim(P) < 2) return out;
       std::vector<std::vector<P2<Mp>>> pcs;
       if (partial)
-        pcs = subtract(P, front_projections(*impl_, scene_, L, cands, P, mx, my));
+        pcs = subtract(P, front_projections(*impl_, scene_, L, cands, P, mx, my, frame));
       else
         pcs.push_back(std::move(P));
       for (const auto& pc : pcs) {
@@ -259,7 +304,8 @@ View_classifier::Visible_pieces View_classifier::visible_pieces(int light, const
   std::vector<P2<Rational>> P = projection(*impl_, scene_, L.object, x, y);
   if (dim(P) < 2) return out;
   if (partial) {
-    for (const auto& pc : subtract(P, front_projections(*impl_, scene_, L, cands, P, x, y)))
+    Frame<Rational> frame;
+    for (const auto& pc : subtract(P, front_projections(*impl_, scene_, L, cands, P, x, y, frame)))
       out.pieces.push_back(image_points(pc));
   } else {
     out.pieces.push_back(image_points(P));

@@ -156,11 +156,15 @@ std::vector<Contact> validate_scene(const Scene& scene) {
       else if (p.z() == 0) ++on;
     }
     const int n = static_cast<int>(o.shape.vertices.size());
-    if (below == n)
+    if (on == n)
+      throw Scene_error(where(o) + ": lies in the receiving plane (all " + std::to_string(n) +
+                        " vertices on it; an object may rest on the plane, with vertices above it, but not lie in it)");
+    if (below + on == n)
       throw Scene_error(where(o) + ": lies on the wrong side of the receiving plane (objects must be on the side of u x v)");
-    if (below > 0 || on > 0)
-      throw Scene_error(where(o) + ": touches or crosses the receiving plane (" + std::to_string(below) +
-                        " vertices below it, " + std::to_string(on) + " on it)");
+    if (below > 0)
+      throw Scene_error(where(o) + ": crosses the receiving plane (" + std::to_string(below) + " vertices below it, " +
+                        std::to_string(n - below - on) + " above it)");
+    // Vertices on the plane and none below: the object rests on it (resting_objects).
   }
   // Pairwise disjoint relative interiors, exactly; pairs whose bounding boxes (outward-rounded,
   // so they enclose the exact objects) are strictly apart on some axis are disjoint without a
@@ -203,8 +207,37 @@ std::vector<Contact> validate_scene(const Scene& scene) {
   return contacts;
 }
 
+std::vector<int> resting_objects(const Scene& scene) {
+  std::vector<int> out;
+  for (int i = 0; i < static_cast<int>(scene.objects.size()); ++i)
+    for (const Point_3& p : scene.objects[i].shape.vertices)
+      if (p.z() == 0) {
+        out.push_back(i);
+        break;
+      }
+  return out;
+}
+
+std::string footprint_kind(const Scene_object& o) {
+  int on = 0;
+  for (const Point_3& p : o.shape.vertices)
+    if (p.z() == 0) ++on;
+  return on == 0 ? "" : on == 1 ? "a vertex" : on == 2 ? "an edge" : "a face";
+}
+
+void require_no_resting(const Scene& scene, const std::string& what) {
+  const std::vector<int> r = resting_objects(scene);
+  if (r.empty()) return;
+  const std::string file = scene.source.empty() ? std::string("scene") : scene.source;
+  throw Error(Error_kind::not_supported,
+              file + ": object '" + scene.objects[r.front()].name + "' rests on the receiving plane (" +
+                  std::to_string(r.size()) + " resting object" + (r.size() == 1 ? "" : "s") + "): " + what +
+                  " of objects resting on the receiving plane: not supported yet (penumbra classify and raster handle "
+                  "them)");
+}
+
 void require_no_contacts(const Scene& scene, const std::string& what) {
-  if (scene.contacts.empty()) return;
+  if (scene.contacts.empty()) return require_no_resting(scene, what);
   const Contact& c = scene.contacts.front();
   const std::string file = scene.source.empty() ? std::string("scene") : scene.source;
   throw Error(Error_kind::not_supported,

@@ -568,6 +568,7 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
                                " points are not in convex position (inside the hull, on a face or an edge, or repeated); using their convex hull");
   }
   scene.contacts = validate_scene(scene);
+  scene.resting = resting_objects(scene);
   return scene;
 }
 

@@ -130,7 +130,8 @@ void try_plane(const Impl& impl, int light, int occ, int vobj, int vi, int eobj,
 template <class NT>
 Label view_test(const Impl& impl, const Scene& scene, const Impl::Light& L, const std::vector<Candidate>& cands,
                 const NT& qx, const NT& qy) {
-  const std::vector<P2<NT>> P = projection(impl, scene, L.object, qx, qy);
+  Frame<NT> frame;
+  const std::vector<P2<NT>> P = light_image(impl, scene, L.object, qx, qy, frame);
   std::vector<std::vector<P2<NT>>> fronts;
   bool occluded = false, touching = false;
   for (const Candidate& c : cands) {
@@ -139,7 +140,7 @@ Label view_test(const Impl& impl, const Scene& scene, const Impl::Light& L, cons
     // (possible only for a weak plane: the two touch) the projections meet at most in
     // boundary points: `overlap` says none or touch.
     if (c.status == Region_status::boundary && sgn(sep_value(pr, qx, qy)) > 0) continue;
-    std::vector<P2<NT>> Q = projection(impl, scene, pr.object, qx, qy);
+    std::vector<P2<NT>> Q = image(impl, scene, pr.object, qx, qy, frame, P);
     bool counts = c.status == Region_status::inside;
     if (!counts) {
       const Overlap ov = overlap(P, Q);
@@ -221,6 +222,28 @@ View_classifier::View_classifier(const Scene& scene) : scene_(scene), lights_(sc
       impl_->neighbours[o][e.v1].push_back(e.v0);
     }
   }
+  // Objects resting on the plane and their footprints (docs/classifier.md).
+  impl_->rests.assign(k, 0);
+  for (int o = 0; o < k; ++o) {
+    std::vector<P2<Rational>> on;
+    for (const Point_3& p : scene.objects[o].shape.vertices)
+      if (CGAL::is_zero(p.z())) on.push_back({p.x(), p.y()});
+    if (on.empty()) continue;
+    impl_->rests[o] = 1;
+    Impl::Footprint fp;
+    fp.object = o;
+    fp.ring = hull(std::move(on));
+    fp.lo[0] = fp.lo[1] = std::numeric_limits<double>::infinity();
+    fp.hi[0] = fp.hi[1] = -std::numeric_limits<double>::infinity();
+    for (const P2<Rational>& p : fp.ring) {
+      const auto ix = CGAL::to_interval(p.x), iy = CGAL::to_interval(p.y);
+      fp.lo[0] = std::min(fp.lo[0], ix.first);
+      fp.hi[0] = std::max(fp.hi[0], ix.second);
+      fp.lo[1] = std::min(fp.lo[1], iy.first);
+      fp.hi[1] = std::max(fp.hi[1], iy.second);
+    }
+    impl_->footprints.push_back(std::move(fp));
+  }
   impl_->twins.resize(k);
   for (int o = 0; o < k; ++o) {
     const auto& V = scene.objects[o].shape.vertices;
@@ -293,6 +316,8 @@ std::size_t View_classifier::region_half_planes() const {
 
 Label View_classifier::classify_light(int light, const Rational& x, const Rational& y) const {
   const Impl::Light& L = impl_->lights.at(light);
+  // The footprint rule: a point of an object resting on the plane receives no light.
+  if (in_footprint(*impl_, x, y)) return Label::umbra;
   const Interval ix = to_interval(x), iy = to_interval(y);
   CGAL::Protect_FPU_rounding<true> guard;  // interval arithmetic needs rounding towards +infinity
   std::vector<Candidate> cands;

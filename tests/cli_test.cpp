@@ -63,6 +63,52 @@ TEST(Cli, TouchingObjects) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/ref.png"));
 }
 
+// Objects resting on the plane: check lists them, classify labels them (the footprint rule; the
+// scene's comment derives the labels), raster draws them, skeleton and shadows refuse them as
+// "not supported" (status 2, no output file).
+TEST(Cli, RestingObjects) {
+  const std::string scene = data("resting/cube_small_light.json");
+  const auto c = run_cli("check " + scene);
+  EXPECT_EQ(c.status, 0) << c.err;
+  EXPECT_NE(c.out.find("resting: 'cube' rests on the receiving plane by a face"), std::string::npos) << c.out;
+  const auto k = run_cli("classify " + scene, "1/2 1/2\n1 1/2\n-3/5 1/2\n-2/3 1/2\n20 20\n");
+  EXPECT_EQ(k.status, 0) << k.err;
+  EXPECT_EQ(k.out,
+            "1/2 1/2 umbra L=umbra\n1 1/2 umbra L=umbra\n-3/5 1/2 penumbra L=penumbra\n"
+            "-2/3 1/2 penumbra/full L=penumbra/full\n20 20 full L=full\n");
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto s = run_cli("shadows " + scene + " -o " + dir + "/result.json");
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.err.find("object 'cube' rests on the receiving plane"), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("shadows of objects resting on the receiving plane: not supported yet"), std::string::npos)
+      << s.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/result.json"));
+  const auto sk = run_cli("skeleton " + scene + " -o " + dir + "/skeleton.json");
+  EXPECT_EQ(sk.status, 2);
+  EXPECT_NE(sk.err.find("the skeleton of objects resting on the receiving plane: not supported yet"),
+            std::string::npos)
+      << sk.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/skeleton.json"));
+  const auto bf = run_cli("skeleton --brute-force " + scene + " -o " + dir + "/skeleton.json");
+  EXPECT_EQ(bf.status, 2) << bf.err;
+  const auto r = run_cli("raster " + scene + " --window -2 -2 3 3 --size 8 -o " + dir + "/ref.png");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ref.png"));
+  // A resting light: check names it, classify works.
+  const std::string lamp = data("resting/floor_lamp.json");
+  const auto cl = run_cli("check " + lamp);
+  EXPECT_EQ(cl.status, 0) << cl.err;
+  EXPECT_NE(cl.out.find("resting: 'lamp' rests on the receiving plane by a face"), std::string::npos) << cl.out;
+  EXPECT_NE(cl.out.find("resting: 'wall' rests on the receiving plane by a face"), std::string::npos) << cl.out;
+  const auto kl = run_cli("classify " + lamp, "1/2 1/2\n4 0\n4 11\n4 20\n");
+  EXPECT_EQ(kl.status, 0) << kl.err;
+  EXPECT_EQ(kl.out, "1/2 1/2 umbra lamp=umbra\n4 0 umbra lamp=umbra\n4 11 penumbra lamp=penumbra\n4 20 full lamp=full\n");
+  // The table touches and rests: the first refusal names the contact.
+  const auto st = run_cli("shadows " + data("degenerate/table.json") + " -o " + dir + "/result.json");
+  EXPECT_EQ(st.status, 2);
+  EXPECT_NE(st.err.find("not supported yet"), std::string::npos) << st.err;
+}
+
 TEST(Cli, EveryInvalidFileIsRejectedWithStatus2) {
   for (const auto& e : std::filesystem::directory_iterator(data("invalid"))) {
     const auto r = run_cli("check " + e.path().string());

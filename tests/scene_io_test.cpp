@@ -120,12 +120,60 @@ TEST(SceneIo, IntersectingObjects) {
              {"overlapping_coplanar.json:5: object 'A'", "overlapping_coplanar.json:6: object 'B'", "intersect"});
 }
 TEST(SceneIo, CrossingThePlane) {
-  expect_all(error_of("crossing_plane.json"), {"crossing_plane.json:5: object 'O'", "crosses the receiving plane"});
+  expect_all(error_of("crossing_plane.json"),
+             {"crossing_plane.json:5: object 'O'", "crosses the receiving plane (1 vertices below it, 2 above it)"});
+  // Vertices below, on and above the plane: it crosses too (resting needs none below).
+  expect_all(error_of("crossing_resting.json"),
+             {"crossing_resting.json:5: object 'O'", "crosses the receiving plane (1 vertices below it, 1 above it)"});
 }
-TEST(SceneIo, TouchingThePlane) {
-  expect_all(error_of("touching_plane.json"), {"touching_plane.json:5: object 'O'", "touches or crosses", "1 on it"});
+TEST(SceneIo, LyingInThePlane) {
+  expect_all(error_of("in_plane.json"), {"in_plane.json:5: object 'O'", "lies in the receiving plane", "all 3 vertices on it"});
 }
-TEST(SceneIo, WrongSide) { expect_all(error_of("wrong_side.json"), {"wrong_side.json:5: object 'O'", "wrong side"}); }
+// Objects with vertices on the plane and none below rest on it: valid, listed in Scene::resting.
+TEST(SceneIo, RestingObjectsAreValidAndListed) {
+  const auto names = [](const Scene& s) {
+    std::vector<std::string> out;
+    for (int r : s.resting) out.push_back(s.objects[r].name);
+    return out;
+  };
+  const Scene v = read_scene(data("resting/triangle_on_vertex.json"));
+  EXPECT_EQ(names(v), (std::vector<std::string>{"O"}));
+  EXPECT_EQ(footprint_kind(v.objects[v.find("O")]), "a vertex");
+  const Scene e = read_scene(data("degenerate/on_floor_edge.json"));
+  EXPECT_EQ(names(e), (std::vector<std::string>{"prism"}));
+  EXPECT_EQ(footprint_kind(e.objects[e.find("prism")]), "an edge");
+  EXPECT_EQ(footprint_kind(e.objects[e.find("L")]), "");
+  const Scene t = read_scene(data("degenerate/table.json"));
+  EXPECT_EQ(names(t), (std::vector<std::string>{"leg0", "leg1", "leg2", "leg3"}));
+  EXPECT_EQ(footprint_kind(t.objects[t.find("leg2")]), "a face");
+  EXPECT_EQ(t.contacts.size(), 4u);  // the top touches each leg: touching and resting
+  // A resting light.
+  const Scene l = read_scene(data("resting/floor_lamp.json"));
+  EXPECT_EQ(names(l), (std::vector<std::string>{"lamp", "wall"}));
+  EXPECT_TRUE(read_scene(data("single_occluder.json")).resting.empty());
+  EXPECT_EQ(resting_objects(t), t.resting);
+}
+// Skeleton and shadows refuse resting objects as not supported (the check runs from the
+// vertices, so a scene edited by hand is refused too).
+TEST(SceneIo, RestingObjectsAreNotSupportedByShadows) {
+  Scene s = read_scene(data("resting/cube_small_light.json"));
+  try {
+    require_no_contacts(s, "shadows");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), Error_kind::not_supported);
+    expect_all(e.what(), {"object 'cube' rests on the receiving plane (1 resting object)",
+                          "shadows of objects resting on the receiving plane: not supported yet"});
+  }
+  s.resting.clear();
+  EXPECT_THROW(require_no_resting(s, "the skeleton"), Error);
+  EXPECT_NO_THROW(require_no_contacts(read_scene(data("single_occluder.json")), "shadows"));
+}
+TEST(SceneIo, WrongSide) {
+  expect_all(error_of("wrong_side.json"), {"wrong_side.json:5: object 'O'", "wrong side"});
+  // Every vertex below or on the plane, some on it: the wrong side too.
+  expect_all(error_of("below_touching.json"), {"below_touching.json:5: object 'O'", "wrong side"});
+}
 TEST(SceneIo, NoLight) { expect_all(error_of("no_light.json"), {"no_light.json", "no light"}); }
 TEST(SceneIo, UnknownKey) {
   expect_all(error_of("unknown_key.json"), {"unknown_key.json:5:", "object 'O'", "unknown key \"vertexes\""});

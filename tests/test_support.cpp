@@ -127,9 +127,28 @@ bool segment_hits(const Point_3& q, const Point_3& l, const std::vector<std::pai
 
 }  // namespace
 
+bool in_some_object(const Scene& scene, const Rational& x, const Rational& y) {
+  const Point_3 q(x, y, 0);
+  for (const Scene_object& o : scene.objects) {
+    bool in = true;
+    for (const auto& [n, c] : inequalities(o.shape))
+      if (n * (q - CGAL::ORIGIN) + c > 0) {
+        in = false;
+        break;
+      }
+    if (in) return true;
+  }
+  return false;
+}
+
 Brute_result brute_force(const Scene& scene, int light, const Rational& x, const Rational& y, int samples,
                          std::mt19937& rng) {
   const Point_3 q(x, y, 0);
+  if (in_some_object(scene, x, y)) {  // the footprint rule
+    Brute_result r;
+    r.footprint = true;
+    return r;
+  }
   const Polytope& L = scene.objects[light].shape;
   std::vector<std::vector<std::pair<Vector_3, Rational>>> others;
   std::vector<const Polytope*> shapes;
@@ -179,6 +198,7 @@ Brute_result brute_force(const Scene& scene, int light, const Rational& x, const
 }
 
 bool consistent(Label l, const Brute_result& b) {
+  if (b.footprint) return l == Label::umbra;
   if (b.meets > 0 && l == Label::full) return false;
   if (b.blocked > 0 && l == Label::penumbra_full) return false;
   if (b.meets < b.samples && l == Label::umbra) return false;

@@ -26,10 +26,19 @@ Generator_options generator_options(Scene_family family, int k, int p, std::uint
 // docs/classifier.md (it meets the interior of a solid or the relative interior of a flat
 // polygon; a segment that only touches boundaries, e.g. through the common edge of two
 // touching squares, is not blocked).
+//
+// Objects resting on the plane (docs/classifier.md, the footprint rule): when q lies in an object
+// (closed; for q on the plane that is its footprint O n Pi, boundary included) `footprint` is set
+// and no segment is tested: q receives no light, only umbra is consistent. Otherwise q is in no
+// object, and the same two tests decide, unchanged: a segment from q rises into z > 0 at once
+// (or runs along the plane to a point of a resting light's footprint), and meets a resting object
+// like any other; sliding along its footprint face or grazing its edges on the plane touches the
+// closed object without meeting its interior (not blocked), like any contact of the blocking rule.
 struct Brute_result {
   int samples = 0;
   int meets = 0;    // segments meeting another object (closed sets)
   int blocked = 0;  // segments blocked (interiors; an open condition): blocked <= meets
+  bool footprint = false;  // q lies in an object resting on the plane (then samples = 0)
 };
 Brute_result brute_force(const Scene& scene, int light_object, const Rational& x, const Rational& y, int samples,
                          std::mt19937& rng);
@@ -46,11 +55,16 @@ bool segment_blocked(const Polytope& P, const Point_3& a, const Point_3& b);
 
 // Whether a label is consistent with a brute-force result: a sample meeting an object rules
 // out full; a blocked sample (an open set of the light hidden) rules out full and
-// penumbra/full; a sample meeting nothing (an open set seen) rules out umbra.
+// penumbra/full; a sample meeting nothing (an open set seen) rules out umbra; a point of a
+// footprint must be umbra.
 bool consistent(Label l, const Brute_result& b);
 
 // Both witnesses: some sample blocked and some sample free: the label must be penumbra.
-inline bool both_witnesses(const Brute_result& b) { return b.blocked > 0 && b.meets < b.samples; }
+inline bool both_witnesses(const Brute_result& b) { return !b.footprint && b.blocked > 0 && b.meets < b.samples; }
+
+// Whether the point (x, y) of the plane lies in some object of the scene (closed): for a resting
+// object, in its footprint (exact, from the objects' inequalities).
+bool in_some_object(const Scene& scene, const Rational& x, const Rational& y);
 
 // Runs the penumbra binary with arguments; returns the exit status and captures output.
 struct Run {

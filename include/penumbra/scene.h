@@ -12,7 +12,11 @@
 //   - every vertex coordinate, in the canonical frame, is 0 or within the magnitude range
 //     [limits::min_coordinate, limits::max_coordinate] (the reader checks the world coordinates
 //     and the plane's frame too);
-//   - every vertex of every object has z > 0 (no object touches or crosses Pi);
+//   - every vertex of every object has z >= 0, and every object has a vertex with z > 0: no
+//     object crosses Pi or lies in it. An object with vertices at z = 0 *rests* on Pi; its
+//     footprint O n Pi (a face, an edge or a vertex) is umbra for every light (docs/classifier.md).
+//     Resting objects are listed in Scene::resting; the classifier handles them, the skeleton and
+//     shadows do not yet (require_no_contacts refuses them too);
 //   - objects have pairwise disjoint relative interiors: two objects may touch (share a face,
 //     an edge, a vertex or part of one; separation.h), never overlap. Touching pairs are
 //     listed in Scene::contacts. The classifier handles them (docs/classifier.md, the blocking
@@ -60,6 +64,7 @@ struct Scene {
   std::vector<Scene_object> objects;
   std::vector<std::string> warnings;  // non-fatal remarks made while reading (convex position ...)
   std::vector<Contact> contacts;      // touching pairs, sorted; set from validate_scene's result
+  std::vector<int> resting;           // objects resting on Pi (indices, increasing); set from resting_objects
 
   std::vector<int> light_indices() const;
   int find(const std::string& name) const;  // index of the object called `name`, or -1
@@ -81,9 +86,21 @@ class Scene_error : public Error {
 // (the readers and generate_scene store them in Scene::contacts).
 std::vector<Contact> validate_scene(const Scene& scene);
 
+// The objects of a valid scene that rest on Pi (a vertex at z = 0), in increasing order: computed
+// from the vertices (the readers and generate_scene store it in Scene::resting).
+std::vector<int> resting_objects(const Scene& scene);
+
+// "a face", "an edge" or "a vertex": what of object `o` lies on Pi (its footprint); "" when it
+// does not rest on Pi.
+std::string footprint_kind(const Scene_object& o);
+
 // Throws Error(not_supported) naming the first touching pair when scene.contacts is not
-// empty: `what` says what is not supported yet ("shadows", "the skeleton").
+// empty, else (require_no_resting) the first object resting on Pi: `what` says what is not
+// supported yet ("shadows", "the skeleton").
 void require_no_contacts(const Scene& scene, const std::string& what);
+// Throws Error(not_supported) naming the first object resting on Pi (from the vertices, not
+// from Scene::resting, so that a scene edited by hand is refused too).
+void require_no_resting(const Scene& scene, const std::string& what);
 
 // Empty when x is 0 or min_coordinate <= |x| <= max_coordinate (limits.h; the bounds are the
 // exact decimals 10^k they are written as), otherwise the problem in words, with the bound.

@@ -11,6 +11,9 @@
 // boundary are labelled umbra (the umbra is closed); they are not singled out.
 // Combined over lights: umbra iff umbra for every light, full iff full for every light,
 // penumbra_full iff every light is full or penumbra_full and one is penumbra_full, else penumbra.
+// Touching objects follow the blocking rule; a point of the footprint of an object resting on
+// the plane is umbra for every light (docs/classifier.md), and such objects (lights too) are
+// projected homogeneously (their vertices on the plane are points at infinity).
 //
 // Exactness: every decision is an exact sign. Each query runs first in interval arithmetic; if
 // any comparison is uncertain it reruns in rationals. Precomputed per (light, occluder): the
@@ -81,14 +84,18 @@ class View_classifier {
     Label label = Label::full;  // classify_light(light, x, y)
     // proj(L): the strictly convex hull of the projected vertices, counter-clockwise (the outline
     // of a solid light, the polygon of a flat one; a segment or a point when q sees it edge-on).
+    // Empty when q lies in the footprint of an object resting on the plane (no light reaches q).
     std::vector<Image_point> light;
     // The projections (strictly convex, counter-clockwise, at least 3 vertices) of the objects in
     // front of L at q (q strictly on the object's side of the pair's separating plane, the
     // classifier's test) whose not-fully-lit region contains q and whose projection meets the
     // interior of proj(L): the only ones that can hide area of L. Other lights are among them.
+    // The projection of an object resting on the plane is unbounded: it is given clipped to a
+    // triangle containing proj(L) in its interior (the same part of proj(L)).
     std::vector<std::vector<Image_point>> fronts;
   };
-  // Exact (rationals throughout). Thread-safe.
+  // Exact (rationals throughout). Thread-safe. light_view, visible_pieces and local_visibility
+  // throw Error (not_supported) for a light resting on the plane (its image is unbounded).
   Light_view light_view(int light, const Rational& x, const Rational& y) const;
 
   // The visible part of proj(L), proj(L) minus the union of the fronts, as interior-disjoint

@@ -178,6 +178,12 @@ NB_MODULE(penumbra, m) {
             return out;
           }, "The touching pairs of objects, as (name, name) in file order (classify handles them; shadows and "
              "skeleton raise ValueError).")
+      .def_prop_ro("resting", [](const Py_scene& s) {
+            std::vector<std::string> out;
+            for (int r : s.scene.resting) out.push_back(s.scene.objects[r].name);
+            return out;
+          }, "The objects resting on the receiving plane (a face, an edge or a vertex on it), in file order: their "
+             "footprints are umbra for every light (classify handles them; shadows and skeleton raise ValueError).")
       .def("to_json", [](const Py_scene& s) { return penumbra::scene_to_json(s.scene); },
            "The scene in penumbra's JSON format (docs/scene-format.md), exact rationals as strings.")
       .def("classify", &classify, "x"_a, "y"_a,

@@ -177,6 +177,25 @@ class ShadowsTest(unittest.TestCase):
             scene.skeleton()
         self.assertEqual(penumbra.read_scene(data("single_occluder.json")).contacts, [])
 
+    def test_resting_objects(self):
+        # A unit cube on the floor under a small light (the scene's comment derives the labels):
+        # listed as resting, its footprint is umbra; shadows and skeleton are not supported yet.
+        scene = penumbra.read_scene(data(os.path.join("resting", "cube_small_light.json")))
+        self.assertEqual(scene.resting, ["cube"])
+        self.assertEqual(scene.contacts, [])
+        self.assertEqual(scene.classify("1/2", "1/2")["*"], "umbra")
+        self.assertEqual(scene.classify(1, "1/2")["L"], "umbra")
+        self.assertEqual(scene.classify("-3/5", "1/2")["L"], "penumbra")
+        self.assertEqual(scene.classify("101/100", "1/2")["L"], "full")
+        with self.assertRaises(ValueError) as e:
+            scene.shadows()
+        self.assertIn("rests on the receiving plane", str(e.exception))
+        with self.assertRaises(ValueError):
+            scene.skeleton()
+        table = penumbra.read_scene(data(os.path.join("degenerate", "table.json")))
+        self.assertEqual(table.resting, ["leg0", "leg1", "leg2", "leg3"])
+        self.assertEqual(penumbra.read_scene(data("single_occluder.json")).resting, [])
+
     def test_scene_out_of_general_position_names_the_cause(self):
         # boxes.json: coplanar edges of two boxes; refused like `penumbra shadows` does, naming
         # what the skeleton skipped and the first defect of general position.
