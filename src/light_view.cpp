@@ -134,25 +134,10 @@ std::vector<std::vector<P2<NT>>> front_projections(const Impl& impl, const Scene
 }
 
 // P (a convex polygon with area) minus the union of the convex polygons Qs: interior-disjoint
-// convex polygons with area (the pieces of P outside each Q in turn, as in `covered`).
+// convex polygons with area (view_detail::pieces_outside, the pieces `covered` tests for).
 template <class NT>
 std::vector<std::vector<P2<NT>>> subtract(const std::vector<P2<NT>>& P, const std::vector<std::vector<P2<NT>>>& Qs) {
-  std::vector<std::vector<P2<NT>>> pieces{P}, next;
-  for (const auto& Q : Qs) {
-    next.clear();
-    for (const auto& A : pieces) {
-      std::vector<P2<NT>> rest = A;
-      for (auto [i, j] : sides(Q)) {
-        std::vector<P2<NT>> outside = clip(rest, Q[i], Q[j], -1);
-        if (dim(outside) == 2) next.push_back(std::move(outside));
-        rest = clip(rest, Q[i], Q[j], +1);
-        if (dim(rest) < 2) break;
-      }
-    }
-    pieces.swap(next);
-    if (pieces.empty()) break;
-  }
-  return pieces;
+  return pieces_outside(P, Qs, 2);
 }
 
 std::vector<Candidate> candidates_at(const Impl::Light& L, const Rational& x, const Rational& y) {

@@ -201,6 +201,30 @@ std::vector<P2<NT>> clip(const std::vector<P2<NT>>& poly, const P2<NT>& a, const
   return out;
 }
 
+// P minus the union of the convex polygons Qs, as interior-disjoint convex pieces of dimension at
+// least min_dim (the pieces of P outside each Q in turn: for each side of Q, the part of the
+// current piece beyond it, then the rest inside it). Exact in NT; the pieces' order is fixed.
+template <class NT>
+std::vector<std::vector<P2<NT>>> pieces_outside(const std::vector<P2<NT>>& P, const std::vector<std::vector<P2<NT>>>& Qs,
+                                                int min_dim) {
+  std::vector<std::vector<P2<NT>>> pieces{P}, next;
+  for (const auto& Q : Qs) {
+    next.clear();
+    for (const auto& A : pieces) {
+      std::vector<P2<NT>> rest = A;
+      for (auto [i, j] : sides(Q)) {
+        std::vector<P2<NT>> outside = clip(rest, Q[i], Q[j], -1);
+        if (dim(outside) >= min_dim) next.push_back(std::move(outside));
+        rest = clip(rest, Q[i], Q[j], +1);
+        if (dim(rest) < min_dim) break;
+      }
+    }
+    pieces.swap(next);
+    if (pieces.empty()) break;
+  }
+  return pieces;
+}
+
 // Whether the convex set P is covered by the union of the convex polygons Qs (closed sets):
 // P minus the union has no piece of P's own dimension.
 template <class NT>
@@ -226,22 +250,7 @@ bool covered(const std::vector<P2<NT>>& P, const std::vector<std::vector<P2<NT>>
     }
     if (outside_all) return false;
   }
-  std::vector<std::vector<P2<NT>>> pieces{P}, next;
-  for (const auto& Q : Qs) {
-    next.clear();
-    for (const auto& A : pieces) {
-      std::vector<P2<NT>> rest = A;
-      for (auto [i, j] : sides(Q)) {
-        std::vector<P2<NT>> outside = clip(rest, Q[i], Q[j], -1);
-        if (dim(outside) >= dP) next.push_back(std::move(outside));
-        rest = clip(rest, Q[i], Q[j], +1);
-        if (dim(rest) < dP) break;
-      }
-    }
-    pieces.swap(next);
-    if (pieces.empty()) return true;
-  }
-  return false;
+  return pieces_outside(P, Qs, dP).empty();
 }
 
 // ---------------------------------------------------------------------------------------------
