@@ -152,6 +152,11 @@ if(PENUMBRA_BUILD_TESTS)
       add_test(NAME python_sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh test_sweep.py dask.distributed)
       set_tests_properties(python_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT
         "PENUMBRA_BINARY=$<TARGET_FILE:penumbra>")
+      # The paper's Figures 4 and 5 (python/paper_figures.py --quick) against Mitsuba 3.
+      add_test(NAME python_figures COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh test_figures.py
+               matplotlib numpy scipy PIL mitsuba)
+      set_tests_properties(python_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT
+        "PENUMBRA_BINARY=$<TARGET_FILE:penumbra>")
     endif()
   endif()
   if(PENUMBRA_PYTHON_MODULE)

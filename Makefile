@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEB_PACKAGES := cmake g++ make libcgal-dev libgmp-dev libmpfr-dev libboost-dev libpng-dev \
                 nlohmann-json3-dev libgtest-dev ccache libmpfi-dev libopenexr-dev
 
-.PHONY: all deps configure build demo test bench plots experiments clean test-sanitize fuzz fuzz-build fuzz-regressions deps-fuzz
+.PHONY: all deps configure build demo test bench plots experiments figures clean test-sanitize fuzz fuzz-build fuzz-regressions deps-fuzz
 
 all: build
 
@@ -56,6 +56,11 @@ MAX_P ?= 16
 EXPERIMENTS_DIR ?= docs/experiments
 EXPERIMENTS_FIGURES ?= docs/figures
 SWEEP_ARGS ?=
+# The paper's Figures 4 and 5 composed as in the paper (python/paper_figures.py; needs Mitsuba 3:
+# make deps installs it): docs/figures/figure4.{png,pdf,txt}, figure5.{png,pdf,txt}.
+figures: build
+	python3 python/paper_figures.py --penumbra $(BUILD)/penumbra --out docs/figures --work $(BUILD)/paper-figures
+
 experiments: build
 	python3 -m pip install -q --break-system-packages -r python/requirements.txt || python3 -m pip install -q -r python/requirements.txt
 	mkdir -p $(EXPERIMENTS_DIR) $(EXPERIMENTS_FIGURES)

@@ -82,7 +82,8 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
 
   const View_classifier vc(scene);
   Shadow_options so;
-  so.window = o.window ? *o.window : default_window(vc);
+  std::vector<std::string> window_notes;
+  so.window = o.window ? *o.window : default_window(vc, &window_notes);
   validate_tolerance(o.tolerance, *so.window);
   so.tolerance = o.tolerance;
   so.light_rank = o.light_rank;
@@ -118,6 +119,7 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
                            : "; the self-check was off";
     res.warnings.push_back(std::move(w));
   }
+  for (std::string& n : window_notes) res.warnings.push_back(scene.source + ": note: " + n);
   res.timings.insert(res.timings.begin(), {"skeleton", t_skeleton});
   return res;
 }

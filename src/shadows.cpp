@@ -313,8 +313,14 @@ Plane_arrangement combine_stage(const Stage_context& c, const std::vector<Plane_
 
 }  // namespace
 
-Window default_window(const View_classifier& vc) {
+Window default_window(const View_classifier& vc, std::vector<std::string>* notes) {
   const Scene& scene = vc.scene();
+  // What the window frames: the occluders (objects that are not lights), the footprints of lights
+  // resting on the plane and the bounded parts of the not-fully-lit regions. A light's own
+  // position is not framed (a sun-like light far away would shrink the shadows to a dot); with no
+  // occluder at all, the lights are.
+  bool any_occluder = false;
+  for (const Scene_object& o : scene.objects) any_occluder = any_occluder || !o.light;
   bool any = false;
   Rational x0, y0, x1, y1;
   const auto grow = [&](const Rational& x, const Rational& y) {
@@ -330,7 +336,8 @@ Window default_window(const View_classifier& vc) {
     y1 = CGAL::max(y1, y);
   };
   for (const Scene_object& o : scene.objects)
-    for (const Point_3& p : o.shape.vertices) grow(p.x(), p.y());
+    for (const Point_3& p : o.shape.vertices)
+      if (!o.light || !any_occluder || p.z() == 0) grow(p.x(), p.y());
   if (!any) return Window{Rational(-1), Rational(-1), Rational(1), Rational(1)};
   // Bounded not-fully-lit regions: clip to a box far larger than the scene; a region reaching
   // the far box is unbounded there and only its other vertices count.
@@ -339,6 +346,7 @@ Window default_window(const View_classifier& vc) {
   // Each (light, occluder) pair on its own (exact clipping, on all cores), merged in order.
   const std::size_t nl = vc.lights().size(), no = scene.objects.size();
   std::vector<std::vector<std::pair<Rational, Rational>>> extra(nl * no);
+  std::vector<char> unbounded(nl * no, 0);
   detail::parallel_for(nl * no, [&](std::size_t k) {
     const int li = static_cast<int>(k / no), o = static_cast<int>(k % no);
     if (o == vc.lights()[li]) return;
@@ -347,11 +355,35 @@ Window default_window(const View_classifier& vc) {
     if (never) return;
     for (const auto& p : clip_to_half_planes(far, hp))
       if (p.x() != far.x0 && p.x() != far.x1 && p.y() != far.y0 && p.y() != far.y1) extra[k].emplace_back(p.x(), p.y());
+      else unbounded[k] = 1;
   });
   for (const auto& pts : extra)
     for (const auto& [x, y] : pts) grow(x, y);
   const Rational margin = CGAL::max(x1 - x0, y1 - y0) / 10 + Rational(1, 64);
-  return Window{floor_to(x0 - margin, 64), floor_to(y0 - margin, 64), ceil_to(x1 + margin, 64), ceil_to(y1 + margin, 64)};
+  const Window w{floor_to(x0 - margin, 64), floor_to(y0 - margin, 64), ceil_to(x1 + margin, 64), ceil_to(y1 + margin, 64)};
+  if (notes) {
+    const auto quoted = [&](int object) { return "'" + scene.objects[object].name + "'"; };
+    for (std::size_t li = 0; li < nl; ++li) {
+      const Scene_object& L = scene.objects[vc.lights()[li]];
+      bool inside = true;
+      for (const Point_3& p : L.shape.vertices) inside = inside && w.contains(p.x(), p.y());
+      if (!inside)
+        notes->push_back("the default window frames the occluders and their shadows: light " + quoted(vc.lights()[li]) +
+                         " lies (partly) outside it (give --window to include it)");
+      std::string open;
+      int n_open = 0;
+      for (std::size_t o = 0; o < no; ++o)
+        if (unbounded[li * no + o]) {
+          if (n_open < 3) open += (n_open ? ", " : "") + quoted(static_cast<int>(o));
+          ++n_open;
+        }
+      if (n_open > 0)
+        notes->push_back("the region not fully lit by light " + quoted(vc.lights()[li]) + " is unbounded behind " + open +
+                         (n_open > 3 ? " and " + std::to_string(n_open - 3) + " more" : "") +
+                         " (the light is not above them): the default window shows its part near the objects");
+    }
+  }
+  return w;
 }
 
 std::string inconsistency_message(const Scene& scene, const Skeleton& sk, const Inconsistent_shadows& e) {
@@ -369,7 +401,12 @@ std::string inconsistency_message(const Scene& scene, const Skeleton& sk, const 
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View_classifier& vc, const Shadow_options& opt) {
   require_no_contacts(scene, "shadows");
   Shadow_result res;
-  res.window = opt.window ? *opt.window : default_window(vc);
+  if (opt.window) res.window = *opt.window;
+  else {
+    std::vector<std::string> notes;
+    res.window = default_window(vc, &notes);
+    for (const std::string& n : notes) res.warnings.push_back(scene.source + ": note: " + n);
+  }
   const Window& w = res.window;
   if (!(w.x0 < w.x1) || !(w.y0 < w.y1))
     throw Error(Error_kind::bad_input, "shadows: the window is empty (x0 < x1 and y0 < y1 are needed)");

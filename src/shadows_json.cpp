@@ -177,6 +177,33 @@ std::string shadows_to_json(const Shadow_result& r) {
     s["boundary_curves"] = {{"umbra-penumbra", L.umbra_penumbra.size()}, {"penumbra-full", L.penumbra_full.size()}, {"umbra-full", L.umbra_full.size()}};
     layers.push_back(std::move(s));
   }
+  // With --curves (Shadow_options::keep_arrangement_curves): the edges of the unfiltered
+  // arrangements (a) and (b) of each light, as drawn by --svg / --png (docs/shadows.md).
+  bool kept = false;
+  for (const Shadow_layer& L : r.layers) kept = kept || !L.curves_a.empty() || !L.curves_b.empty();
+  if (kept) {
+    o.raw("],\n\"arrangements\":[");
+    first = true;
+    for (const Shadow_layer& L : r.layers)
+      for (const auto& [name, cs] : {std::pair{"a", &L.curves_a}, std::pair{"b", &L.curves_b}}) {
+        if (L.light == "*") continue;
+        o.raw(first ? "\n{\"light\":" : ",\n{\"light\":");
+        first = false;
+        o.str(L.light);
+        o.raw(",\"arrangement\":");
+        o.str(name);
+        o.raw(",\"edges\":[");
+        for (std::size_t i = 0; i < cs->size(); ++i) {
+          const Shadow_layer::Marked_curve& m = (*cs)[i];
+          o.raw(i ? ",\n{\"lit_side\":" : "\n{\"lit_side\":");
+          o.raw(m.lit_side > 0 ? "\"+\"" : m.lit_side < 0 ? "\"-\"" : "null");
+          o.raw(",\"polyline\":");
+          o.points(m.polyline, false);
+          o.raw("}");
+        }
+        o.raw("]}");
+      }
+  }
   nlohmann::json timings = nlohmann::json::object();
   for (const auto& [name, s] : r.timings) timings[name] = s;
   const nlohmann::json stats = {{"skeleton_nodes", r.skeleton_nodes}, {"skeleton_arcs", r.skeleton_arcs},

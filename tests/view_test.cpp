@@ -348,6 +348,34 @@ TEST(ViewResting, DefaultWindowContainsTheFootprints) {
   }
 }
 
+// The default window frames the occluders and their shadows, not a far light's own position
+// (tests/data/far_sun.json: the sun is 1.4e6 away, the shadow about 5 units from the occluder),
+// and says what it leaves out; with lights only, it frames the lights.
+TEST(DefaultWindow, FramesTheShadowsNotAFarLight) {
+  const Scene s = load("far_sun.json");
+  const View_classifier vc(s);
+  std::vector<std::string> notes;
+  const Window w = default_window(vc, &notes);
+  EXPECT_LT(CGAL::to_double(w.x1 - w.x0), 50) << "the window spans the far light";
+  EXPECT_LT(CGAL::to_double(w.y1 - w.y0), 50);
+  for (const Point_3& p : s.objects[1].shape.vertices) EXPECT_TRUE(w.contains(p.x(), p.y()));
+  for (const Point_3& p : s.objects[0].shape.vertices) EXPECT_FALSE(w.contains(p.x(), p.y()));
+  // The shadow of the occluder's centroid (derived in the scene's comment) is umbra and framed.
+  const Point_3 c(1, Rational(4, 3), Rational(11, 2)), l(Rational(3000002, 3), Rational(2, 3), Rational(3000014, 3));
+  const Rational t = c.z() / (l.z() - c.z());
+  const Rational sx = c.x() - t * (l.x() - c.x()), sy = c.y() - t * (l.y() - c.y());
+  EXPECT_TRUE(w.contains(sx, sy));
+  EXPECT_EQ(vc.classify_light(0, sx, sy), Label::umbra);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("light 'sun' lies (partly) outside it"), std::string::npos) << notes[0];
+  // Without the occluder, the window frames the light.
+  Scene alone = s;
+  alone.objects.pop_back();
+  const View_classifier va(alone);
+  const Window wa = default_window(va);
+  for (const Point_3& p : alone.objects[0].shape.vertices) EXPECT_TRUE(wa.contains(p.x(), p.y()));
+}
+
 // What is seen of a light past a resting occluder, and the refusals for a resting light.
 TEST(ViewResting, LightViewAndVisiblePieces) {
   {

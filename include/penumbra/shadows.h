@@ -117,9 +117,14 @@ struct Shadow_result {
   double gain3_b() const;
 };
 
-// A window containing every object's orthogonal projection and every bounded region that is not
-// fully lit, with a margin of 10 % on each side, rounded outward to multiples of 1/64.
-Window default_window(const View_classifier& classifier);
+// A window containing the orthogonal projection of every object that is not a light (of every
+// light too when there is no other object; of a resting light's footprint), and every bounded part
+// of a region that is not fully lit, with a margin of 10 % on each side, rounded outward to
+// multiples of 1/64. A light's own position is not framed: a sun-like light far away would shrink
+// the shadows to a dot. `notes`, when given, receives a sentence for each light lying (partly)
+// outside the window and each light whose not-fully-lit region is unbounded (the window then
+// shows the part near the objects).
+Window default_window(const View_classifier& classifier, std::vector<std::string>* notes = nullptr);
 
 // Steps 2 and 3 on a computed skeleton, as named stages (src/shadows.cpp; docs/architecture.md):
 // traces, trim, side marks, arrangements (a) and (b), crossing filter, map, verify, combine; the

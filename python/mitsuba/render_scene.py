@@ -28,7 +28,10 @@ penumbra_regions.png (exact regions of "*"), side_by_side.png (Mitsuba | exact |
 and, with --render-spp M > 0, mitsuba_render.png: a conventional path-traced image (Mitsuba's
 `path` integrator, orthographic camera looking straight down at the window, occluders black,
 lights area emitters, the plane a white diffuse rectangle) - occluders hide parts of the plane
-in that view. Exit status: 0 when no pixel away from boundaries disagrees, 1 otherwise, 2 on
+in that view; with --perspective-spp M > 0, mitsuba_perspective.png: the same from a perspective
+camera above and in front of the window (python/paper_figures.py uses it for Figures 4 and 5).
+--summary FILE writes the pixel counts of every layer as JSON (pixels, agree, disagreements near
+and away from boundaries, exact pixels per kind). Exit status: 0 when no pixel away from boundaries disagrees, 1 otherwise, 2 on
 bad input.
 """
 
@@ -283,7 +286,7 @@ def path_render(mi, objects, window, W, H, spp, out):
     integrator in llvm_ad_rgb)."""
     mi.set_variant("scalar_rgb")
     x0, y0, x1, y1 = window
-    d = {"type": "scene", "integrator": {"type": "path", "max_depth": 3}}
+    d = scene_dict(mi, objects, window, out, occluder_reflectance=0.05)
     ztop = max(o["V"][:, 2].max() for o in objects) + 1.0
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     d["sensor"] = {
@@ -294,10 +297,22 @@ def path_render(mi, objects, window, W, H, spp, out):
         "film": {"type": "hdrfilm", "width": W, "height": H, "rfilter": {"type": "box"}},
         "sampler": {"type": "independent", "sample_count": spp},
     }
+    img = mi.render(mi.load_dict(d))
+    a = np.array(img)[:, :, 0]
+    return a
+
+
+def scene_dict(mi, objects, window, out, margin=1.01, occluder_reflectance=0.3):
+    """The Mitsuba scene of path_render without its sensor: the plane z = 0 over the window (a
+    white diffuse rectangle), occluders dark diffuse, lights unit-radiance area emitters (a flat
+    light on both sides)."""
+    x0, y0, x1, y1 = window
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    d = {"type": "scene", "integrator": {"type": "path", "max_depth": 3}}
     d["plane"] = {"type": "rectangle", "bsdf": {"type": "diffuse", "reflectance": {
         "type": "rgb", "value": [0.8, 0.8, 0.8]}},
         "to_world": mi.ScalarTransform4f().translate([cx, cy, 0])
-        @ mi.ScalarTransform4f().scale([(x1 - x0) / 2 * 1.01, (y1 - y0) / 2 * 1.01, 1])}
+        @ mi.ScalarTransform4f().scale([(x1 - x0) / 2 * margin, (y1 - y0) / 2 * margin, 1])}
     for k, o in enumerate(objects):
         fn = os.path.join(out, f"mesh_{k}.ply")
         write_ply(fn, o["V"], o["F"])
@@ -310,11 +325,31 @@ def path_render(mi, objects, window, W, H, spp, out):
                 write_ply(fn2, o["V"], o["F"][:, [0, 2, 1]])
                 d[f"obj{k}b"] = dict(e, filename=fn2)
         else:
-            e["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [0.05, 0.05, 0.05]}}
+            r = occluder_reflectance
+            e["bsdf"] = {"type": "diffuse", "reflectance": {"type": "rgb", "value": [r, r, r]}}
         d[f"obj{k}"] = e
+    return d
+
+
+def perspective_render(mi, objects, window, W, H, spp, out):
+    """Path-traced image from a perspective camera above the plane, in front of the window's
+    lower side and looking at its centre (the paper's Figures 4 and 5 used PBRT this way); the
+    plane is drawn over three times the window so the shadows falling outside it still show."""
+    mi.set_variant("scalar_rgb")
+    x0, y0, x1, y1 = window
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    size = max(x1 - x0, y1 - y0)
+    ztop = max(o["V"][:, 2].max() for o in objects)
+    d = scene_dict(mi, objects, window, out, margin=3.0)
+    eye = [cx, cy - 1.1 * size, max(1.2 * size, 1.3 * ztop)]
+    d["sensor"] = {
+        "type": "perspective", "fov": 45, "fov_axis": "x",
+        "to_world": mi.ScalarTransform4f().look_at(origin=eye, target=[cx, cy, 0], up=[0, 0, 1]),
+        "film": {"type": "hdrfilm", "width": W, "height": H, "rfilter": {"type": "gaussian"}},
+        "sampler": {"type": "independent", "sample_count": spp},
+    }
     img = mi.render(mi.load_dict(d))
-    a = np.array(img)[:, :, 0]
-    return a
+    return np.array(img)[:, :, 0]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -405,6 +440,11 @@ def main(argv=None):
                     "else scalar_rgb)")
     ap.add_argument("--render-spp", type=int, default=0,
                     help="also path-trace the plane seen from above with M samples per pixel")
+    ap.add_argument("--perspective-spp", type=int, default=0,
+                    help="also path-trace the scene from a perspective camera above and beside the "
+                    "plane with M samples per pixel (mitsuba_perspective.png)")
+    ap.add_argument("--summary", default=None,
+                    help="write the pixel counts per layer as JSON to this file")
     ap.add_argument("--boundary-pixels", type=float, default=2.0)
     ap.add_argument("--refine", type=int, default=64,
                     help="re-cast pixels disagreeing away from boundaries with REFINE x spp "
@@ -421,6 +461,7 @@ def main(argv=None):
     else:
         print(f"error: none of the Mitsuba variants {variants} is available", file=sys.stderr)
         return 2
+    variant_used = mi.variant()
 
     try:
         objects = read_scene(args.scene)
@@ -501,6 +542,7 @@ def main(argv=None):
         mcls, allf = classes()
     total_bad = 0
     summary = {}
+    counts = {}
     for layer in layer_names + ["*"]:
         ex = exact[layer]
         near = nears[layer]
@@ -528,6 +570,10 @@ def main(argv=None):
         print(f"  disagreements away from boundaries (> {args.boundary_pixels:g} px): "
               f"{int(far_bad.sum())}")
         summary[layer] = (ex, dis, near)
+        counts[layer] = {"pixels": int(W * H), "agree": int((~dis).sum()),
+                         "disagree_near_boundary": int((dis & near).sum()),
+                         "disagree_away": int(far_bad.sum()),
+                         "exact": {name: int((ex == k).sum()) for k, name in enumerate(KINDS)}}
 
     # images of the combined layer
     from PIL import Image
@@ -574,6 +620,22 @@ def main(argv=None):
         g = (np.clip(a, 0, 1) ** (1 / 2.2) * 255 + 0.5).astype(np.uint8)
         Image.fromarray(g).save(os.path.join(args.out, "mitsuba_render.png"))
         written.append("mitsuba_render.png")
+    if args.perspective_spp > 0:
+        a = perspective_render(mi, objects, (x0, y0, x1, y1), W, (3 * W) // 4, args.perspective_spp,
+                               args.out)
+        a = a / max(np.percentile(a, 97), 1e-300)  # the lights themselves saturate
+        g = (np.clip(a, 0, 1) ** (1 / 2.2) * 255 + 0.5).astype(np.uint8)
+        Image.fromarray(g).save(os.path.join(args.out, "mitsuba_perspective.png"))
+        written.append("mitsuba_perspective.png")
+    if args.summary:
+        with open(args.summary, "w") as f:
+            json.dump({"mitsuba": mi.__version__, "variant": variant_used, "spp": args.spp,
+                       "size": [W, H], "boundary_pixels": args.boundary_pixels,
+                       "refine": args.refine, "layers": counts,
+                       "disagree_away_total": total_bad}, f, indent=1)
+        written.append(os.path.relpath(args.summary, args.out)
+                       if os.path.dirname(os.path.abspath(args.summary)) == os.path.abspath(args.out)
+                       else args.summary)
     for w in written:
         print(f"wrote {os.path.join(args.out, w)}")
     print(f"total disagreements away from boundaries: {total_bad}")
