@@ -113,7 +113,27 @@ if(PENUMBRA_BUILD_PYTHON)
     set_target_properties(penumbra_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
     nanobind_add_module(penumbra_python NB_STATIC src/python/module.cpp)
     target_link_libraries(penumbra_python PRIVATE penumbra_lib)
-    set_target_properties(penumbra_python PROPERTIES OUTPUT_NAME penumbra LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    # The package penumbra (python/penumbra/__init__.py) around the compiled penumbra._core, with
+    # the tools as submodules: build/python/penumbra/ here (PYTHONPATH=build/python), the wheel's
+    # penumbra/ under `pip install .` (pyproject.toml, scikit-build-core).
+    set_target_properties(penumbra_python PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/penumbra)
+    set(PENUMBRA_PACKAGE_FILES
+      "python/penumbra/__init__.py=__init__.py" "python/sweep.py=sweep.py" "python/show_result.py=show_result.py"
+      "python/figure_io.py=figure_io.py" "python/plot_benchmarks.py=plot_benchmarks.py"
+      "python/plot_experiments.py=plot_experiments.py" "python/mitsuba/render_scene.py=mitsuba_check.py")
+    foreach(pair ${PENUMBRA_PACKAGE_FILES})
+      string(REPLACE "=" ";" pair "${pair}")
+      list(GET pair 0 from)
+      list(GET pair 1 to)
+      configure_file(${from} ${CMAKE_BINARY_DIR}/python/penumbra/${to} COPYONLY)
+      if(SKBUILD)
+        install(FILES ${from} DESTINATION penumbra RENAME ${to})
+      endif()
+    endforeach()
+    if(SKBUILD)
+      install(TARGETS penumbra_python LIBRARY DESTINATION penumbra)
+      install(TARGETS penumbra RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})  # the CLI, beside the console scripts
+    endif()
     set(PENUMBRA_PYTHON_MODULE ON)
     message(STATUS "penumbra: Python module: ${CMAKE_BINARY_DIR}/python (nanobind ${nanobind_VERSION})")
   else()
@@ -158,6 +178,12 @@ if(PENUMBRA_BUILD_TESTS)
       set_tests_properties(python_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT
         "PENUMBRA_BINARY=$<TARGET_FILE:penumbra>")
     endif()
+  endif()
+  if(PENUMBRA_PYTHON_MODULE AND NOT PENUMBRA_SANITIZE)
+    # `pip install .` into a fresh venv (scikit-build-core), then tests/python/test_module.py against
+    # the installed package and its `penumbra` tool (tools/python-package-test.sh).
+    add_test(NAME python_package COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-package-test.sh ${CMAKE_BINARY_DIR}/package-venv)
+    set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 2400 RUN_SERIAL TRUE)
   endif()
   if(PENUMBRA_PYTHON_MODULE)
     add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m unittest discover -s ${CMAKE_SOURCE_DIR}/tests/python -v)

@@ -34,7 +34,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from figure_io import save_png  # noqa: E402
+try:  # as penumbra.plot_benchmarks (the installed package), or as a script
+    from .figure_io import save_png  # noqa: E402
+except ImportError:
+    from figure_io import save_png  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import FixedLocator, NullLocator, FuncFormatter  # noqa: E402
 

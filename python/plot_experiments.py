@@ -28,8 +28,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import plot_benchmarks as pb  # noqa: E402
-from figure_io import save_png, write_text  # noqa: E402
+try:  # as penumbra.plot_experiments (the installed package), or as a script
+    from . import plot_benchmarks as pb  # noqa: E402
+    from .figure_io import save_png, write_text  # noqa: E402
+except ImportError:
+    import plot_benchmarks as pb  # noqa: E402
+    from figure_io import save_png, write_text  # noqa: E402
 
 FAMILIES = ["cube", "slices", "cone"]
 FAMILY_TITLES = {"cube": "(i) centres in a cube", "slices": "(ii) centres on slices of a cube",

@@ -27,7 +27,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from figure_io import save_png  # noqa: E402
+try:  # as penumbra.show_result (the installed package), or as a script beside figure_io.py
+    from .figure_io import save_png  # noqa: E402
+except ImportError:
+    from figure_io import save_png  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import PathPatch, Patch, Rectangle  # noqa: E402
 from matplotlib.path import Path  # noqa: E402

@@ -1,4 +1,4 @@
-// The Python module `penumbra` (nanobind): scenes, the exact point classifier, the skeleton and
+// The Python module `penumbra._core` (nanobind; re-exported by the package python/penumbra): scenes, the exact point classifier, the skeleton and
 // the exact shadows, with what the CLI writes (result.json, the skeleton's JSON) returned as
 // Python dicts. Plane coordinates given to `classify` are converted to exact rationals: an int
 // or a fractions.Fraction exactly, a float as the exact binary value it holds, a str as the
@@ -204,7 +204,7 @@ nb::object skeleton(Py_scene& ps, int threads, bool classical) {
 
 }  // namespace
 
-NB_MODULE(penumbra, m) {
+NB_MODULE(_core, m) {
   m.doc() = "Exact umbra, penumbra and full-light regions cast on a plane by convex polyhedra (penumbra's C++ library).";
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
