@@ -71,6 +71,7 @@ add_library(penumbra_lib
   src/shadows_json.cpp
   src/shadows_drawing.cpp
   src/pipeline.cpp
+  src/locate.cpp
   src/drawing.cpp
   src/irradiance.cpp
   src/irradiance_image.cpp

@@ -926,6 +926,16 @@ std::size_t Plane_arrangement::edge_count() const {
   return n;
 }
 
+std::vector<Plane_arrangement::Edge_box> Plane_arrangement::edge_boxes() const {
+  std::vector<Edge_box> out;
+  for (auto e = impl_->arr.edges_begin(); e != impl_->arr.edges_end(); ++e) {
+    if (impl_->is_window_edge(e)) continue;
+    const auto& b = e->curve().bbox();
+    out.push_back({b[0].inf(), b[1].sup(), b[2].inf(), b[3].sup(), impl_->first_curve(e)});
+  }
+  return out;
+}
+
 std::vector<Boundary_edge> Plane_arrangement::edges(double tolerance, bool exact) const {
   std::vector<Boundary_edge> out;
   for (auto e = impl_->arr.edges_begin(); e != impl_->arr.edges_end(); ++e) {

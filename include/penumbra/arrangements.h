@@ -124,6 +124,15 @@ class Plane_arrangement {
   // fields are left empty (computing them costs more than the polylines).
   std::vector<Boundary_edge> edges(double tolerance, bool exact = true) const;
   std::size_t edge_count() const;  // edges that are not window sides
+  // Boxes enclosing the edges that are not window sides (each edge's x-monotone curve: its end
+  // points and the horizontal tangents of its curve within its x-range; interval bounds, so
+  // conservative), with the index of a supporting curve in curves(): for spatial indexes over the
+  // map (locate.h). Cheap: no exact coordinates, no polylines.
+  struct Edge_box {
+    double x0, x1, y0, y1;
+    int curve;
+  };
+  std::vector<Edge_box> edge_boxes() const;
 
  private:
   friend struct detail::Arrangement_test_access;

@@ -9,6 +9,7 @@
 #include "penumbra/irradiance.h"
 #include "penumbra/irradiance_image.h"
 #include "penumbra/limits.h"
+#include "penumbra/locate.h"
 #include "penumbra/pipeline.h"
 #include "penumbra/progress.h"
 #include "penumbra/raster.h"
@@ -37,9 +38,12 @@ namespace {
 const char* kUsage = R"(penumbra -- exact umbra, penumbra and full-light regions cast on a plane
 
 usage:
-  penumbra classify SCENE [--points FILE|-] [-o FILE]
+  penumbra classify SCENE [--points FILE|-] [--threads N] [--method auto|classifier|map] [--stats] [-o FILE]
       classify plane points (lines "x y", exact decimals or fractions; from FILE or stdin);
-      prints "x y COMBINED NAME=LABEL ..." per point
+      prints "x y COMBINED NAME=LABEL ..." per point, in input order; --method map locates the
+      points in the exact shadow map (the classifier answers points on its boundaries), auto
+      (default) does so for many points (10000 per object) when the scene allows it; the labels
+      never depend on the method; --stats prints the phases on stderr
   penumbra raster SCENE --window X0 Y0 X1 Y1 --size W [H] [--light NAME] [--threads N] -o OUT.png
       reference image: one exact classification per pixel centre
   penumbra irradiance SCENE [--points FILE|-] [--bounds] [-o FILE]
@@ -162,12 +166,13 @@ int light_position(const Scene& scene, const std::string& name) {
   return i;
 }
 
-std::string classify_points(const View_classifier& vc, const std::vector<Plane_point>& pts) {
-  const Scene& scene = vc.scene();
+std::string format_classifications(const Scene& scene, const std::vector<Plane_point>& pts,
+                                   const std::vector<Classification>& cs) {
   std::ostringstream out;
   const auto lights = scene.light_indices();
-  for (const Plane_point& p : pts) {
-    const Classification c = vc.classify(p.x, p.y);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Plane_point& p = pts[k];
+    const Classification& c = cs[k];
     out << p.x_text << " " << p.y_text << " " << label_name(c.combined);
     for (std::size_t i = 0; i < lights.size(); ++i)
       out << " " << scene.objects[lights[i]].name << "=" << label_name(c.per_light[i]);
@@ -176,18 +181,64 @@ std::string classify_points(const View_classifier& vc, const std::vector<Plane_p
   return out.str();
 }
 
+std::vector<std::pair<Rational, Rational>> coordinates(const std::vector<Plane_point>& pts) {
+  std::vector<std::pair<Rational, Rational>> q;
+  q.reserve(pts.size());
+  for (const Plane_point& p : pts) q.emplace_back(p.x, p.y);
+  return q;
+}
+
+std::string classify_points(const View_classifier& vc, const std::vector<Plane_point>& pts) {
+  Locate_options lo;
+  lo.method = Locate_method::classifier;
+  return format_classifications(vc.scene(), pts, classify_many(vc, coordinates(pts), lo));
+}
+
 int cmd_classify(int argc, char** argv) {
-  Args a = scan(argc, argv, 2, {{"--points", {1, 1}}, {"-o", {1, 1}}});
+  Args a = scan(argc, argv, 2, {{"--points", {1, 1}}, {"-o", {1, 1}}, {"--threads", {1, 1}}, {"--method", {1, 1}}, {"--stats", {0, 0}}});
   if (a.positional.size() != 1) throw Usage_error("classify needs one SCENE");
+  Locate_options lo;
+  if (const std::string* t = opt1(a, "--threads")) lo.threads = to_threads(*t);
+  if (const std::string* m = opt1(a, "--method")) {
+    try {
+      lo.method = parse_locate_method(*m);
+    } catch (const Error& e) {
+      throw Usage_error(e.what());
+    }
+  }
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  auto t0 = std::chrono::steady_clock::now();
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
   View_classifier vc(scene);
+  const double t_scene = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
   const std::string* f = opt1(a, "--points");
-  const std::string out = classify_points(vc, read_points(f ? *f : std::string("-")));
+  const std::vector<Plane_point> pts = read_points_threads(f ? *f : std::string("-"), lo.threads);
+  const double t_read = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  Locate_stats st;
+  const std::vector<Classification> cs = classify_many(vc, coordinates(pts), lo, &st);
+  const double t_classify = seconds_since(t0);
+  for (const std::string& w : st.warnings) std::cerr << w << "\n";
+  if (a.options.count("--stats"))
+    std::cerr << "classify: scene and classifier " << t_scene << " s, reading points " << t_read << " s, classify_many "
+              << t_classify << " s\n";
+  if (a.options.count("--stats"))
+    std::cerr << "classify: " << st.points << " points, method " << locate_method_name(st.used)
+              << (st.map_refused.empty() ? "" : " (map refused: " + st.map_refused + ")") << "; map " << st.map_s
+              << " s, index " << st.index_s << " s (" << st.free_cells << " of " << st.cells << " cells free, " << st.groups
+              << " groups), location " << st.locate_s << " s, classifier " << st.classify_s << " s; " << st.located
+              << " located, " << st.fallbacks << " by the classifier" << (st.mismatch ? "; self-check MISMATCH" : "") << "\n";
+  t0 = std::chrono::steady_clock::now();
+  const std::string out = classification_lines(scene, pts, cs, lo.threads);
   if (const std::string* o = opt1(a, "-o"))
     write_file_atomically(*o, out);
   else
     std::cout << out;
+  if (a.options.count("--stats")) std::cerr << "classify: output " << seconds_since(t0) << " s\n";
   return 0;
 }
 
