@@ -25,6 +25,37 @@ TEST(Cli, ClassifyTwoLights) {
   EXPECT_EQ(r.out, "0 0 penumbra L1=full L2=umbra\n");
 }
 
+// classify --method map (exact maps, exact location, classifier on boundaries) prints what
+// --method classifier prints, byte for byte, on a scene with a conic boundary and points on a
+// fine grid (many of them exactly on boundaries: the scene's lines go through short rationals);
+// --threads changes nothing; a scene the map cannot handle is refused with the reason (exit 2),
+// and a bad --method is a usage error.
+TEST(Cli, ClassifyMapMethodPrintsTheClassifiersLabels) {
+  std::string pts;
+  for (int i = -40; i <= 40; ++i)
+    for (int j = -40; j <= 40; ++j) pts += std::to_string(i) + "/8 " + std::to_string(j) + "/8\n";
+  pts += "1/3 1/7\n0.125 -2.5\n";
+  for (const char* scene : {"three_occluder_window.json", "four_triangles.json"}) {
+    const auto c = run_cli("classify " + data(scene) + " --method classifier --threads 1", pts);
+    ASSERT_EQ(c.status, 0) << c.err;
+    const auto m = run_cli("classify " + data(scene) + " --method map --threads 2 --stats", pts);
+    ASSERT_EQ(m.status, 0) << m.err;
+    EXPECT_EQ(m.out, c.out) << scene;
+    EXPECT_NE(m.err.find("method map"), std::string::npos) << m.err;
+    const auto a = run_cli("classify " + data(scene), pts);
+    EXPECT_EQ(a.out, c.out) << scene;
+  }
+  const auto t = run_cli("classify " + data("touching/squares_edge.json") + " --method map", "0 0\n");
+  EXPECT_EQ(t.status, 2);
+  EXPECT_NE(t.err.find("touch"), std::string::npos) << t.err;
+  EXPECT_EQ(t.out, "");
+  const auto ta = run_cli("classify " + data("touching/squares_edge.json") + " --method auto", "0 0\n");
+  EXPECT_EQ(ta.status, 0) << ta.err;
+  const auto b = run_cli("classify " + data("single_occluder.json") + " --method grid", "0 0\n");
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find("--method: 'grid' is not auto, classifier or map"), std::string::npos) << b.err;
+}
+
 TEST(Cli, ClassifyRejectsBadPointLines) {
   const auto r = run_cli("classify " + data("single_occluder.json"), "0 0\n1 x\n");
   EXPECT_EQ(r.status, 2);
