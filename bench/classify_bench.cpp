@@ -1,8 +1,13 @@
 // Benchmark of the exact point classifier on a generated scene.
 // Prints a header and one CSV line per run: the machine, the build, the scene and the time of
 // each phase (generate, precompute, classify). Plots and tables are made from this CSV elsewhere.
+// --method classifier (default) runs View_classifier::classify on the threads as before;
+// --method map|auto runs classify_many (locate.h): classify_s is then its whole time and the
+// last columns give its phases (map build, grid index, location, classifier calls) and how many
+// points the map answered and how many went to the classifier (fallbacks).
 #include "bench_common.h"
 #include "penumbra/generate.h"
+#include "penumbra/locate.h"
 #include "penumbra/view.h"
 
 #include <atomic>
@@ -23,9 +28,17 @@ int main(int argc, char** argv) {
   args.g.k = 30;
   args.g.p = 32;
   long points = 1000000;
-  if (!bench::parse_args(argc, argv, "classify_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] [--threads T] [--no-header] [--commit ID]", args,
+  std::string method = "classifier";
+  if (!bench::parse_args(argc, argv, "classify_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] [--threads T] [--method classifier|map|auto] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
                            if (a == "--points") points = bench::int_option<long>("classify_bench", a, next(), 1, 100000000);
+                           else if (a == "--method") {
+                             method = next();
+                             if (method != "classifier" && method != "map" && method != "auto") {
+                               std::cerr << "classify_bench: --method: '" << method << "' is not classifier, map or auto\n";
+                               std::exit(2);
+                             }
+                           }
                            else return false;
                            return true;
                          }))
@@ -62,27 +75,38 @@ int main(int argc, char** argv) {
   }
   std::atomic<long> next{0};
   std::atomic<long> counts[4] = {0, 0, 0, 0};
+  Locate_stats st;
   t0 = std::chrono::steady_clock::now();
-  auto work = [&]() {
-    long local[4] = {0, 0, 0, 0};
-    for (long i = next.fetch_add(1024); i < points; i = next.fetch_add(1024))
-      for (long j = i; j < std::min(points, i + 1024); ++j)
-        ++local[static_cast<int>(vc.classify(q[j].first, q[j].second).combined)];
-    for (int i = 0; i < 4; ++i) counts[i] += local[i];
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  if (method == "classifier") {
+    auto work = [&]() {
+      long local[4] = {0, 0, 0, 0};
+      for (long i = next.fetch_add(1024); i < points; i = next.fetch_add(1024))
+        for (long j = i; j < std::min(points, i + 1024); ++j)
+          ++local[static_cast<int>(vc.classify(q[j].first, q[j].second).combined)];
+      for (int i = 0; i < 4; ++i) counts[i] += local[i];
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  } else {
+    Locate_options lo;
+    lo.method = parse_locate_method(method);
+    lo.threads = threads;
+    for (const Classification& c : classify_many(vc, q, lo, &st)) ++counts[static_cast<int>(c.combined)];
+  }
   const double t_classify = bench::seconds_since(t0);
   if (header)
     std::cout << "machine,cores,build,commit,family,k,p,seed,points,threads,generate_s,precompute_s,classify_s,"
-                 "us_per_point_per_thread,umbra,penumbra,full,penumbra_full\n";
-  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld\n", bench::cpu_model().c_str(),
+                 "us_per_point_per_thread,umbra,penumbra,full,penumbra_full,method,used,map_s,index_s,locate_s,"
+                 "fallback_classify_s,located,fallbacks,cells,free_cells\n";
+  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld,%s,%s,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%zu,%zu\n", bench::cpu_model().c_str(),
               std::thread::hardware_concurrency(),
               bench::build_type(),
               commit.c_str(), family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), points, threads,
               t_generate, t_precompute, t_classify, 1e6 * t_classify * threads / static_cast<double>(points),
-              counts[0].load(), counts[1].load(), counts[2].load(), counts[3].load());
+              counts[0].load(), counts[1].load(), counts[2].load(), counts[3].load(), method.c_str(),
+              method == "classifier" ? "classifier" : locate_method_name(st.used), st.map_s, st.index_s, st.locate_s,
+              method == "classifier" ? 0.0 : st.classify_s, st.located, st.fallbacks, st.cells, st.free_cells);
   return 0;
 }
