@@ -529,14 +529,18 @@ std::vector<Classification> classify_many(const View_classifier& vc, const Point
     loc.emplace(vc, o.window ? *o.window : locate_window(pts), o.threads);
   } catch (const Error& e) {
     st.map_s = seconds_since(t0);
-    if (o.method == Locate_method::automatic && e.kind() == Error_kind::not_supported) {
-      st.map_refused = e.what();
-      return run_classifier();
-    }
-    throw;
+    // automatic: any refusal (not supported, or a window the pipeline will not take) means the
+    // classifier; an internal error too, with a warning (the labels do not depend on the method).
+    if (o.method != Locate_method::automatic) throw;
+    st.map_refused = e.what();
+    if (e.kind() == Error_kind::internal)
+      st.warnings.push_back(scene.source + ": warning: the shadow map failed (" + std::string(e.what()) +
+                            "); every point was answered by the classifier");
+    return run_classifier();
   }
   st.map_s = seconds_since(t0) - loc->index_seconds();
   st.index_s = loc->index_seconds();
+  st.map_timings = loc->result().timings;
   st.used = Locate_method::map;
   st.cells = loc->cells();
   st.free_cells = loc->free_cells();

@@ -21,8 +21,9 @@
 // automatic picks the map when the scene is one the shadows pipeline accepts (a light, no
 // contacts, no objects resting on the plane, general position) and there are many points: at
 // least Locate_options::map_points_per_object times the number of objects (docs/classifier.md,
-// "Many points"). When the pipeline refuses the scene (not_supported), automatic answers with the
-// classifier and says why in Locate_stats::map_refused; the map method throws that Error instead.
+// "Many points"). When the pipeline refuses the scene (not_supported, or bad_input for the window),
+// automatic answers with the classifier and says why in Locate_stats::map_refused (an internal
+// error of the pipeline too, with a warning); the map method throws that Error instead.
 //
 // Invariants: the labels never depend on the method, the number of threads or the window. Two
 // self-checks, which general position makes pass: each group's labels from the map equal the
@@ -83,6 +84,7 @@ struct Locate_stats {
   bool mismatch = false;      // a self-check found a disagreement (all points then reclassified)
   std::vector<std::string> warnings;  // for the user: the mismatch, naming the point
   double map_s = 0;           // building the maps (skeleton, arrangements, labels)
+  std::vector<std::pair<std::string, double>> map_timings;  // its phases (Shadow_result::timings)
   double index_s = 0;         // the grid: free cells, groups and their exact location
   double locate_s = 0;        // point-in-cell tests
   double classify_s = 0;      // classifier calls: every point (classifier), fallbacks and spot checks (map)

@@ -238,6 +238,11 @@ int cmd_classify(int argc, char** argv) {
     write_file_atomically(*o, out);
   else
     std::cout << out;
+  if (a.options.count("--stats") && !st.map_timings.empty()) {
+    std::cerr << "classify: map phases:";
+    for (const auto& [name, sec] : st.map_timings) std::cerr << " " << name << " " << sec << " s";
+    std::cerr << "\n";
+  }
   if (a.options.count("--stats")) std::cerr << "classify: output " << seconds_since(t0) << " s\n";
   return 0;
 }
