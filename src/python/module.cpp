@@ -13,6 +13,7 @@
 #include "penumbra/irradiance.h"
 #include "penumbra/irradiance_image.h"
 #include "penumbra/limits.h"
+#include "penumbra/locate.h"
 #include "penumbra/pipeline.h"
 #include "penumbra/shadows.h"
 #include "penumbra/skeleton.h"
@@ -107,6 +108,40 @@ nb::dict classify(Py_scene& ps, const nb::handle& x, const nb::handle& y) {
   for (std::size_t i = 0; i < lights.size(); ++i)
     out[nb::str(ps.scene.objects[lights[i]].name.c_str())] = nb::str(penumbra::label_name(c.per_light[i]));
   out[nb::str("*")] = nb::str(penumbra::label_name(c.combined));
+  return out;
+}
+
+// classify for many points at once (locate.h): [{light name: label, '*': combined}, ...] in order.
+nb::list classify_points(Py_scene& ps, const nb::iterable& points, const std::string& method, int threads) {
+  std::vector<std::pair<Rational, Rational>> q;
+  std::size_t k = 0;
+  for (nb::handle p : points) {
+    const nb::sequence xy = nb::borrow<nb::sequence>(p);
+    if (nb::len(xy) != 2) throw nb::type_error(("points[" + std::to_string(k) + "]: expected a pair (x, y)").c_str());
+    const std::string wx = "points[" + std::to_string(k) + "].x", wy = "points[" + std::to_string(k) + "].y";
+    q.emplace_back(exact(xy[0], wx.c_str()), exact(xy[1], wy.c_str()));
+    ++k;
+  }
+  penumbra::Locate_options o;
+  o.method = penumbra::parse_locate_method(method);
+  if (threads < 0 || threads > penumbra::limits::max_threads)
+    throw penumbra::Error(penumbra::Error_kind::bad_input, "threads: " + std::to_string(threads) + " is not 0 (every core) or 1 .. " +
+                                                               std::to_string(penumbra::limits::max_threads));
+  o.threads = threads;
+  std::vector<penumbra::Classification> cs;
+  {
+    nb::gil_scoped_release release;
+    cs = penumbra::classify_many(ps.classifier(), q, o);
+  }
+  const auto lights = ps.scene.light_indices();
+  nb::list out;
+  for (const auto& c : cs) {
+    nb::dict d;
+    for (std::size_t i = 0; i < lights.size(); ++i)
+      d[nb::str(ps.scene.objects[lights[i]].name.c_str())] = nb::str(penumbra::label_name(c.per_light[i]));
+    d[nb::str("*")] = nb::str(penumbra::label_name(c.combined));
+    out.append(d);
+  }
   return out;
 }
 
@@ -240,6 +275,12 @@ NB_MODULE(penumbra, m) {
       .def("classify", &classify, "x"_a, "y"_a,
            "Exact labels of the plane point (x, y): {light name: label, '*': combined}, labels 'umbra', "
            "'penumbra', 'full' or 'penumbra/full' (exactly on that boundary).")
+      .def("classify_points", &classify_points, "points"_a, "method"_a = "auto", "threads"_a = 0,
+           "classify for many points: a list of the same dicts, in order. method 'classifier' (one exact "
+           "classification per point, on `threads` threads, 0: every core), 'map' (the exact shadow map, built "
+           "once, answers by exact point location; the classifier answers points on its boundaries; ValueError "
+           "for a scene shadows refuses) or 'auto' (the map from 10,000 points per object when the scene allows "
+           "it). The labels never depend on the method (docs/classifier.md, 'Many points').")
       .def("irradiance", &irradiance_at, "x"_a, "y"_a,
            "Certified irradiance at the plane point (x, y), each light a Lambertian emitter of unit radiance "
            "(docs/irradiance.md): {light name: E, '*': total, 'error_bound': bound on the total's error}.")

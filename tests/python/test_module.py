@@ -86,6 +86,26 @@ class ClassifyTest(unittest.TestCase):
         self.assertEqual(c(0, 0)["*"], "umbra")
         self.assertEqual(c(-10, 7)["*"], "full")
 
+    def test_classify_points(self):
+        # Many points at once: the same dicts as classify, in order, whatever the method.
+        scene = penumbra.read_scene(data("three_occluder_window.json"))
+        pts = [(fractions.Fraction(i, 4), fractions.Fraction(j, 3)) for i in range(-20, 21) for j in range(-15, 16)]
+        pts += [("1/3", 0.25), (0, 0)]
+        want = [scene.classify(x, y) for x, y in pts]
+        for method in ("classifier", "map", "auto"):
+            self.assertEqual(scene.classify_points(pts, method=method, threads=2), want, method)
+        self.assertEqual(self.scene.classify_points([(3, 0), (0, 0)], method="classifier"),
+                         [{"L": "penumbra/full", "*": "penumbra/full"}, {"L": "umbra", "*": "umbra"}])
+        with self.assertRaises(ValueError) as e:
+            self.scene.classify_points([(0, 0)], method="grid")
+        self.assertIn("not auto, classifier or map", str(e.exception))
+        with self.assertRaises(ValueError):
+            self.scene.classify_points([(0, "x")])
+        touching = penumbra.read_scene(data("touching/squares_edge.json"))
+        with self.assertRaises(ValueError):
+            touching.classify_points([(0, 0)], method="map")
+        self.assertEqual(touching.classify_points([(0, 0)], method="auto"), [touching.classify(0, 0)])
+
     def test_bad_coordinates(self):
         with self.assertRaises(ValueError) as e:
             self.scene.classify("three", 0)
