@@ -576,11 +576,34 @@ std::vector<Classification> classify_many(const View_classifier& vc, const Point
   st.fallbacks = fallback.size();
   st.locate_s = seconds_since(t0);
 
+  // Points outside free cells: exact location in the maps first (one batched sweep per light, on
+  // this thread); a point on an edge or a vertex of a light's map, or outside the window, is
+  // answered for that light by the classifier.
   t0 = std::chrono::steady_clock::now();
-  blocked_parallel(o.threads, fallback.size(), [&](std::size_t k) {
-    const std::size_t i = fallback[k];
-    out[i] = vc.classify(pts[i].first, pts[i].second);
+  std::vector<std::pair<std::size_t, int>> to_classify;  // (point, light rank)
+  if (!fallback.empty()) {
+    std::vector<std::pair<Rational, Rational>> fq;
+    fq.reserve(fallback.size());
+    for (std::size_t i : fallback) fq.push_back(pts[i]);
+    const std::vector<std::vector<int>> fl = loc->map_labels(fq);
+    for (std::size_t k = 0; k < fallback.size(); ++k) {
+      Classification& c = out[fallback[k]];
+      c.per_light.assign(vc.lights().size(), Label::full);
+      for (std::size_t l = 0; l < c.per_light.size(); ++l) {
+        const int v = fl[l][k];
+        if (v >= 0 && v <= 2) c.per_light[l] = static_cast<Label>(v);
+        else to_classify.emplace_back(fallback[k], static_cast<int>(l));
+      }
+    }
+  }
+  st.exact_location_s = seconds_since(t0);
+  st.on_boundaries = to_classify.size();
+  t0 = std::chrono::steady_clock::now();
+  blocked_parallel(o.threads, to_classify.size(), [&](std::size_t k) {
+    const auto [i, l] = to_classify[k];
+    out[i].per_light[static_cast<std::size_t>(l)] = vc.classify_light(l, pts[i].first, pts[i].second);
   });
+  for (std::size_t i : fallback) out[i].combined = combine_labels(out[i].per_light);
   std::vector<char> bad(spots.size(), 0);
   blocked_parallel(o.threads, spots.size(), [&](std::size_t k) {
     const std::size_t i = spots[k];

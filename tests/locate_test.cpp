@@ -122,7 +122,8 @@ Check_counts check_scene(const Scene& s, const std::string& what, int n, std::ui
       if (m == Locate_method::map) {
         EXPECT_EQ(st.used, Locate_method::map) << what;
         EXPECT_EQ(st.located + st.fallbacks, pts.size()) << what;
-        EXPECT_GE(st.fallbacks, bps.size()) << what << ": the boundary points go to the classifier";
+        EXPECT_GE(st.fallbacks, bps.size()) << what << ": the boundary points are not in free cells";
+        EXPECT_GE(st.on_boundaries, bps.size()) << what << ": the boundary points go to the classifier";
       }
       for (std::size_t i = 0; i < pts.size(); ++i) {
         EXPECT_EQ(got[i].per_light, want[i].per_light) << what << " " << locate_method_name(m) << " point " << i;

@@ -14,9 +14,11 @@
 //               on the project's arrangement with its parametrised-arc traits) at a rational point
 //               of its first cell. A point strictly inside the window and in a free cell (found
 //               exactly: the cell's sides are rationals compared with the point's coordinates) gets
-//               its group's labels; every other point -- on or near an edge or a vertex of a map
-//               (the umbra/penumbra and penumbra/full points are there), outside the window, on its
-//               sides -- is answered by the classifier (the fallback). The combined label is
+//               its group's labels. Every other point (near an edge or a vertex of a map) is
+//               located exactly in each light's map (labels_at, one batched sweep per light); for a
+//               light whose map has it on an edge or a vertex (the umbra/penumbra and penumbra/full
+//               points are there), or outside the window or on its sides, the classifier answers
+//               (View_classifier::classify_light: the fallback). The combined label is
 //               combine_labels of the per-light labels, as View_classifier::classify does.
 // automatic picks the map when the scene is one the shadows pipeline accepts (a light, no
 // contacts, no objects resting on the plane, general position) and there are many points: at
@@ -33,7 +35,8 @@
 //
 // Exact: the maps are exact arrangements labelled by the exact classifier (shadows.h); the free
 // cells are certified by interval arithmetic that encloses the exact curves; point-in-cell tests
-// and the window test are exact rational comparisons; the fallback is the exact classifier.
+// and the window test are exact rational comparisons; the points near edges are located exactly;
+// the fallback is the exact classifier.
 // Doubles choose the grid (its lines are dyadic rationals) and a point's candidate cell (then
 // checked exactly); they never decide a label.
 // Threads: the classifier, the point-in-cell tests and the fallbacks run on `threads` workers; the
@@ -78,8 +81,8 @@ struct Locate_stats {
   Locate_method used = Locate_method::classifier;  // classifier or map
   std::string map_refused;  // automatic only: why the pipeline refused the scene (empty otherwise)
   std::size_t points = 0;
-  std::size_t located = 0;    // map: points answered from the map (free cells)
-  std::size_t fallbacks = 0;  // map: points answered by the classifier
+  std::size_t located = 0;    // map: points in free cells (answered by their group's labels)
+  std::size_t fallbacks = 0;  // map: points outside free cells (located exactly, see on_boundaries)
   std::size_t cells = 0, free_cells = 0, groups = 0;  // map: the grid index
   bool mismatch = false;      // a self-check found a disagreement (all points then reclassified)
   std::vector<std::string> warnings;  // for the user: the mismatch, naming the point
@@ -87,7 +90,9 @@ struct Locate_stats {
   std::vector<std::pair<std::string, double>> map_timings;  // its phases (Shadow_result::timings)
   double index_s = 0;         // the grid: free cells, groups and their exact location
   double locate_s = 0;        // point-in-cell tests
-  double classify_s = 0;      // classifier calls: every point (classifier), fallbacks and spot checks (map)
+  double exact_location_s = 0;  // exact point location of the points outside free cells
+  std::size_t on_boundaries = 0;  // (point, light) pairs on a map's edge or vertex, or outside the window
+  double classify_s = 0;      // classifier calls: every point (classifier), boundaries and spot checks (map)
 };
 
 // The exact maps of a scene over a window, with the grid index described above. Construction

@@ -230,8 +230,9 @@ int cmd_classify(int argc, char** argv) {
     std::cerr << "classify: " << st.points << " points, method " << locate_method_name(st.used)
               << (st.map_refused.empty() ? "" : " (map refused: " + st.map_refused + ")") << "; map " << st.map_s
               << " s, index " << st.index_s << " s (" << st.free_cells << " of " << st.cells << " cells free, " << st.groups
-              << " groups), location " << st.locate_s << " s, classifier " << st.classify_s << " s; " << st.located
-              << " located, " << st.fallbacks << " by the classifier" << (st.mismatch ? "; self-check MISMATCH" : "") << "\n";
+              << " groups), location " << st.locate_s << " s, exact location " << st.exact_location_s << " s, classifier "
+              << st.classify_s << " s; " << st.located << " points in free cells, " << st.fallbacks
+              << " located exactly, " << st.on_boundaries << " (point, light) pairs on boundaries or outside the window" << (st.mismatch ? "; self-check MISMATCH" : "") << "\n";
   t0 = std::chrono::steady_clock::now();
   const std::string out = classification_lines(scene, pts, cs, lo.threads);
   if (const std::string* o = opt1(a, "-o"))
