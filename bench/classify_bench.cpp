@@ -3,8 +3,9 @@
 // each phase (generate, precompute, classify). Plots and tables are made from this CSV elsewhere.
 // --method classifier (default) runs View_classifier::classify on the threads as before;
 // --method map|auto runs classify_many (locate.h): classify_s is then its whole time and the
-// last columns give its phases (map build, grid index, location, classifier calls) and how many
-// points the map answered and how many went to the classifier (fallbacks).
+// last columns give its phases (map build, grid index, location in cells, exact location of the
+// points outside free cells, classifier calls) and the counts: points in free cells (located),
+// points outside them (fallbacks), (point, light) pairs the classifier answered (on_boundaries).
 #include "bench_common.h"
 #include "penumbra/generate.h"
 #include "penumbra/locate.h"
@@ -99,14 +100,15 @@ int main(int argc, char** argv) {
   if (header)
     std::cout << "machine,cores,build,commit,family,k,p,seed,points,threads,generate_s,precompute_s,classify_s,"
                  "us_per_point_per_thread,umbra,penumbra,full,penumbra_full,method,used,map_s,index_s,locate_s,"
-                 "fallback_classify_s,located,fallbacks,cells,free_cells\n";
-  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld,%s,%s,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%zu,%zu\n", bench::cpu_model().c_str(),
+                 "exact_location_s,fallback_classify_s,located,fallbacks,on_boundaries,cells,free_cells\n";
+  std::printf("%s,%u,%s,%s,%s,%d,%d,%llu,%ld,%d,%.3f,%.3f,%.3f,%.2f,%ld,%ld,%ld,%ld,%s,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%zu,%zu,%zu\n", bench::cpu_model().c_str(),
               std::thread::hardware_concurrency(),
               bench::build_type(),
               commit.c_str(), family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), points, threads,
               t_generate, t_precompute, t_classify, 1e6 * t_classify * threads / static_cast<double>(points),
               counts[0].load(), counts[1].load(), counts[2].load(), counts[3].load(), method.c_str(),
               method == "classifier" ? "classifier" : locate_method_name(st.used), st.map_s, st.index_s, st.locate_s,
-              method == "classifier" ? 0.0 : st.classify_s, st.located, st.fallbacks, st.cells, st.free_cells);
+              st.exact_location_s, method == "classifier" ? 0.0 : st.classify_s, st.located, st.fallbacks, st.on_boundaries,
+              st.cells, st.free_cells);
   return 0;
 }
