@@ -71,6 +71,7 @@ add_library(penumbra_lib
   src/shadows_json.cpp
   src/shadows_drawing.cpp
   src/pipeline.cpp
+  src/locate.cpp
   src/drawing.cpp
   src/irradiance.cpp
   src/irradiance_image.cpp
@@ -148,7 +149,7 @@ if(PENUMBRA_BUILD_TESTS)
   set(PENUMBRA_TESTS kernel_test scene_test scene_io_test view_test raster_test generate_test skeleton_test germs_test regions_test traces_test arc_traits_test arrangements_test shadows_test drawing_test cli_test pipeline_test)
   list(APPEND PENUMBRA_TESTS irradiance_test irradiance_image_test separation_test)
   list(APPEND PENUMBRA_TESTS hardening_test cli_hardening_test)
-  list(APPEND PENUMBRA_TESTS box_index_test)
+  list(APPEND PENUMBRA_TESTS box_index_test locate_test)
   foreach(t ${PENUMBRA_TESTS})
     add_executable(${t} tests/${t}.cpp tests/test_support.cpp)
     target_link_libraries(${t} PRIVATE penumbra_lib GTest::gtest_main)
