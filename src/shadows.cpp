@@ -149,7 +149,7 @@ struct Light_traces {
 // the same scene (and light, when opt.light_rank >= 0).
 std::vector<std::vector<Trace>> traces_stage(const Stage_context& c, std::size_t lights) {
   std::vector<std::vector<Trace>> by_light(lights);
-  for (Trace& t : traces_on_plane(c.scene, c.sk, c.opt.light_rank)) by_light.at(t.light_rank).push_back(std::move(t));
+  for (Trace& t : traces_on_plane(c.scene, c.sk, c.opt.light_rank, &c.w)) by_light.at(t.light_rank).push_back(std::move(t));
   return by_light;
 }
 
@@ -277,11 +277,16 @@ void verify_stage(const Plane_arrangement& map, const Window& w, int n, const st
 
 // Stage "map": the light's map, the kept edges of (a) and (b) in one arrangement, filtered
 // again with the light's exact labels (umbra, penumbra, full).
+// Degenerate scenes: the light's candidate curves (`candidates`, trimmed) are inserted too, so
+// that no face sample lies on one (a lower-dimensional region, such as a point or a segment of
+// umbra, lies on candidate curves; a sample there would give its face that region's label); the
+// filter then removes them wherever both sides agree, like any edge. Empty for generic scenes.
 Plane_arrangement map_stage(const Stage_context& c, int li, const Plane_arrangement& arr_a, const Plane_arrangement& arr_b,
-                            Shadow_layer& layer) {
+                            const std::vector<Trace>& candidates, Shadow_layer& layer) {
   Plane_arrangement map(c.w);
   map.insert_edges_of(arr_a);
   map.insert_edges_of(arr_b);
+  if (!candidates.empty()) map.insert_traces(candidates);
   layer.map = counts(map, 0);
   layer.map.kept_edges = crossing_filter(
       map, [&](const Rational& x, const Rational& y) { return checked(c.vc.classify_light(li, x, y), x, y, "the light's map"); },
@@ -292,11 +297,13 @@ Plane_arrangement map_stage(const Stage_context& c, int li, const Plane_arrangem
 // Stage "combine": the combined map "*", every light's map in one arrangement, filtered with
 // the combined label (umbra where every light is in umbra, full where every light is full).
 // With one light (or opt.light), the labels are that light's.
+// Degenerate scenes: every light's candidate curves are inserted too, as in map_stage.
 Plane_arrangement combine_stage(const Stage_context& c, const std::vector<Plane_arrangement>& maps, bool single,
-                                Shadow_layer& all) {
+                                const std::vector<Trace>& candidates, Shadow_layer& all) {
   c.say("the combined map");
   Plane_arrangement combined(c.w);
   for (const Plane_arrangement& m : maps) combined.insert_edges_of(m);
+  if (!candidates.empty()) combined.insert_traces(candidates);
   all.map = counts(combined, 0);
   all.map.kept_edges = crossing_filter(
       combined,
@@ -392,11 +399,17 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   timer.lap("traces");
 
   std::vector<Plane_arrangement> maps;
+  std::vector<Trace> all_candidates;  // degenerate scenes: every light's trimmed candidate curves
   for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
     if (opt.light_rank >= 0 && li != opt.light_rank) continue;
     Shadow_layer layer;
     layer.light = scene.objects[lights[li]].name;
     Light_traces t = trim_stage(c, by_light[li], layer);
+    std::vector<Trace> candidates;
+    if (!sk.candidates.empty())
+      for (const std::vector<Trace>* v : {&t.a, &t.b})
+        for (const Trace& tr : *v)
+          if (tr.candidate) candidates.push_back(tr);
     timer.lap("trim");
     if (opt.keep_arrangement_curves) {
       side_marks_stage(c, li, layer.light, t);
@@ -426,7 +439,8 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     timer.lap("filter_b");
 
     c.say("light " + layer.light + ": its map");
-    Plane_arrangement map = map_stage(c, li, arr_a, arr_b, layer);
+    Plane_arrangement map = map_stage(c, li, arr_a, arr_b, candidates, layer);
+    for (Trace& tr : candidates) all_candidates.push_back(std::move(tr));
     timer.lap("map");
     verify_stage(map, w, opt.verify_grid, layer.light, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
     timer.lap("verify");
@@ -439,7 +453,7 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   Shadow_layer all;
   all.light = "*";
   const bool single = opt.light_rank >= 0 || lights.size() == 1;
-  Plane_arrangement combined = combine_stage(c, maps, single, all);
+  Plane_arrangement combined = combine_stage(c, maps, single, all_candidates, all);
   timer.lap("combined");
   if (single) {
     // One light: the combined map has the light's map's edges and labels, checked and drawn

@@ -157,7 +157,16 @@ struct Builder {
     return out;
   }
 
-  void degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what);
+  // Records a degenerate configuration: "`what` (features)", then "; `resolution`" when given
+  // (how it was resolved: the candidates emitted, or why none is needed).
+  void degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what,
+                  const std::string& resolution = std::string());
+
+  // Rule ev-plane-through-vertex (skeleton.h, Candidate_curve): the ev_plane candidate of objects
+  // A and B in the plane n.(x - p) = 0, which supports both; appended to out.candidates when it
+  // has a trace and a light among A, B. Returns the resolution text for the report.
+  std::string ev_plane_candidate(int A, int B, const V3<Rational>& n, const V3<Rational>& p,
+                                 const std::vector<Feature>& fs);
 
   template <class FT>
   void add_node(Node_kind kind, std::vector<Feature> fs, const std::vector<Contact_point<FT>>& c,

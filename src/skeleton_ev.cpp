@@ -39,6 +39,66 @@ int Builder::plane_side(int o, const V3<Rational>& n, const V3<Rational>& p, int
   return pos ? 1 : -1;
 }
 
+std::string Builder::ev_plane_candidate(int A, int B, const V3<Rational>& n0, const V3<Rational>& p,
+                                        const std::vector<Feature>& fs) {
+  // H: n . x = c, scaled so that its first non-zero coefficient is 1.
+  Rational k = n0[0] != 0 ? n0[0] : n0[1] != 0 ? n0[1] : n0[2];
+  const V3<Rational> n{n0[0] / k, n0[1] / k, n0[2] / k};
+  const Rational c = detail::dot(n, p);
+  const bool lightA = scene.objects[A].light, lightB = scene.objects[B].light;
+  if (!lightA && !lightB)
+    return "resolved: no candidate (no light among its objects: by relevance_of an ev family bounds a shadow only "
+           "with a light as its farther contact)";
+  if (n[0] == 0 && n[1] == 0) return "resolved: no candidate (the plane is parallel to the receiving plane: no trace)";
+  Candidate_curve cc;
+  cc.features = fs;
+  cc.objects = {std::min(A, B), std::max(A, B)};
+  cc.plane = {n[0], n[1], n[2], c};
+  cc.direction = {-n[1], n[0]};
+  cc.point = n[0] != 0 ? std::array<Rational, 2>{c / n[0], Rational(0)} : std::array<Rational, 2>{Rational(0), c / n[1]};
+  if (lightA) cc.light_objects.push_back(A);
+  if (lightB) cc.light_objects.push_back(B);
+  std::sort(cc.light_objects.begin(), cc.light_objects.end());
+  // The vertices of each object in H (a face, an edge or a vertex of it: H supports it).
+  std::vector<V3<Rational>> in[2];
+  Rational zlo[2], zhi[2];
+  for (int i = 0; i < 2; ++i) {
+    const int o = i == 0 ? A : B;
+    for (const auto& w : g[o].vertices)
+      if (detail::dot(n, w) == c) in[i].push_back(w);
+    zlo[i] = zhi[i] = in[i].at(0)[2];
+    for (const auto& w : in[i]) {
+      zlo[i] = CGAL::min(zlo[i], w[2]);
+      zhi[i] = CGAL::max(zhi[i], w[2]);
+    }
+  }
+  const Rational dd = cc.direction[0] * cc.direction[0] + cc.direction[1] * cc.direction[1];
+  if (CGAL::max(zlo[0], zlo[1]) <= CGAL::min(zhi[0], zhi[1])) {
+    // A line of H parallel to Π meets both: the traces pass through infinity.
+    cc.unbounded = true;
+  } else {
+    bool first = true;
+    for (const auto& a : in[0])
+      for (const auto& b : in[1]) {
+        const Rational lambda = a[2] / (a[2] - b[2]);
+        const Rational x = a[0] + lambda * (b[0] - a[0]), y = a[1] + lambda * (b[1] - a[1]);
+        const Rational s = ((x - cc.point[0]) * cc.direction[0] + (y - cc.point[1]) * cc.direction[1]) / dd;
+        if (first || s < cc.s0) cc.s0 = s;
+        if (first || s > cc.s1) cc.s1 = s;
+        first = false;
+      }
+    if (!(cc.s0 < cc.s1)) return "resolved: no candidate (its lines trace a single point)";
+  }
+  std::string light_names;
+  for (int l : cc.light_objects) light_names += (light_names.empty() ? "" : ", ") + scene.objects[l].name;
+  std::string text = "resolved: emitted 1 candidate (ev_plane on the line " + to_string(n[0]) + " x + " + to_string(n[1]) +
+                     " y = " + to_string(c) + " of the plane, ";
+  text += cc.unbounded ? std::string("the whole line") : "s in [" + to_string(cc.s0) + ", " + to_string(cc.s1) + "]";
+  text += "; to arrangements (a) and (b) of " + light_names + ")";
+  out.candidates.push_back(std::move(cc));
+  return text;
+}
+
 void Builder::ev_arcs() {
   const int k = static_cast<int>(scene.objects.size());
   for (int A = 0; A < k; ++A)
@@ -60,7 +120,9 @@ void Builder::ev_family(int A, int v, int B, int e) {
   const int sb = plane_side(B, n, pv, 2, EB.v0, EB.v1);
   if (sa == 2 || sb == 2) return;  // plane(v, e) does not support both
   if (sa == 0 || sb == 0) {
-    degenerate("ev-plane-through-vertex", fs, "plane(v, e) contains another vertex of its objects");
+    // Only after an exact zero: generic scenes never get here.
+    degenerate("ev-plane-through-vertex", fs, "plane(v, e) contains another vertex of its objects",
+               ev_plane_candidate(A, B, n, pv, fs));
     return;
   }
   // Events: the lines of the fan that meet an edge of a third object.

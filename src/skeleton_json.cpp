@@ -62,6 +62,16 @@ Skeleton canonical(const Scene& scene, Skeleton sk, bool drop_isolated) {
   out.degeneracies.erase(std::unique(out.degeneracies.begin(), out.degeneracies.end(),
                                      [](const Degeneracy& x, const Degeneracy& y) { return x.kind == y.kind && x.description == y.description; }),
                          out.degeneracies.end());
+  // Candidates: one per (objects, plane), the smallest features first (whatever the order in
+  // which the configurations were visited).
+  out.candidates = std::move(sk.candidates);
+  const auto key = [](const Candidate_curve& c) { return std::tie(c.objects, c.plane, c.kind); };
+  std::sort(out.candidates.begin(), out.candidates.end(), [&](const Candidate_curve& x, const Candidate_curve& y) {
+    return key(x) < key(y) || (key(x) == key(y) && x.features < y.features);
+  });
+  out.candidates.erase(std::unique(out.candidates.begin(), out.candidates.end(),
+                                   [&](const Candidate_curve& x, const Candidate_curve& y) { return key(x) == key(y); }),
+                       out.candidates.end());
   return out;
 }
 
@@ -185,7 +195,25 @@ std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
   for (std::size_t i = 0; i < sk.degeneracies.size(); ++i)
     os << (i ? ",\n" : "\n") << "    {\"kind\": " << json_text(sk.degeneracies[i].kind)
        << ", \"description\": " << json_text(sk.degeneracies[i].description) << "}";
-  os << "\n  ]\n}\n";
+  os << "\n  ]";
+  // Only degenerate scenes have candidates: the key is left out otherwise.
+  if (!sk.candidates.empty()) {
+    os << ",\n  \"candidates\": [";
+    for (std::size_t i = 0; i < sk.candidates.size(); ++i) {
+      const Candidate_curve& c = sk.candidates[i];
+      os << (i ? ",\n" : "\n") << "    {\"kind\": " << json_text(c.kind) << ", \"features\": " << features_json(scene, c.features)
+         << ", \"plane\": [" << q(c.plane[0]) << ", " << q(c.plane[1]) << ", " << q(c.plane[2]) << ", " << q(c.plane[3])
+         << "], \"point\": [" << q(c.point[0]) << ", " << q(c.point[1]) << "], \"direction\": [" << q(c.direction[0]) << ", "
+         << q(c.direction[1]) << "]";
+      if (c.unbounded) os << ", \"unbounded\": true";
+      else os << ", \"s\": [" << q(c.s0) << ", " << q(c.s1) << "]";
+      os << ", \"lights\": [";
+      for (std::size_t l = 0; l < c.light_objects.size(); ++l) os << (l ? ", " : "") << json_text(scene.objects[c.light_objects[l]].name);
+      os << "]}";
+    }
+    os << "\n  ]";
+  }
+  os << "\n}\n";
   return os.str();
 }
 

@@ -7,10 +7,11 @@
 
 namespace penumbra::detail {
 
-void Builder::degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what) {
+void Builder::degenerate(const std::string& kind, const std::vector<Feature>& fs, const std::string& what,
+                         const std::string& resolution) {
   std::string t;
   for (const auto& f : fs) t += (t.empty() ? "" : ", ") + feature_text(scene, f);
-  out.degeneracies.push_back({kind, what + " (" + t + ")"});
+  out.degeneracies.push_back({kind, what + " (" + t + ")" + (resolution.empty() ? "" : "; " + resolution)});
 }
 
 void Builder::set_line(Skeleton_node& n, const V3<Rational>& p, const V3<Rational>& d) {

@@ -382,9 +382,8 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
       }
   }
   const int deg = std::max({base.X.degree(), base.Y.degree(), base.W.degree()});
-  if (deg <= 0)
-    throw Error(Error_kind::not_supported, "traces: the family " + family_name(scene, base.family) +
-                                           " traces a single point (its lines all meet on the plane)");
+  // A point trace (the family's lines all meet on the plane): no curve, nothing to insert.
+  if (deg <= 0) return out;
   // Supporting curve.
   std::vector<std::pair<Rational, Rational>> pts;
   for (int k = 0; pts.size() < 7 && k < 40; ++k) {
@@ -419,14 +418,18 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
     Trace tr = base;
     tr.t0 = std::get<0>(e.ranges[i]);
     tr.t1 = std::get<1>(e.ranges[i]);
-    tr.arcs.push_back(std::get<2>(e.ranges[i]));
+    const auto add_arc = [&](int a) {
+      if (a >= 0) tr.arcs.push_back(a);  // -1: a candidate curve of a degenerate configuration
+    };
+    add_arc(std::get<2>(e.ranges[i]));
     std::size_t j = i + 1;
     while (j < e.ranges.size() && std::get<0>(e.ranges[j]) <= tr.t1) {
       tr.t1 = CGAL::max(tr.t1, std::get<1>(e.ranges[j]));
-      tr.arcs.push_back(std::get<2>(e.ranges[j]));
+      add_arc(std::get<2>(e.ranges[j]));
       ++j;
     }
-    out.push_back(std::move(tr));
+    // A zero-length extent traces a point: nothing to insert.
+    if (tr.t0 < tr.t1) out.push_back(std::move(tr));
     i = j;
   }
   return out;
@@ -434,7 +437,47 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
 
 }  // namespace
 
-std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light_rank) {
+namespace {
+
+// The parameter range of the line point + s direction (direction != 0) covering `w` with a margin.
+std::pair<Rational, Rational> range_over(const Window& w, const std::array<Rational, 2>& p, const std::array<Rational, 2>& d) {
+  const Rational dd = d[0] * d[0] + d[1] * d[1];
+  Rational lo, hi;
+  bool first = true;
+  for (const Rational& x : {w.x0, w.x1})
+    for (const Rational& y : {w.y0, w.y1}) {
+      const Rational s = ((x - p[0]) * d[0] + (y - p[1]) * d[1]) / dd;
+      if (first || s < lo) lo = s;
+      if (first || s > hi) hi = s;
+      first = false;
+    }
+  return {lo - 1, hi + 1};
+}
+
+// A window far around the scene (1000 times its size), for unbounded candidates when the caller
+// gives none.
+Window far_window(const Scene& scene) {
+  Rational x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool any = false;
+  for (const Scene_object& o : scene.objects)
+    for (const Point_3& p : o.shape.vertices) {
+      if (!any) {
+        x0 = x1 = p.x();
+        y0 = y1 = p.y();
+        any = true;
+      }
+      x0 = CGAL::min(x0, p.x());
+      x1 = CGAL::max(x1, p.x());
+      y0 = CGAL::min(y0, p.y());
+      y1 = CGAL::max(y1, p.y());
+    }
+  const Rational size = CGAL::max(x1 - x0, y1 - y0) + 1;
+  return Window{x0 - 1000 * size, y0 - 1000 * size, x1 + 1000 * size, y1 + 1000 * size};
+}
+
+}  // namespace
+
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int light_rank, const Window* window) {
   const std::vector<int> lights = scene.light_indices();
   const std::vector<detail::Light_box> light_box = detail::light_boxes(scene);
   // Per arc (independent, on all cores).
@@ -473,6 +516,35 @@ std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& sk, int l
   // on all cores, in a fixed order of the results).
   std::vector<Family_entry*> entries;
   for (auto& kv : families) entries.push_back(&kv.second);
+  // The candidate curves of degenerate configurations (skeleton.h, Candidate_curve): lines
+  // point + s direction, to (a) and (b) of their lights, after the arcs' traces (in the
+  // skeleton's order). None in a generic scene.
+  std::vector<Family_entry> candidate_entries;
+  if (!sk.candidates.empty()) {
+    const Window far = window ? *window : far_window(scene);
+    for (const Candidate_curve& cc : sk.candidates) {
+      Rational s0 = cc.s0, s1 = cc.s1;
+      if (cc.unbounded) std::tie(s0, s1) = range_over(far, cc.point, cc.direction);
+      for (int lo : cc.light_objects) {
+        const int li = static_cast<int>(std::find(lights.begin(), lights.end(), lo) - lights.begin());
+        if (li >= static_cast<int>(lights.size()) || (light_rank >= 0 && li != light_rank)) continue;
+        for (Trace_arrangement which : {Trace_arrangement::a, Trace_arrangement::b}) {
+          Family_entry e;
+          e.proto.arrangement = which;
+          e.proto.light_rank = li;
+          e.proto.family = cc.features;
+          e.proto.X = linear(cc.point[0], cc.direction[0]);
+          e.proto.Y = linear(cc.point[1], cc.direction[1]);
+          e.proto.W = constant(Rational(1));
+          e.proto.type = 0;
+          e.proto.candidate = true;
+          e.ranges.emplace_back(s0, s1, -1);
+          candidate_entries.push_back(std::move(e));
+        }
+      }
+    }
+    for (Family_entry& e : candidate_entries) entries.push_back(&e);
+  }
   std::vector<std::vector<Trace>> done(entries.size());
   detail::parallel_for(entries.size(), [&](std::size_t i) { done[i] = family_traces(scene, *entries[i]); });
   std::vector<Trace> out;

@@ -152,13 +152,46 @@ struct Classical_counts {
 //            the full skeleton with the same features, germs and relevance; tests compare the two.
 enum class Skeleton_scope { full, shadows };
 
+// A candidate curve emitted for a degenerate configuration (docs/skeleton.md, "Degenerate
+// configurations"): an exact segment of the receiving plane that may carry a boundary of the
+// shadows of `light_objects`, which goes to their arrangements (a) and (b) as it is (the exact
+// labels remove what is not a boundary). Emitted only where an exact predicate is 0, so a
+// generic scene has none.
+//   ev_plane  (rule ev-plane-through-vertex): a vertex v of object V and an edge e of object E
+//             whose plane H supports both objects and contains a further vertex of V or E. The
+//             lines of H through a point of V ∩ H and a point of E ∩ H (a face, edge or vertex of
+//             each) trace the segment of H ∩ Π between the traces of the extreme lines through
+//             pairs of vertices of V ∩ H and E ∩ H; when some such line is parallel to Π (the
+//             height ranges of V ∩ H and E ∩ H overlap) the whole line H ∩ Π (`unbounded`),
+//             clipped by the window when the traces are made.
+// Exact: the plane, the line and the extent are rationals from the scene's coordinates.
+struct Candidate_curve {
+  std::string kind = "ev_plane";
+  std::vector<Feature> features;    // the configuration that emitted it ({v, e}); several can emit one
+  std::array<int, 2> objects{{-1, -1}};  // V and E as object indices, sorted
+  // H: plane[0] x + plane[1] y + plane[2] z = plane[3], scaled so that its first non-zero
+  // coefficient is 1 (equal planes have equal coefficients).
+  std::array<Rational, 4> plane;
+  // Its trace on Π: point + s direction for s in [s0, s1] (direction = (-plane[1], plane[0])),
+  // or every s when `unbounded`.
+  std::array<Rational, 2> point, direction;
+  Rational s0 = 0, s1 = 0;
+  bool unbounded = false;
+  std::vector<int> light_objects;   // the lights (object indices) whose (a) and (b) get it
+};
+
 struct Skeleton {
   Skeleton_scope scope = Skeleton_scope::full;
   Classical_counts classical;  // filled when Skeleton_options::classical is set
   std::size_t vv_lines = 0;    // tangent free vv lines, including those no arc reaches
   std::vector<Skeleton_node> nodes;
   std::vector<Skeleton_arc> arcs;
-  std::vector<Degeneracy> degeneracies;  // configurations the algorithm cannot handle, by name
+  // Degenerate configurations, by name; the description ends with how each was resolved
+  // ("resolved: ..."), or says that it was skipped.
+  std::vector<Degeneracy> degeneracies;
+  // The candidate curves of the resolved ones, sorted by (objects, plane), one per distinct
+  // (objects, plane) (the smallest `features` among the configurations that emitted it).
+  std::vector<Candidate_curve> candidates;
   std::vector<std::pair<std::string, double>> timings;  // seconds per phase of the computation
   Skeleton_stats stats() const;
 };

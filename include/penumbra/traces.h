@@ -24,6 +24,7 @@
 #include "penumbra/kernel.h"
 #include "penumbra/scene.h"
 #include "penumbra/skeleton.h"
+#include "penumbra/window.h"
 
 #include <array>
 #include <optional>
@@ -58,6 +59,8 @@ struct Trace {
   // compute_shadows from the exact local view at the trace of one of the arcs' sample lines;
   // undetermined when something blocks that ray before its contacts).
   int lit_side = 0;
+  // A candidate curve of a degenerate configuration (Skeleton::candidates), not an arc's trace.
+  bool candidate = false;
 };
 
 // Whether p may vanish somewhere in [ta, tb] (ta < tb): false only when it certainly has no root
@@ -82,7 +85,14 @@ Rational conic_value(const std::array<Rational, 6>& c, const Rational& x, const 
 // are left out); an arc whose germ is degenerate goes everywhere. Throws Error (not
 // supported, error.h) naming the family when it is degenerate in a way the traces cannot
 // represent (which general position excludes).
-std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light_rank = -1);
+//
+// Degenerate scenes: the skeleton's candidate curves (Skeleton::candidates) become linear traces
+// (X, Y linear in s, W = 1; `arcs` empty, `type` 0) in (a) and (b) of each of their lights, after
+// the arcs' traces; an unbounded candidate is cut to a range of s covering `window` (when null,
+// a box 1000 times the scene's size). Families whose lines all meet on the plane (a point trace)
+// and zero-length extents give no trace.
+std::vector<Trace> traces_on_plane(const Scene& scene, const Skeleton& skeleton, int light_rank = -1,
+                                   const Window* window = nullptr);
 
 // Leaves out the parts of traces that certainly cannot be on a boundary of their arrangement,
 // read from a few points of each light (its extreme vertices in the directions of the axes and
