@@ -57,7 +57,13 @@ void Builder::vv_pair(int A, int a, int B, int b) {
   if (st == 0) return;
   const std::vector<Feature> fs{{A, true, a}, {B, true, b}};
   if (st == 2) {
-    degenerate("vv-in-face-plane", fs, "a free line through two vertices lies in a face plane");
+    // Rule vv-in-face-plane (docs/skeleton.md, "Degenerate configurations"): no node; what can
+    // bound a shadow here are the ev fans at its two vertices, which ev_family computes on their
+    // own (ordinary ev arcs, then without this end node, or ev_plane candidates where their plane
+    // contains further vertices: the face plane's fan through the other vertex is one of those
+    // when the plane supports both objects).
+    degenerate("vv-in-face-plane", fs, "a free line through two vertices lies in a face plane",
+               "resolved: no node; the ev fans at its vertices are computed on their own (ev arcs or ev_plane candidates)");
     return;
   }
   const V3<Rational>& pa = g[A].vertices[a];

@@ -30,14 +30,14 @@ struct Computed {
 };
 
 // By default with the skeleton `penumbra shadows` computes: only the arcs step 2 can use.
-std::unique_ptr<Computed> compute(const Scene& s, Skeleton_scope scope = Skeleton_scope::shadows) {
+std::unique_ptr<Computed> compute(const Scene& s, Skeleton_scope scope = Skeleton_scope::shadows, int verify_grid = 0) {
   auto c = std::make_unique<Computed>();
   Skeleton_options so;
   so.scope = scope;
   c->skeleton = compute_skeleton(s, so);
   c->vc = std::make_unique<View_classifier>(s);
   Shadow_options o;
-  o.verify_grid = 0;               // the tests below do their own, independent checking
+  o.verify_grid = verify_grid;     // 0 by default: the tests below do their own, independent checking
   o.keep_arrangement_curves = true;  // and the side marks, checked against the classifier
   c->result = compute_shadows(s, c->skeleton, *c->vc, o);
   c->json = nlohmann::json::parse(shadows_to_json(c->result));
@@ -402,10 +402,11 @@ TEST(Shadows, FullAndShadowsScopeSkeletonsGiveTheSameMaps) {
   }
 }
 
-// A scene outside general position (parallel edges of different objects) is not silently
-// answered: the self-check finds the missing boundary and says so.
+// A scene outside general position that the skeleton does not resolve yet (a 3 x 3 grid of
+// cubes: vee-level degeneracies) is not silently answered: the self-check finds the missing
+// boundary and says so (exit 2, never an internal error).
 TEST(Shadows, DegenerateSceneIsReportedNotAnsweredWrongly) {
-  const Scene s = load("single_occluder.json");
+  const Scene s = load("degenerate/grid_3x3.json");
   const Skeleton sk = compute_skeleton(s, Skeleton_options());
   View_classifier vc(s);
   try {
@@ -422,7 +423,98 @@ TEST(Shadows, DegenerateSceneIsReportedNotAnsweredWrongly) {
       }
     }
   } catch (const Inconsistent_shadows& e) {
-    EXPECT_NE(std::string(e.what()).find("classifier says"), std::string::npos) << e.what();
+    EXPECT_TRUE(std::string(e.what()).find("classifier says") != std::string::npos ||
+                std::string(e.what()).find("not in the arrangement") != std::string::npos)
+        << e.what();
+  }
+}
+
+// Degenerate scenes resolved at the ev level (ev_plane candidates, docs/skeleton.md "Degenerate
+// configurations"): every check of the generic scenes, at 1500 random points per layer (exact
+// maps and result.json against the classifier, both sides of every boundary, the second path).
+TEST(ShadowsDegenerate, EvLevelScenesAgreeWithTheClassifier) {
+  std::uint32_t seed = 40;
+  for (const char* name : {"single_occluder.json", "boxes.json", "degenerate/point_umbra.json", "degenerate/segment_umbra.json",
+                           "degenerate/flat_light_over_boxes.json", "degenerate/coplanar_light_face.json"}) {
+    SCOPED_TRACE(name);
+    const Scene s = load(name);
+    check_all(s, name, 1500, seed++);
+    // The full skeleton gives the same maps.
+    auto full = compute(s, Skeleton_scope::full), part = compute(s);
+    EXPECT_FALSE(part->skeleton.candidates.empty());
+    std::mt19937 rng(seed++);
+    for (std::size_t L = 0; L < full->result.maps.size(); ++L) {
+      std::vector<std::pair<Rational, Rational>> pts;
+      for (int i = 0; i < 500; ++i) pts.push_back(random_point(full->result.window, rng));
+      EXPECT_EQ(full->result.maps[L].labels_at(pts), part->result.maps[L].labels_at(pts)) << "layer " << L;
+    }
+  }
+}
+
+// Degenerate scenes beyond the ev level (vee, eee configurations still skipped): either refused
+// (Inconsistent_shadows, exit 2) or right at 1500 random points per layer, maps and result.json.
+TEST(ShadowsDegenerate, ScenesBeyondTheEvLevelAreRightOrRefused) {
+  std::uint32_t seed = 60;
+  for (const char* name : {"degenerate/grid_3x3.json", "degenerate/equal_heights.json", "degenerate/three_collinear.json",
+                           "degenerate/slit.json", "degenerate/L_mesh.json", "degenerate/U_mesh.json",
+                           "degenerate/roof_mesh.json", "joint_umbra.json", "crossing_planes.json", "high_occluder.json",
+                           "triangle_light.json", "light_behind_light.json", "tilted_plane.json"}) {
+    SCOPED_TRACE(name);
+    const Scene s = load(name);
+    std::unique_ptr<Computed> c;
+    try {
+      c = compute(s, Skeleton_scope::shadows, 40);  // with the self-check, as penumbra shadows
+    } catch (const Inconsistent_shadows& e) {
+      std::cout << name << ": refused: " << std::string(e.what()).substr(0, 120) << "\n";
+      continue;
+    }
+    std::mt19937 rng(seed++);
+    check_exact_maps(*c, 1500, rng, name);
+    check_json_regions(*c, 1500, rng, name);
+    std::cout << name << ": answered, " << c->skeleton.candidates.size() << " candidates\n";
+  }
+}
+
+// The README's example (tests/data/single_occluder.json, exact answer in its comment): umbra
+// the square max(|x|, |y|) <= 1, penumbra up to max(|x|, |y|) = 3, full light beyond; each
+// boundary is the four sides of its square, with exact rational corners. Also with a window
+// beyond the penumbra (once an internal error: a face sample on the missing boundary x = 3).
+TEST(ShadowsDegenerate, SingleOccluderExactly) {
+  const Scene s = load("single_occluder.json");
+  for (bool own_window : {false, true}) {
+    Skeleton_options so;
+    so.scope = Skeleton_scope::shadows;
+    const Skeleton sk = compute_skeleton(s, so);
+    View_classifier vc(s);
+    Shadow_options o;
+    if (own_window) o.window = Window{Rational(-6), Rational(-6), Rational(6), Rational(6)};
+    const Shadow_result r = compute_shadows(s, sk, vc, o);
+    const Shadow_layer& l = r.layers.front();
+    ASSERT_EQ(l.umbra_penumbra.size(), 4u);
+    ASSERT_EQ(l.penumbra_full.size(), 4u);
+    EXPECT_TRUE(l.umbra_full.empty());
+    for (const auto* curves : {&l.umbra_penumbra, &l.penumbra_full}) {
+      const Rational side = curves == &l.umbra_penumbra ? Rational(1) : Rational(3);
+      for (const Shadow_boundary_curve& cv : *curves) {
+        EXPECT_FALSE(cv.conic);
+        for (const auto* e : {&cv.source, &cv.target}) {
+          ASSERT_EQ((*e)[0].lo, (*e)[0].hi);
+          ASSERT_EQ((*e)[1].lo, (*e)[1].hi);
+          EXPECT_EQ(CGAL::abs(parse_rational((*e)[0].lo)), side);
+          EXPECT_EQ(CGAL::abs(parse_rational((*e)[1].lo)), side);
+        }
+      }
+    }
+    const auto at = [&](const char* x, const char* y) {
+      return r.maps.front().labels_at({{parse_rational(x), parse_rational(y)}})[0];
+    };
+    EXPECT_EQ(at("0", "0"), static_cast<int>(Label::umbra));
+    EXPECT_EQ(at("99/100", "-99/100"), static_cast<int>(Label::umbra));
+    EXPECT_EQ(at("101/100", "0"), static_cast<int>(Label::penumbra));
+    EXPECT_EQ(at("-2", "299/100"), static_cast<int>(Label::penumbra));
+    EXPECT_EQ(at("301/100", "0"), static_cast<int>(Label::full));
+    EXPECT_EQ(at("0", "-7/2"), static_cast<int>(Label::full));
+    EXPECT_EQ(at("3", "0"), -2) << "on the penumbra/full boundary";
   }
 }
 

@@ -666,3 +666,90 @@ TEST(Skeleton, ParallelForWorkers) {
     EXPECT_STREQ(e.what(), "17");
   }
 }
+
+// Degenerate configurations of the ev level (docs/skeleton.md, "Degenerate configurations"): the
+// rule ev-plane-through-vertex emits one ev_plane candidate per (objects, plane); the product
+// algorithm and the reference emit the same ones, and every such configuration says how it was
+// resolved.
+namespace {
+
+std::set<std::string> candidate_set(const Skeleton& sk) {
+  std::set<std::string> out;
+  for (const Candidate_curve& c : sk.candidates) {
+    std::string t = c.kind + " " + std::to_string(c.objects[0]) + " " + std::to_string(c.objects[1]) + " [";
+    for (const Rational& x : c.plane) t += to_string(x) + " ";
+    t += c.unbounded ? std::string("] unbounded") : "] s " + to_string(c.s0) + " " + to_string(c.s1);
+    for (int l : c.light_objects) t += " L" + std::to_string(l);
+    out.insert(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(SkeletonDegenerate, SingleOccluderEvPlanesByHand) {
+  // Light [-1,1]^2 at z = 10, occluder [-1,1]^2 at z = 5 (tests/data/single_occluder.json): the
+  // planes through a light edge and a parallel occluder edge supporting both squares meet z = 0
+  // in x = +-1, y = +-1 (umbra sides) and x = +-3, y = +-3 (penumbra/full sides); on each line
+  // the lines of the plane through the two edges trace the points 2 (occluder) - (light), so the
+  // coordinate along the line runs over [-3, 3].
+  const Scene s = load("single_occluder.json");
+  const Skeleton sk = compute_skeleton(s);
+  ASSERT_EQ(sk.candidates.size(), 8u);
+  std::multiset<std::string> lines;
+  for (const Candidate_curve& c : sk.candidates) {
+    EXPECT_EQ(c.kind, "ev_plane");
+    EXPECT_FALSE(c.unbounded);
+    EXPECT_EQ(c.s0, Rational(-3));
+    EXPECT_EQ(c.s1, Rational(3));
+    ASSERT_EQ(c.light_objects, std::vector<int>{0});
+    // The line plane[0] x + plane[1] y = plane[3]: one of x, y is +-1 or +-3.
+    EXPECT_TRUE((c.plane[0] == 0) != (c.plane[1] == 0));
+    lines.insert((c.plane[0] != 0 ? "x=" : "y=") + to_string(c.plane[3] / (c.plane[0] != 0 ? c.plane[0] : c.plane[1])));
+    // The trace points at s0 and s1 lie on the plane (z = 0).
+    for (const Rational& t : {c.s0, c.s1}) {
+      const Rational x = c.point[0] + t * c.direction[0], y = c.point[1] + t * c.direction[1];
+      EXPECT_EQ(c.plane[0] * x + c.plane[1] * y, c.plane[3]);
+    }
+  }
+  EXPECT_EQ(lines, (std::multiset<std::string>{"x=-3", "x=-1", "x=1", "x=3", "y=-3", "y=-1", "y=1", "y=3"}));
+  for (const Degeneracy& d : sk.degeneracies)
+    EXPECT_NE(d.description.find("; resolved: "), std::string::npos) << d.kind << ": " << d.description;
+}
+
+TEST(SkeletonDegenerate, ProductAndReferenceEmitTheSameCandidates) {
+  for (const char* name : {"single_occluder.json", "boxes.json", "degenerate/point_umbra.json", "degenerate/segment_umbra.json",
+                           "degenerate/flat_light_over_boxes.json", "degenerate/coplanar_light_face.json",
+                           "degenerate/three_collinear.json"}) {
+    const Scene s = load(name);
+    const Skeleton ref = brute_force_skeleton(s);
+    const Skeleton prod = compute_skeleton(s);
+    // three_collinear: its ev planes through further vertices are all of two occluders (no candidate).
+    EXPECT_EQ(ref.candidates.empty(), std::string(name) == "degenerate/three_collinear.json") << name;
+    EXPECT_EQ(candidate_set(ref), candidate_set(prod)) << name;
+    EXPECT_EQ(node_set(s, ref), node_set(s, prod)) << name;
+    EXPECT_EQ(arc_set(s, ref), arc_set(s, prod)) << name;
+    // Every candidate has a light among its objects (ev families of two occluders bound no
+    // shadow) and the shadows scope emits the same ones.
+    for (const Candidate_curve& c : ref.candidates) EXPECT_FALSE(c.light_objects.empty()) << name;
+    Skeleton_options so;
+    so.scope = Skeleton_scope::shadows;
+    EXPECT_EQ(candidate_set(compute_skeleton(s, so)), candidate_set(ref)) << name;
+    for (const Degeneracy& d : ref.degeneracies)
+      if (d.kind == "ev-plane-through-vertex" || d.kind == "vv-in-face-plane")
+        EXPECT_NE(d.description.find("; resolved: "), std::string::npos) << name << ": " << d.description;
+  }
+}
+
+TEST(SkeletonDegenerate, GenericScenesHaveNoCandidates) {
+  for (const char* family : {"cube", "slices", "cone"}) {
+    Generator_options g;
+    g.family = parse_family(family);
+    g.k = 6;
+    g.p = 8;
+    g.seed = 3;
+    const Scene s = generate_scene(g);
+    EXPECT_TRUE(compute_skeleton(s).candidates.empty()) << family;
+    EXPECT_TRUE(compute_skeleton(s).degeneracies.empty()) << family;
+  }
+}

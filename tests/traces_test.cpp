@@ -894,3 +894,46 @@ TEST(TracesDeathTest, EncloseTerminatesForRadicandsOutsideTheDoubleRange) {
         << "enclose does not terminate, crashes or is wrong: a = 0, b = 1, d = 2^" << e;
   }
 }
+
+// Degenerate scenes: the skeleton's ev_plane candidates (skeleton.h, Candidate_curve) become
+// linear traces in (a) and (b) of their light, flagged and without arcs; an unbounded one is
+// cut to a range covering the window given (both its ends outside the window).
+TEST(TracesDegenerate, CandidatesBecomeLinearTracesInBothArrangements) {
+  const Scene s = penumbra::testing::load("single_occluder.json");
+  const Skeleton sk = compute_skeleton(s);
+  ASSERT_EQ(sk.candidates.size(), 8u);
+  int a = 0, b = 0;
+  for (const Trace& tr : traces_on_plane(s, sk)) {
+    if (!tr.candidate) continue;
+    EXPECT_TRUE(tr.linear);
+    EXPECT_TRUE(tr.arcs.empty());
+    EXPECT_EQ(tr.light_rank, 0);
+    EXPECT_LT(tr.t0, tr.t1);
+    for (const Rational& t : {tr.t0, tr.t1, (tr.t0 + tr.t1) / 2}) {
+      const auto p = trace_point(tr, t);
+      ASSERT_TRUE(p.has_value());
+      EXPECT_EQ(conic_value(tr.conic, p->first, p->second), 0);
+      // On one of the lines x = +-1, +-3, y = +-1, +-3, within the square of side 6.
+      EXPECT_LE(CGAL::abs(p->first), Rational(3));
+      EXPECT_LE(CGAL::abs(p->second), Rational(3));
+    }
+    (tr.arrangement == Trace_arrangement::a ? a : b)++;
+  }
+  EXPECT_EQ(a, 8);
+  EXPECT_EQ(b, 8);
+
+  const Scene c = penumbra::testing::load("degenerate/coplanar_light_face.json");
+  const Skeleton skc = compute_skeleton(c);
+  const Window w{Rational(-20), Rational(-20), Rational(20), Rational(20)};
+  int unbounded = 0;
+  for (const Candidate_curve& cc : skc.candidates) unbounded += cc.unbounded;
+  ASSERT_GT(unbounded, 0);
+  int outside = 0;
+  for (const Trace& tr : traces_on_plane(c, skc, -1, &w)) {
+    if (!tr.candidate) continue;
+    const auto p0 = trace_point(tr, tr.t0), p1 = trace_point(tr, tr.t1);
+    ASSERT_TRUE(p0 && p1);
+    if (!w.contains(p0->first, p0->second) && !w.contains(p1->first, p1->second)) ++outside;
+  }
+  EXPECT_EQ(outside, 2 * unbounded) << "each unbounded candidate, in (a) and (b), spans the window";
+}
