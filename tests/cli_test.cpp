@@ -241,16 +241,34 @@ TEST(Cli, ShadowsRejectsBadInputWithoutWriting) {
   const std::string scene = penumbra::testing::data("four_triangles.json");
   for (const std::string& args : {"shadows " + d + "/missing.json -o " + out, "shadows " + scene + " --light nobody -o " + out,
                                   "shadows " + scene + " --window 1 0 0 1 -o " + out, "shadows " + scene + " --tolerance -1 -o " + out,
-                                  "shadows " + scene, "shadows " + penumbra::testing::data("single_occluder.json") + " -o " + out}) {
+                                  "shadows " + scene, "shadows " + penumbra::testing::data("joint_umbra.json") + " -o " + out}) {
     const auto r = run_cli(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args << ": no partial output";
   }
-  // The degenerate scene's message names the file and the defect of general position.
-  const auto r = run_cli("shadows " + penumbra::testing::data("single_occluder.json") + " -o " + out);
-  EXPECT_NE(r.err.find("single_occluder.json"), std::string::npos) << r.err;
+  // A degenerate scene the skeleton does not resolve yet (joint_umbra.json: two occluders with
+  // parallel edges, eee-level configurations): the message names the file and the defect of
+  // general position.
+  const auto r = run_cli("shadows " + penumbra::testing::data("joint_umbra.json") + " -o " + out);
+  EXPECT_NE(r.err.find("joint_umbra.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("general position"), std::string::npos) << r.err;
+}
+
+// The README's example (single_occluder.json, degenerate at the ev level: issue 13 step 4) now
+// succeeds, also with a window beyond the penumbra (once an internal error, exit 1), and
+// `penumbra skeleton` says how each degenerate configuration was resolved.
+TEST(Cli, ResolvedDegenerateSceneSucceeds) {
+  const std::string d = penumbra::testing::temp_dir();
+  for (const std::string& w : {std::string(), std::string(" --window -6 -6 6 6")}) {
+    const auto r = run_cli("shadows " + penumbra::testing::data("single_occluder.json") + w + " -o " + d + "/r.json");
+    EXPECT_EQ(r.status, 0) << w << "\n" << r.err;
+    EXPECT_TRUE(std::filesystem::exists(d + "/r.json")) << w;
+  }
+  const auto sk = run_cli("skeleton " + penumbra::testing::data("single_occluder.json"));
+  EXPECT_EQ(sk.status, 0) << sk.err;
+  EXPECT_NE(sk.out.find("degenerate: ev-plane-through-vertex:"), std::string::npos) << sk.out;
+  EXPECT_NE(sk.out.find("resolved: emitted 1 candidate (ev_plane on the line"), std::string::npos) << sk.out;
 }
 
 // Every output of one command is written all or nothing (issue 14): a picture that cannot be

@@ -220,13 +220,14 @@ class ShadowsTest(unittest.TestCase):
         self.assertEqual(penumbra.read_scene(data("single_occluder.json")).resting, [])
 
     def test_scene_out_of_general_position_names_the_cause(self):
-        # boxes.json: coplanar edges of two boxes; refused like `penumbra shadows` does, naming
-        # what the skeleton skipped and the first defect of general position.
-        scene = penumbra.read_scene(data("boxes.json"))
+        # joint_umbra.json: two occluders with parallel edges, degenerate beyond the ev level (not
+        # resolved yet); refused like `penumbra shadows` does, naming what the skeleton skipped
+        # and the first defect of general position.
+        scene = penumbra.read_scene(data("joint_umbra.json"))
         with self.assertRaises(ValueError) as e:
             scene.shadows()
         msg = str(e.exception)
-        self.assertIn("boxes.json", msg)
+        self.assertIn("joint_umbra.json", msg)
         self.assertIn("the skeleton skipped", msg)
         self.assertIn("not in general position", msg)
 
@@ -272,13 +273,22 @@ class OptionsTest(unittest.TestCase):
 
 
 class ErrorKindsTest(unittest.TestCase):
-    def test_readme_example_raises_value_error(self):
-        # The README's example scene is refused as not in general position (a not-supported
-        # scene): ValueError, as the README says, naming the scene and the cause.
+    def test_readme_example_runs(self):
+        # The README's example scene (degenerate at the ev level, resolved: issue 13 step 4):
+        # the exact squares of its comment, umbra max(|x|, |y|) <= 1, penumbra up to 3.
         scene = penumbra.read_scene(data("single_occluder.json"))
+        result = scene.shadows(window=[-6, -6, 6, 6], light="L")
+        umbra = [r for r in result["regions"] if r["light"] == "L" and r["kind"] == "umbra"][0]
+        ring = umbra["geometry"]["coordinates"][0][0]
+        self.assertEqual(sorted({(x, y) for x, y in ring}), [(-1, -1), (-1, 1), (1, -1), (1, 1)])
+        curves = [b for b in result["boundaries"] if b["light"] == "L"]
+        self.assertEqual(sum(len(b["curves"]) for b in curves), 8)
+
+    def test_unresolved_degenerate_scene_raises_value_error(self):
+        scene = penumbra.read_scene(data("joint_umbra.json"))
         with self.assertRaises(ValueError) as e:
-            scene.shadows(window=[-6, -6, 6, 6], light="L")
-        self.assertIn("single_occluder.json", str(e.exception))
+            scene.shadows()
+        self.assertIn("joint_umbra.json", str(e.exception))
         self.assertIn("general position", str(e.exception))
 
 
