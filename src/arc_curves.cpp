@@ -159,6 +159,22 @@ bool boxes_overlap(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
   return !(p[1].sup() < q[0].inf() || q[1].sup() < p[0].inf() || p[3].sup() < q[2].inf() || q[3].sup() < p[2].inf());
 }
 
+// Whether two pieces of one support (same normalised equation Fn) lie on the same branch. The
+// branch is the sign of dF/dy for the support's own F, and F = k Fn with k = F[first non-zero]:
+// two supports of one curve can have opposite signs (a segment's equation depends on the order
+// of the two points it was built from), so the branches are compared relative to Fn. Without
+// this, two overlapping segments of one line built in opposite directions were taken for two
+// branches of a conic: two edges around a zero-area face instead of an overlap.
+bool same_branch(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
+  if (a.support() == b.support()) return a.branch() == b.branch();
+  const auto lead = [](const Support& s) {
+    for (int i = 0; i < 6; ++i)
+      if (s.F[i] != 0) return sgn(s.F[i]);
+    return 1;
+  };
+  return a.branch() * lead(*a.support()) == b.branch() * lead(*b.support());
+}
+
 // Whether the curve rises from p (a vertical tangency point at one of its ends): its branch
 // lies above the tangent point's midline.
 bool rises(const X_monotone_curve_2& cv) { return cv.branch() * sgn(cv.support()->F[1]) > 0; }
@@ -181,7 +197,7 @@ int compare_near(const X_monotone_curve_2& a, const X_monotone_curve_2& b, const
   if (a.is_vertical()) return dir;
   if (b.is_vertical()) return -dir;
   if (same_support(*a.support(), *b.support())) {
-    if (a.branch() == b.branch()) return 0;
+    if (same_branch(a, b)) return 0;
     return rises(a) ? 1 : -1;  // the two branches of one conic: the upper one is above
   }
   const Conic &fa = a.support()->F, &fb = b.support()->F;
@@ -225,7 +241,7 @@ void intersect(const X_monotone_curve_2& a, const X_monotone_curve_2& b, std::ve
   overlap.reset();
   if (!boxes_overlap(a, b)) return;
   if (same_support(*a.support(), *b.support())) {
-    if (a.is_vertical() || a.branch() == b.branch()) {
+    if (a.is_vertical() || same_branch(a, b)) {
       const Point_2& lo = compare_xy(a.left(), b.left()) >= 0 ? a.left() : b.left();
       const Point_2& hi = compare_xy(a.right(), b.right()) <= 0 ? a.right() : b.right();
       const int c = compare_xy(lo, hi);
@@ -250,13 +266,13 @@ void intersect(const X_monotone_curve_2& a, const X_monotone_curve_2& b, std::ve
 }
 
 bool are_mergeable(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
-  if (!same_support(*a.support(), *b.support()) || a.branch() != b.branch()) return false;
+  if (!same_support(*a.support(), *b.support()) || !same_branch(a, b)) return false;
   return a.right().same_object(b.left()) || b.right().same_object(a.left()) || compare_xy(a.right(), b.left()) == 0 ||
          compare_xy(b.right(), a.left()) == 0;
 }
 
 bool equal_curves(const X_monotone_curve_2& a, const X_monotone_curve_2& b) {
-  return same_support(*a.support(), *b.support()) && a.branch() == b.branch() && compare_xy(a.left(), b.left()) == 0 &&
+  return same_support(*a.support(), *b.support()) && same_branch(a, b) && compare_xy(a.left(), b.left()) == 0 &&
          compare_xy(a.right(), b.right()) == 0;
 }
 

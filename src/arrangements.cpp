@@ -410,13 +410,9 @@ struct Plane_arrangement::Impl {
     flush();
   }
 
-  // The segment between two distinct rational points. Its support is built from the points in
-  // xy order, so that the sign of its equation, hence its branch (sign(F[4])), is the same for
-  // every segment of one line: two overlapping segments of one line, given in opposite
-  // directions (a candidate curve and an eee trace that is a line, say), are then one curve for
-  // the traits (same support and branch: an overlap), not two edges bounding a zero-area face.
-  static Base_xcv rational_segment(std::pair<Rational, Rational> a, std::pair<Rational, Rational> b) {
-    if (b < a) std::swap(a, b);
+  // The segment between two distinct rational points (its equation's sign, so its branch,
+  // depends on their order: the traits compare branches relative to the normalised equation).
+  static Base_xcv rational_segment(const std::pair<Rational, Rational>& a, const std::pair<Rational, Rational>& b) {
     const arc::Support_ptr s = arc::make_segment_support(a.first, a.second, b.first, b.second);
     return Base_xcv(s, Point(a.first, a.second), Point(b.first, b.second), CGAL::sign(s->F[4]));
   }

@@ -336,7 +336,9 @@ TEST(Cli, ShadowsRejectsBadOptions) {
 // when the missing boundary shows as a face sample on it (window -6 -6 6 6: exit 1 before).
 TEST(Cli, SceneOutOfGeneralPositionIsExit2WithAnyWindow) {
   const std::string d = penumbra::testing::temp_dir();
-  const auto r = run_cli("shadows " + penumbra::testing::data("single_occluder.json") + " --window -6 -6 6 6 -o " + d + "/r.json");
+  // joint_umbra.json: degenerate beyond the ev level (single_occluder.json, once this test's
+  // scene, is now resolved: Cli.ResolvedDegenerateSceneSucceeds).
+  const auto r = run_cli("shadows " + penumbra::testing::data("joint_umbra.json") + " --window -6 -6 6 6 -o " + d + "/r.json");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("not in general position"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;

@@ -287,6 +287,7 @@ TEST(Traces, EveryPointLiesOnALineOfTheFamily) {
     for (std::size_t i = 0; i < c.traces.size(); ++i) {
       const Trace& tr = c.traces[i];
       const std::string what = c.name + " trace " + std::to_string(i);
+      if (tr.candidate) continue;  // parametrised along its line, not by a family (TracesDegenerate below)
       for (const Rational& t : sample_params(tr)) {
         const auto p = trace_point(tr, t);
         ASSERT_TRUE(p.has_value());
@@ -479,6 +480,10 @@ TEST(Traces, RelevantArcsAreCoveredOncePerArrangementAndLightWithTightIntervals)
     for (std::size_t i = 0; i < c.traces.size(); ++i) {
       const Trace& tr = c.traces[i];
       const std::string what = c.name + " trace " + std::to_string(i);
+      if (tr.candidate) {  // a degenerate configuration's candidate (TracesDegenerate below): no arc
+        EXPECT_TRUE(tr.arcs.empty()) << what;
+        continue;
+      }
       ASSERT_FALSE(tr.arcs.empty()) << what;
       if (is_ev(tr)) {
         Rational lo = tr.t1, hi = tr.t0;
