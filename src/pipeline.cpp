@@ -111,8 +111,18 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
     throw Error(e.kind(), scene.source + ": " + e.what());
   }
   if (!sk.degeneracies.empty()) {
-    std::string w = scene.source + ": warning: the skeleton skipped " + std::to_string(sk.degeneracies.size()) +
-                    " degenerate configuration(s) (first: " + sk.degeneracies[0].kind + ": " + sk.degeneracies[0].description + ")";
+    // Resolved ones end with "; resolved: ..." (docs/skeleton.md, "Degenerate configurations").
+    std::size_t resolved = 0;
+    const Degeneracy* skipped = nullptr;
+    for (const Degeneracy& d : sk.degeneracies) {
+      if (d.description.find("; resolved: ") != std::string::npos) ++resolved;
+      else if (!skipped) skipped = &d;
+    }
+    std::string w = scene.source + ": warning: the scene is degenerate: the skeleton resolved " + std::to_string(resolved) +
+                    " degenerate configuration(s) by exact candidate curves and skipped " +
+                    std::to_string(sk.degeneracies.size() - resolved);
+    const Degeneracy& first = skipped ? *skipped : sk.degeneracies[0];
+    w += " (first " + std::string(skipped ? "skipped" : "resolved") + ": " + first.kind + ": " + first.description + ")";
     w += o.verify_grid > 0 ? "; the result passed the self-check on a " + std::to_string(o.verify_grid) + " x " +
                                  std::to_string(o.verify_grid) + " grid"
                            : "; the self-check was off";

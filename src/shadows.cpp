@@ -363,9 +363,21 @@ Window default_window(const View_classifier& vc) {
 
 std::string inconsistency_message(const Scene& scene, const Skeleton& sk, const Inconsistent_shadows& e) {
   std::string msg = scene.source + ": " + e.what();
-  if (!sk.degeneracies.empty())
-    msg += "; the skeleton skipped " + std::to_string(sk.degeneracies.size()) +
-           " degenerate configuration(s), first: " + sk.degeneracies[0].kind + ": " + sk.degeneracies[0].description;
+  // Resolved configurations (docs/skeleton.md, "Degenerate configurations") end their description
+  // with "; resolved: ..."; the skipped ones are the likely cause: the first of those is named.
+  std::size_t resolved = 0;
+  const Degeneracy* skipped = nullptr;
+  for (const Degeneracy& d : sk.degeneracies) {
+    if (d.description.find("; resolved: ") != std::string::npos) ++resolved;
+    else if (!skipped) skipped = &d;
+  }
+  if (skipped)
+    msg += "; the skeleton skipped " + std::to_string(sk.degeneracies.size() - resolved) + " degenerate configuration(s)" +
+           (resolved ? " (and resolved " + std::to_string(resolved) + ")" : std::string()) + ", first: " + skipped->kind +
+           ": " + skipped->description;
+  else if (resolved)
+    msg += "; the skeleton resolved " + std::to_string(resolved) + " degenerate configuration(s), first: " +
+           sk.degeneracies[0].kind + ": " + sk.degeneracies[0].description;
   const auto defects = general_position_report(scene).defects;
   if (!defects.empty())
     msg += "; the scene is not in general position: " + defects[0].kind + ": " + defects[0].description +

@@ -818,3 +818,24 @@ TEST(Arrangements, SampleSearchWithTheIndexEqualsTheSearchOverEveryEdge) {
   }
   EXPECT_GT(faces, 500u);
 }
+
+// Coincident segments of one line given in opposite directions (a degenerate scene's candidate
+// curve and an eee trace that is a line, say: docs/design/degenerate-scenes.md 1.6) overlap:
+// one edge per stretch, no zero-area face between two copies. Derived by hand: the pieces
+// [-2, 1] (rightwards) and [-1, 2] (leftwards) of y = 0 and the vertical x = 0 cut the window
+// [-3, 3]^2 into the vertices -2, -1, 0, 1, 2 on y = 0 and (0, +-3): edges [-2,-1], [-1,0], [0,1],
+// [1,2] and two halves of x = 0, so 6 edges; faces: the window split in two by x = 0 (the
+// horizontal pieces dangle), 2 faces.
+TEST(Arrangements, OppositeCoincidentSegmentsOverlap) {
+  const Conic line{0, 0, 0, 0, 1, 0};  // y = 0
+  const Trace right = direct_trace(poly(0, 1), poly(0), poly(1), line, Rational(-2), Rational(1));
+  const Trace left = direct_trace(poly(0, -1), poly(0), poly(1), line, Rational(-2), Rational(1));  // x = -t: [-1, 2]
+  const Trace vertical = direct_trace(poly(0), poly(0, 1), poly(1), Conic{0, 0, 0, 1, 0, 0}, Rational(-5), Rational(5));
+  Plane_arrangement arr(window3);
+  arr.insert_traces({right, left, vertical});
+  EXPECT_EQ(arr.edge_count(), 6u);
+  arr.label_faces([](const Rational& x, const Rational&) { return x > 0 ? 1 : 0; });
+  EXPECT_EQ(arr.faces(1e-3).size(), 2u);
+  EXPECT_EQ(arr.remove_unlabelled_edges(), 4u) << "the four horizontal edges have equal labels on both sides";
+  EXPECT_EQ(arr.edge_count(), 1u) << "the two halves of x = 0 merge";
+}
