@@ -410,7 +410,8 @@ struct Plane_arrangement::Impl {
     flush();
   }
 
-  // The segment between two distinct rational points.
+  // The segment between two distinct rational points (its equation's sign, so its branch,
+  // depends on their order: the traits compare branches relative to the normalised equation).
   static Base_xcv rational_segment(const std::pair<Rational, Rational>& a, const std::pair<Rational, Rational>& b) {
     const arc::Support_ptr s = arc::make_segment_support(a.first, a.second, b.first, b.second);
     return Base_xcv(s, Point(a.first, a.second), Point(b.first, b.second), CGAL::sign(s->F[4]));
