@@ -332,6 +332,13 @@ Shadow_locator::Shadow_locator(const View_classifier& vc, const Window& window, 
   const auto t_sk = std::chrono::steady_clock::now();
   const Skeleton sk = compute_skeleton(scene, sko);
   const double skeleton_s = seconds_since(t_sk);
+  // A scene out of general position (degenerate configurations, resolved or skipped) may have
+  // umbra of dimension 0 or 1 (a point, a segment: tests/data/degenerate/segment_umbra.json) that
+  // the map does not hold yet (docs/shadows.md): its free cells would give the face's label there.
+  if (!sk.degeneracies.empty())
+    unsupported(scene.source + ": the shadow map of a scene out of general position (" +
+                std::to_string(sk.degeneracies.size()) + " degenerate configuration(s), first: " +
+                sk.degeneracies[0].kind + ") may lack umbra points and segments; classify uses the classifier");
   try {
     result_ = compute_shadows(scene, sk, vc, so);
   } catch (const Inconsistent_shadows& e) {

@@ -219,6 +219,38 @@ TEST(Locate, UnsupportedScenes) {
   }
 }
 
+// A degenerate scene the shadows pipeline now answers (tests/data/degenerate/segment_umbra.json:
+// the umbra holds the segment x = 0, |y| <= 3/2 inside penumbra, which the map does not hold):
+// the map method refuses it and automatic answers by the classifier, on the segment too.
+TEST(Locate, DegenerateScenesUseTheClassifier) {
+  const Scene s = load("degenerate/segment_umbra.json");
+  const View_classifier vc(s);
+  Points pts;
+  for (int j = -15; j <= 15; ++j) pts.emplace_back(Rational(0), Rational(j, 10));  // on the segment
+  std::mt19937 rng(7);
+  for (const auto& p : grid_points(Window{Rational(-4), Rational(-4), Rational(4), Rational(4)}, 400, rng)) pts.push_back(p);
+  ASSERT_EQ(vc.classify(Rational(0), Rational(1)).combined, Label::umbra);  // the scene's comment
+  ASSERT_EQ(vc.classify(Rational(1, 1000), Rational(1)).combined, Label::penumbra);
+  Locate_options o;
+  o.method = Locate_method::map;
+  EXPECT_THROW(
+      {
+        try {
+          classify_many(vc, pts, o);
+        } catch (const Error& e) {
+          EXPECT_EQ(e.kind(), Error_kind::not_supported) << e.what();
+          throw;
+        }
+      },
+      Error);
+  o.method = Locate_method::automatic;
+  o.map_points_per_object = 1;
+  Locate_stats st;
+  const auto got = classify_many(vc, pts, o, &st);
+  EXPECT_EQ(st.used, Locate_method::classifier);
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(got[i].per_light, vc.classify(pts[i].first, pts[i].second).per_light);
+}
+
 // The parallel reader gives read_points' points and errors.
 TEST(Locate, ParallelReaderMatchesReadPoints) {
   const std::string dir = penumbra::testing::temp_dir();
