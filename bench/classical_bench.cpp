@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
   const double t_geometry = bench::seconds_since(t1);
   const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const Skeleton none;
-  const char* phase_names[] = {"sides", "crossings", "fve", "fee", "ff"};
-  double ph[5] = {-1, -1, -1, -1, -1};
+  const char* phase_names[] = {"sides", "fve+fee", "ff"};
+  double ph[3] = {-1, -1, -1};
   const auto t2 = std::chrono::steady_clock::now();
 #ifdef PENUMBRA_CLASSICAL_NO_PHASES
   const Classical_counts c = detail::classical_counts(scene, geo, spheres, none, threads);
@@ -52,13 +52,13 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, double>> phases;
   const Classical_counts c = detail::classical_counts(scene, geo, spheres, none, threads, &phases);
   for (const auto& [name, secs] : phases)
-    for (int i = 0; i < 5; ++i)
+    for (int i = 0; i < 3; ++i)
       if (name == phase_names[i]) ph[i] = (ph[i] < 0 ? 0 : ph[i]) + secs;
 #endif
   const double t_classical = bench::seconds_since(t2);
   if (args.header)
-    std::cout << "machine,cores,build,commit,family,k,p,seed,scene,threads,generate_s,geometry_s,sides_s,crossings_s,fve_s,"
-                 "fee_s,ff_s,classical_s,peak_mb,fve,fee,ff,non_generic\n";
+    std::cout << "machine,cores,build,commit,family,k,p,seed,scene,threads,generate_s,geometry_s,sides_s,fve_fee_s,"
+                 "ff_s,classical_s,peak_mb,fve,fee,ff,non_generic\n";
   std::string cols;
   for (double x : ph) {
     char buf[32];

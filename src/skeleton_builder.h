@@ -456,48 +456,6 @@ struct Builder {
 
 
 
-  // ---- face nodes of the classical skeleton (skeleton_classical.cpp) ----------------------------
-  // Sides of every vertex of the other objects relative to face plane f of object A
-  // (+1, -1, 0), filtered.
-  std::vector<std::vector<signed char>> face_sides(int A, int f) const;
-
-  // The chord of face f of object A on a line of its plane through p with direction d: the
-  // parameter range [lo, hi] (along d from p) of the line inside the face polygon, if any.
-  template <class NT>
-  bool face_chord(int A, int f, const V3<NT>& p, const V3<NT>& d, NT& lo, NT& hi) const;
-
-  // FvE candidate: 0 no, 1 a node, 2 degenerate.
-  template <class NT>
-  int fve_status(int A, int f, int w, int B, int e, const V3<NT>& x) const;
-
-  // FEE candidate through x1 (edge e1 of B) and x2 (edge e2 of C) in face f of A.
-  template <class NT>
-  int fee_status(int A, int f, int B, int e1, const V3<NT>& x1, int C, int e2, const V3<NT>& x2) const;
-
-  // 1 if the vertices have both strict sides, 2 if some lie on the plane and the others on one
-  // side, 0 otherwise.
-  static int straddles(const std::vector<int>& vertices, const std::vector<signed char>& side);
-
-  // An edge of another object crossing a face plane, and its crossing point.
-  struct Face_crossing {
-    int object, edge;
-    V3<Rational> x;
-    V3<Interval> ix;
-  };
-  // The edges of other objects crossing the plane of face f of A (`side`: the sides of every
-  // vertex, face_sides); a vertex in the plane counts as non-generic.
-  std::vector<Face_crossing> face_crossings(int A, int f, const std::vector<std::vector<signed char>>& side,
-                                            Classical_counts& cnt) const;
-  // FvE (through a vertex of the face and a crossing point) and FEE (through two crossing points
-  // of two other objects, meeting the face).
-  void fve_fee_nodes(int A, int f, const std::vector<Face_crossing>& cross, Classical_counts& cnt) const;
-  // FF: with a face of an object after A whose plane crosses face f and vice versa.
-  void ff_nodes(int A, int f, const std::vector<std::vector<signed char>>& side,
-                const std::vector<std::vector<std::vector<std::vector<signed char>>>>& all_sides, Classical_counts& cnt) const;
-  // Counts the face nodes with a face of object A (FvE, FEE) and, for objects after A, FF.
-  void face_nodes(int A, int f, const std::vector<std::vector<std::vector<signed char>>>& sides_of_A,
-                  const std::vector<std::vector<std::vector<std::vector<signed char>>>>& all_sides, Classical_counts& cnt);
-
   // ---- the product algorithm: per vertex (skeleton_vertex_nodes.cpp; its filters in
   //      skeleton_filters.cpp) and the walk (skeleton_walk.cpp) --------------------------------
   // Silhouette edges of object B seen from p: the two faces at the edge see p on opposite sides
@@ -546,8 +504,10 @@ Skeleton canonical(const Scene& scene, Skeleton sk, bool drop_isolated = false);
 
 // The classical skeleton's node count (docs/skeleton.md): VV, VEE, EEEE from the topological
 // computation (VV including the lines without arcs), and the face nodes counted per face, on
-// `nthreads` threads.
+// `nthreads` threads (skeleton_classical.cpp; the face nodes do not depend on `sk`). `phases`,
+// when given, receives the seconds of its phases ("sides", "fve+fee", "ff").
 Classical_counts classical_counts(const Scene& scene, const std::vector<Object_geometry>& geo,
-                                  const std::vector<Sphere>& spheres, const Skeleton& sk, int nthreads);
+                                  const std::vector<Sphere>& spheres, const Skeleton& sk, int nthreads,
+                                  std::vector<std::pair<std::string, double>>* phases = nullptr);
 
 }  // namespace penumbra::detail
