@@ -38,6 +38,8 @@ namespace {
 struct Reading {
   std::size_t traces = 0, edges = 0, kept = 0, removed_penumbra = 0, removed_full = 0, removed_at_crossing = 0;
   std::size_t vef_before = 0, vef_after = 0;
+  std::size_t removed_full_infinite = 0;  // removed "full | full" edges of traces through infinity (W may vanish in (t0, t1))
+  double len_all = 0, len_full = 0;  // polyline lengths (all edges; the removed "full | full" ones), in window diagonals
 };
 
 Reading measure(const View_classifier& vc, int li, const Window& w, const std::vector<Trace>& traces) {
@@ -62,7 +64,18 @@ Reading measure(const View_classifier& vc, int li, const Window& w, const std::v
       ++degree[key(e.polyline.front())];
       ++degree[key(e.polyline.back())];
     }
+  const auto length = [&](const Polyline_2& pl) {
+    double l = 0;
+    for (std::size_t i = 1; i < pl.size(); ++i) l += std::hypot(pl[i][0] - pl[i - 1][0], pl[i][1] - pl[i - 1][1]);
+    return l / diag;
+  };
   for (const Boundary_edge& e : es) {
+    r.len_all += length(e.polyline);
+    if (e.label_left == e.label_right && e.label_left == kFull) {
+      r.len_full += length(e.polyline);
+      const int ti = arr.curves().at(e.curve).trace;
+      if (ti >= 0 && may_have_root_in(traces[ti].W, traces[ti].t0, traces[ti].t1)) ++r.removed_full_infinite;
+    }
     if (e.label_left != e.label_right) {
       ++r.kept;
       continue;
@@ -100,7 +113,8 @@ int main(int argc, char** argv) {
   if (args.header)
     std::cout << "machine,build,commit,family,k,p,seed,lights,light,traces_b,traces_b_trimmed,edges,kept,removed_not_full,"
                  "removed_full,removed_at_crossing,gain3_b,edges_untrimmed,kept_untrimmed,gain3_b_untrimmed,gain3_b_local_max,"
-                 "vef_before,vef_after,gain3_b_vef,untrimmed_removed_not_full,untrimmed_removed_at_crossing\n";
+                 "vef_before,vef_after,gain3_b_vef,untrimmed_removed_not_full,untrimmed_removed_at_crossing,"
+                 "mean_edge_length,mean_removed_full_length,removed_full_through_infinity\n";
   const int nl = static_cast<int>(scene.light_indices().size());
   for (int li = 0; li < nl; ++li) {
     std::vector<Trace> b;
@@ -110,13 +124,14 @@ int main(int argc, char** argv) {
     const Reading ours = measure(vc, li, w, trimmed);
     const Reading untrimmed = measure(vc, li, w, b);
     const std::size_t f_local = ours.kept + (ours.edges - ours.kept - ours.removed_at_crossing);
-    std::printf("%s,%s,%s,%s,%d,%d,%llu,%d,%s,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.4f,%zu,%zu,%.4f,%.4f,%zu,%zu,%.4f,%zu,%zu\n",
+    std::printf("%s,%s,%s,%s,%d,%d,%llu,%d,%s,%zu,%zu,%zu,%zu,%zu,%zu,%zu,%.4f,%zu,%zu,%.4f,%.4f,%zu,%zu,%.4f,%zu,%zu,%.6f,%.6f,%zu\n",
                 bench::cpu_model().c_str(), bench::build_type(), args.commit.c_str(), args.family.c_str(), args.g.k, args.g.p,
                 static_cast<unsigned long long>(args.g.seed), args.g.lights, scene.objects[scene.light_indices()[li]].name.c_str(),
                 b.size(), trimmed.size(), ours.edges, ours.kept, ours.removed_penumbra, ours.removed_full, ours.removed_at_crossing,
                 gain(ours.edges, ours.kept), untrimmed.edges, untrimmed.kept, gain(untrimmed.edges, untrimmed.kept),
                 gain(ours.edges, f_local), ours.vef_before, ours.vef_after, gain(ours.vef_before, ours.vef_after),
-                untrimmed.removed_penumbra, untrimmed.removed_at_crossing);
+                untrimmed.removed_penumbra, untrimmed.removed_at_crossing, ours.edges ? ours.len_all / ours.edges : 0.0,
+                ours.removed_full ? ours.len_full / ours.removed_full : 0.0, ours.removed_full_infinite);
   }
   return 0;
 }
