@@ -2,7 +2,7 @@
 """Run a sweep of penumbra measurements on Dask: a grid of random scenes (families x k x p x
 seeds x lights) times measurements (skeleton, classical, shadows), one task per (scene,
 measurement), on a LocalCluster using every core or on a running Dask cluster. Each task runs the
-penumbra binary in child processes (`penumbra generate`, then `penumbra skeleton [--classical] -o`
+penumbra binary in child processes (`penumbra generate`, then `penumbra skeleton [--classical] --stats-only -o`
 or `penumbra shadows -o`) and reads their JSON; a task that exits non-zero, crashes, times out or
 runs out of memory is recorded as a row with its status and message and the sweep goes on.
 
@@ -398,7 +398,8 @@ def run_task(task, cfg):
             if m == "shadows":
                 cmd = [pen, "shadows", "scene.json", "--threads", str(cfg["threads"]), "-o", "out.json"]
             else:
-                cmd = [pen, "skeleton", "scene.json", "--threads", str(cfg["threads"]), "-o", "out.json"]
+                # --stats-only: the counts without the nodes and arcs (hundreds of MB at p = 128)
+                cmd = [pen, "skeleton", "scene.json", "--threads", str(cfg["threads"]), "-o", "out.json", "--stats-only"]
                 if m == "classical":
                     cmd.insert(3, "--classical")
             meas = run_child(cmd, work, deadline, mem)

@@ -122,7 +122,7 @@ std::string features_json(const Scene& s, const std::vector<Feature>& fs) {
 }
 }  // namespace
 
-std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
+std::string skeleton_to_json(const Scene& scene, const Skeleton& sk, bool stats_only) {
   std::ostringstream os;
   const Skeleton_stats st = sk.stats();
   os << "{\n  \"scene\": " << json_text(scene.source) << ",\n  \"stats\": {\"nodes\": " << sk.nodes.size()
@@ -139,7 +139,10 @@ std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
        << ", \"eeee\": " << c.eeee << ", \"fve\": " << c.fve << ", \"fee\": " << c.fee << ", \"ff\": " << c.ff
        << ", \"non_generic\": " << c.degenerate << "}";
   }
-  os << "},\n  \"nodes\": [";
+  os << "}";
+  if (stats_only) os << ",\n  \"stats_only\": true";
+  if (!stats_only) {
+  os << ",\n  \"nodes\": [";
   for (std::size_t i = 0; i < sk.nodes.size(); ++i) {
     const Skeleton_node& n = sk.nodes[i];
     os << (i ? ",\n" : "\n") << "    {\"kind\": \"" << node_kind_name(n.kind) << "\", \"features\": " << features_json(scene, n.features)
@@ -191,13 +194,15 @@ std::string skeleton_to_json(const Scene& scene, const Skeleton& sk) {
        << ", \"relevant_a\": " << (a.relevant_a ? "true" : "false") << ", \"relevant_b\": " << (a.relevant_b ? "true" : "false")
        << "}";
   }
-  os << "\n  ],\n  \"degeneracies\": [";
+  os << "\n  ]";
+  }
+  os << ",\n  \"degeneracies\": [";
   for (std::size_t i = 0; i < sk.degeneracies.size(); ++i)
     os << (i ? ",\n" : "\n") << "    {\"kind\": " << json_text(sk.degeneracies[i].kind)
        << ", \"description\": " << json_text(sk.degeneracies[i].description) << "}";
   os << "\n  ]";
   // Only degenerate scenes have candidates: the key is left out otherwise.
-  if (!sk.candidates.empty()) {
+  if (!stats_only && !sk.candidates.empty()) {
     os << ",\n  \"candidates\": [";
     for (std::size_t i = 0; i < sk.candidates.size(); ++i) {
       const Candidate_curve& c = sk.candidates[i];

@@ -178,6 +178,36 @@ TEST(Cli, RestingObjects) {
   EXPECT_NE(st.err.find("not supported yet"), std::string::npos) << st.err;
 }
 
+// skeleton --stats-only: the JSON's stats and degeneracies equal the full output's, without the
+// nodes, arcs and candidates (a generic scene, and the README's degenerate one, which has
+// candidates); --stats-only without -o is a usage error.
+TEST(Cli, SkeletonStatsOnly) {
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto load_json = [](const std::string& path) {
+    std::ifstream f(path);
+    return nlohmann::json::parse(f);
+  };
+  for (const char* name : {"four_triangles.json", "single_occluder.json"}) {
+    const std::string scene = data(name);
+    const auto full = run_cli("skeleton " + scene + " --classical -o " + dir + "/full.json");
+    ASSERT_EQ(full.status, 0) << full.err;
+    const auto stats = run_cli("skeleton " + scene + " --classical --stats-only -o " + dir + "/stats.json");
+    ASSERT_EQ(stats.status, 0) << stats.err;
+    const nlohmann::json f = load_json(dir + "/full.json"), s = load_json(dir + "/stats.json");
+    EXPECT_EQ(s["stats"], f["stats"]) << name;
+    EXPECT_EQ(s["degeneracies"], f["degeneracies"]) << name;
+    EXPECT_EQ(s["scene"], f["scene"]) << name;
+    EXPECT_EQ(s["stats_only"], true) << name;
+    for (const char* key : {"nodes", "arcs", "candidates"}) EXPECT_FALSE(s.contains(key)) << name << " " << key;
+    EXPECT_FALSE(f.contains("stats_only")) << name;
+    EXPECT_EQ(f["nodes"].size(), f["stats"]["nodes"].get<std::size_t>()) << name;
+    EXPECT_GT(f["stats"]["classical"]["nodes"].get<int>(), 0) << name;
+  }
+  EXPECT_TRUE(load_json(dir + "/full.json").contains("candidates"));  // single_occluder's ev_plane candidates
+  const auto bad = run_cli("skeleton " + data("four_triangles.json") + " --stats-only");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+}
+
 TEST(Cli, EveryInvalidFileIsRejectedWithStatus2) {
   for (const auto& e : std::filesystem::directory_iterator(data("invalid"))) {
     const auto r = run_cli("check " + e.path().string());

@@ -223,7 +223,9 @@ struct Skeleton_options {
 Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& options = {});
 
 // The skeleton as JSON (docs/skeleton.md): exact numbers as strings, doubles for drawing.
-std::string skeleton_to_json(const Scene& scene, const Skeleton& skeleton);
+// stats_only: the same "scene", "stats" and "degeneracies", with "stats_only": true instead of
+// the nodes, arcs and candidates (a sweep at p = 128 needs the counts, not 100s of MB of lines).
+std::string skeleton_to_json(const Scene& scene, const Skeleton& skeleton, bool stats_only = false);
 
 // Canonical text of a node / arc (kind and features), equal for equal combinatorial objects:
 // used to compare skeletons computed in different ways, independently of order.

@@ -57,8 +57,9 @@ usage:
       random scene of the paper's experiments
   penumbra check SCENE
       validate a scene; report touching objects and what breaks general position
-  penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json]
-      the topological visibility skeleton: node and arc counts by kind, degeneracies
+  penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json [--stats-only]]
+      the topological visibility skeleton: node and arc counts by kind, degeneracies;
+      --stats-only writes the counts and degeneracies without the nodes and arcs
   penumbra shadows SCENE [--window X0 Y0 X1 Y1] [--tolerance T] [--light NAME] [--threads N]
                    -o RESULT.json [--svg OUT.svg] [--png OUT.png] [--curves] [--full-skeleton]
       the exact umbra, penumbra and full-light regions and their boundaries (docs/shadows.md);
@@ -425,8 +426,11 @@ int cmd_check(int argc, char** argv) {
 }
 
 int cmd_skeleton(int argc, char** argv) {
-  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}, {"-o", {1, 1}}, {"--classical", {0, 0}}});
+  Args a = scan(argc, argv, 2, {{"--brute-force", {0, 0}}, {"--threads", {1, 1}}, {"-o", {1, 1}}, {"--classical", {0, 0}},
+                                {"--stats-only", {0, 0}}});
   if (a.positional.size() != 1) throw Usage_error("skeleton needs one SCENE");
+  const bool stats_only = a.options.count("--stats-only") > 0;
+  if (stats_only && !a.options.count("-o")) throw Usage_error("--stats-only is an option of the JSON written by -o FILE");
   Scene scene = read_scene(a.positional[0]);
   print_warnings(scene);
   Skeleton_options so;
@@ -470,7 +474,7 @@ int cmd_skeleton(int argc, char** argv) {
     if (shown++ < 20) std::cout << "degenerate: " << d.kind << ": " << d.description << "\n";
   if (sk.degeneracies.size() > 20) std::cout << "degenerate: ... " << sk.degeneracies.size() - 20 << " more\n";
   if (const std::string* o = opt1(a, "-o")) {
-    write_file_atomically(*o, skeleton_to_json(scene, sk));
+    write_file_atomically(*o, skeleton_to_json(scene, sk, stats_only));
     std::cout << "wrote " << *o << "\n";
   }
   return 0;
