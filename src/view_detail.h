@@ -167,22 +167,12 @@ Overlap overlap(const std::vector<P2<NT>>& P, const std::vector<P2<NT>>& Q) {
   return weak ? Overlap::touch : Overlap::interior;
 }
 
-// Part of a convex set (a polygon ring, a segment or a point) in the closed half-plane where
-// side * orient(a, b, x) >= 0.
-template <class NT>
-std::vector<P2<NT>> clip(const std::vector<P2<NT>>& poly, const P2<NT>& a, const P2<NT>& b, int side) {
+// The walk shared by clip and clip_cone: the points of a convex ring (or a segment, a point) with
+// sign s[i] >= 0, in order, and cut(i, j) between consecutive points of strictly opposite signs.
+template <class Point, class Cut>
+std::vector<Point> keep_nonnegative(const std::vector<Point>& poly, const std::vector<int>& s, Cut cut) {
   const std::size_t n = poly.size();
-  std::vector<NT> f(n);
-  std::vector<int> s(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    f[i] = orient(a, b, poly[i]);
-    s[i] = side * sgn(f[i]);
-  }
-  auto cut = [&](std::size_t i, std::size_t j) {
-    const NT t = f[i] / (f[i] - f[j]);
-    return P2<NT>{poly[i].x + t * (poly[j].x - poly[i].x), poly[i].y + t * (poly[j].y - poly[i].y)};
-  };
-  std::vector<P2<NT>> out;
+  std::vector<Point> out;
   if (n <= 1) {
     if (n == 1 && s[0] >= 0) out.push_back(poly[0]);
     return out;
@@ -199,6 +189,24 @@ std::vector<P2<NT>> clip(const std::vector<P2<NT>>& poly, const P2<NT>& a, const
     if (s[i] * s[j] < 0) out.push_back(cut(i, j));
   }
   return out;
+}
+
+// Part of a convex set (a polygon ring, a segment or a point) in the closed half-plane where
+// side * orient(a, b, x) >= 0.
+template <class NT>
+std::vector<P2<NT>> clip(const std::vector<P2<NT>>& poly, const P2<NT>& a, const P2<NT>& b, int side) {
+  const std::size_t n = poly.size();
+  std::vector<NT> f(n);
+  std::vector<int> s(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f[i] = orient(a, b, poly[i]);
+    s[i] = side * sgn(f[i]);
+  }
+  auto cut = [&](std::size_t i, std::size_t j) {
+    const NT t = f[i] / (f[i] - f[j]);
+    return P2<NT>{poly[i].x + t * (poly[j].x - poly[i].x), poly[i].y + t * (poly[j].y - poly[i].y)};
+  };
+  return keep_nonnegative(poly, s, cut);
 }
 
 // P minus the union of the convex polygons Qs, as interior-disjoint convex pieces of dimension at
@@ -462,23 +470,7 @@ std::vector<H3<NT>> clip_cone(const std::vector<H3<NT>>& poly, const NT& a, cons
     return H3<NT>{poly[i].x + t * (poly[j].x - poly[i].x), poly[i].y + t * (poly[j].y - poly[i].y),
                   poly[i].w + t * (poly[j].w - poly[i].w)};
   };
-  std::vector<H3<NT>> out;
-  if (n <= 1) {
-    if (n == 1 && s[0] >= 0) out.push_back(poly[0]);
-    return out;
-  }
-  if (n == 2) {
-    if (s[0] >= 0) out.push_back(poly[0]);
-    if (s[0] * s[1] < 0) out.push_back(cut(0, 1));
-    if (s[1] >= 0) out.push_back(poly[1]);
-    return out;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    if (s[i] >= 0) out.push_back(poly[i]);
-    if (s[i] * s[j] < 0) out.push_back(cut(i, j));
-  }
-  return out;
+  return keep_nonnegative(poly, s, cut);
 }
 
 // The chart of one query: a point h of the half-space w >= 0 is drawn at (X.h / Phi.h, Y.h / Phi.h)
