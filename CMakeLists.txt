@@ -56,6 +56,7 @@ add_library(penumbra_lib
   src/skeleton_annotate.cpp
   src/skeleton_classical.cpp
   src/skeleton_eee.cpp
+  src/skeleton_eee_coplanar.cpp
   src/skeleton_eeee.cpp
   src/skeleton_ev.cpp
   src/skeleton_filters.cpp

@@ -549,7 +549,10 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
         for (const Trace& tr : *v)
           if (tr.candidate) candidates.push_back(tr);
     timer.lap("trim");
-    if (opt.keep_arrangement_curves) {
+    // A light resting on the plane has no bounded local view (View_classifier::local_visibility):
+    // its curves keep lit_side 0 (unknown), as curves whose two local views agree.
+    const bool light_rests = std::binary_search(scene.resting.begin(), scene.resting.end(), lights[li]);
+    if (opt.keep_arrangement_curves && !light_rests) {
       side_marks_stage(c, li, layer.light, t);
       timer.lap("side_marks");
     }

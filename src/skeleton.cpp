@@ -263,6 +263,7 @@ void per_vertex(const Scene& scene, const std::vector<Object_geometry>& geo, con
     for (auto& a : b->out.arcs) main.out.arcs.push_back(std::move(a));
     for (auto& d : b->out.degeneracies) main.out.degeneracies.push_back(std::move(d));
     for (auto& c : b->out.candidates) main.out.candidates.push_back(std::move(c));
+    for (auto& t : b->degenerate_starts) main.degenerate_starts.push_back(t);
   }
 }
 

@@ -478,6 +478,21 @@ struct Builder {
   // The valid stretches (pieces) of the family of edges e1 of A, e2 of B, e3 of C, appended to
   // `pieces` with their ends (nodes, or joints to be chained): the steps below in order.
   void eee_triple(int A, int e1, int B, int e2, int C, int e3);
+  // Three edge lines two of which are coplanar (parallel or meeting: not in general position) have
+  // transversal families that the parametrisation by t on the first edge sees only in some orders:
+  // the lines of the pair's plane H through the point where the third line crosses H (pair first),
+  // and the lines through the pair's common point X meeting the third line (pair last, X finite).
+  // When the triple has such a pair, runs eee_triple in those orders and returns true (skeleton_eee_coplanar.cpp).
+  bool eee_coplanar_orders(int A, int e1, int B, int e2, int C, int e3);
+  // eee_triple called by eee_coplanar_orders: no second dispatch, and weak tangency (a line lying in
+  // a face plane at its edge, edge_tangency 0, does not enter the object: the blocking rule) counts
+  // as tangency in family_valid: the lines of a coplanar pair's plane often lie in the face planes of
+  // both (two boxes with a common face plane). Generic scenes never set it.
+  bool in_coplanar_orders = false;
+  // Edge triples at which the eee walk also starts: the vertex's edges and the two edges of each
+  // vee configuration skipped as degenerate (vee-in-face-plane, vee-through-second-vertex), whose
+  // families no node would start (product algorithm; the reference enumerates every triple).
+  std::vector<std::array<std::pair<int, int>, 3>> degenerate_starts;
   // Where a contact reaches its edge's end vertex (t = 0, 1 on the first edge; s, r = 0, 1) and
   // the poles of the Moebius contacts, in [0, 1].
   std::vector<Cut> end_cuts(const Family& F);

@@ -64,7 +64,7 @@ bool Builder::family_valid(const Family& F, const Rational& t, V3<Rational>* P_o
   if (!family_line(F, t, P, d, s, r)) return false;
   if (s <= 0 || s >= 1 || r <= 0 || r >= 1) return false;
   for (int i = 0; i < 3; ++i)
-    if (detail::edge_tangency(scene, g, F.obj[i], F.edge[i], d) >= 0) return false;
+    if (detail::edge_tangency(scene, g, F.obj[i], F.edge[i], d) > (in_coplanar_orders ? 0 : -1)) return false;
   const std::vector<Contact_point<Rational>> c{{F.obj[0], false, F.edge[0], P},
                                                {F.obj[1], false, F.edge[1], detail::add(F.a[1], detail::scale(F.u[1], s))},
                                                {F.obj[2], false, F.edge[2], detail::add(F.a[2], detail::scale(F.u[2], r))}};
@@ -147,6 +147,7 @@ bool Builder::triple_admissible(const Family& F) {
 }
 
 void Builder::eee_triple(int A, int e1, int B, int e2, int C, int e3) {
+  if (!in_coplanar_orders && eee_coplanar_orders(A, e1, B, e2, C, e3)) return;
   // 1. Quick admissibility tests (all contacts inside their edges somewhere).
   if (!triple_maybe(A, e1, B, e2, C, e3)) return;
   if (!triple_wanted(A, e1, B, e2, C, e3)) {

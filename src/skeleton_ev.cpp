@@ -194,18 +194,43 @@ void Builder::ev_family(int A, int v, int B, int e) {
   };
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
     if (cuts[i] == cuts[i + 1]) continue;
-    const Rational tau = simple_between(cuts[i], cuts[i + 1]);
-    const V3<Rational> q = detail::add(e0, detail::scale(u, tau));
-    const V3<Rational> d = detail::sub(q, pv);
-    const bool valid = interval_then_exact([&](auto nt) {
-      using NT = decltype(nt);
-      const V3<NT>& p = vert<NT>(A, v);
-      const auto& [f0, fu] = edge_of<NT>(B, e);
-      const V3<NT> qq = detail::add(f0, detail::scale(fu, as<NT>(tau)));
-      const V3<NT> dd = detail::sub(qq, p);
-      return detail::vertex_tangency(g, A, v, dd) < 0 && detail::edge_tangency(scene, g, B, e, dd) < 0 &&
-             free_span(std::vector<Contact_point<NT>>{{A, true, v, p}, {B, false, e, qq}}, dd);
-    });
+    // The sample line of the piece. A sample whose line lies in a face plane at v or at e (a tangency
+    // exactly 0: finitely many tau in the piece, e.g. the middle of a light edge when a flat occluder's
+    // plane passes through it) says nothing about its neighbours: sample again nearer cuts[i].
+    // Generic scenes take one sample, as before.
+    Rational lo = cuts[i], hi = cuts[i + 1], tau;
+    V3<Rational> q, d;
+    bool valid = false;
+    for (int tries = 0;; ++tries) {
+      tau = simple_between(lo, hi);
+      q = detail::add(e0, detail::scale(u, tau));
+      d = detail::sub(q, pv);
+      bool zero_tangency = false;
+      valid = interval_then_exact([&](auto nt) {
+        using NT = decltype(nt);
+        const V3<NT>& p = vert<NT>(A, v);
+        const auto& [f0, fu] = edge_of<NT>(B, e);
+        const V3<NT> qq = detail::add(f0, detail::scale(fu, as<NT>(tau)));
+        const V3<NT> dd = detail::sub(qq, p);
+        const int tv = detail::vertex_tangency(g, A, v, dd);
+        if (tv >= 0) {
+          zero_tangency = tv == 0;  // a certain 0 (an interval [0, 0]) or an exact one
+          return false;
+        }
+        const int te = detail::edge_tangency(scene, g, B, e, dd);
+        if (te >= 0) {
+          zero_tangency = te == 0;
+          return false;
+        }
+        return free_span(std::vector<Contact_point<NT>>{{A, true, v, p}, {B, false, e, qq}}, dd);
+      });
+      if (!zero_tangency) break;
+      if (tries == 16) {
+        degenerate("ev-sample-in-face-plane", fs, "every sample line of an ev piece lies in a face plane");
+        break;
+      }
+      hi = tau;
+    }
     if (valid) {
       if (open_start >= 0 && node_at(i) >= 0) close_arc(i);  // a node splits the family
       if (open_start < 0) {

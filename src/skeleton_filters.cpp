@@ -281,7 +281,7 @@ std::optional<bool> Builder::family_valid_interval(const Family& F, const Ration
     const V3<Interval> Q3 = detail::add(e3.first, detail::scale(e3.second, ri));
     const V3<Interval> d = detail::sub(Q3, P);
     for (int i = 0; i < 3; ++i)
-      if (detail::edge_tangency(scene, g, F.obj[i], F.edge[i], d) >= 0) return false;
+      if (detail::edge_tangency(scene, g, F.obj[i], F.edge[i], d) > (in_coplanar_orders ? 0 : -1)) return false;
     return free_span(std::vector<Contact_point<Interval>>{{F.obj[0], false, F.edge[0], P}, {F.obj[1], false, F.edge[1], Q2},
                                                          {F.obj[2], false, F.edge[2], Q3}},
                      d, order);

@@ -124,12 +124,17 @@ void Builder::vee_candidate(int A, int v, int B, int e1, int C, int e2) {
     degenerate("vee-coplanar", fs, "the vertex and both edge lines are coplanar");
     return;
   }
-  if (st == vee_at_end) {
-    degenerate("vee-through-second-vertex", fs, "a free line through a vertex and two edges passes through an edge's endpoint");
-    return;
-  }
-  if (st == vee_in_face) {
-    degenerate("vee-in-face-plane", fs, "a free line through a vertex and two edges lies in a face plane");
+  if (st == vee_at_end || st == vee_in_face) {
+    // No node; the families of the vertex's edges with the two edges are walked from here.
+    const Polytope& P = scene.objects[A].shape;
+    for (int e = 0; e < static_cast<int>(P.edges.size()); ++e)
+      if (P.edges[e].v0 == v || P.edges[e].v1 == v) degenerate_starts.push_back({{{A, e}, {B, e1}, {C, e2}}});
+    if (st == vee_at_end)
+      degenerate("vee-through-second-vertex", fs, "a free line through a vertex and two edges passes through an edge's endpoint",
+                 "resolved: the eee walk starts at the families of the vertex's edges with the two edges");
+    else
+      degenerate("vee-in-face-plane", fs, "a free line through a vertex and two edges lies in a face plane",
+                 "resolved: the eee walk starts at the families of the vertex's edges with the two edges");
     return;
   }
   // A node: its exact line and contacts.

@@ -68,6 +68,7 @@ void Builder::eee_walk(int nthreads) {
       start.push_back({{{w.object, e}, es[0], es[1]}});
     }
   }
+  start.insert(start.end(), degenerate_starts.begin(), degenerate_starts.end());
   enqueue_all(start);
   std::vector<std::unique_ptr<Builder>> workers;
   for (int t = 0; t < nthreads; ++t) {

@@ -396,10 +396,12 @@ std::vector<Trace> family_traces(const Scene& scene, Family_entry& e) {
   if (deg == 2 && pts.size() >= 6 && conic_of_parametrization(base.X, base.Y, base.W, c)) {
     base.linear = false;
   } else {
-    // A line: through two distinct trace points.
-    if (pts.size() < 2)
-      throw Error(Error_kind::not_supported,
-                  "traces: the family " + family_name(scene, base.family) + " has a degenerate trace");
+    // A line: through two distinct trace points. Fewer than two among 40 parameters means a
+    // constant map (a non-constant map t -> (X/W, Y/W) of degree <= 2 takes a value at most twice,
+    // and W vanishes at most twice): every line of the family meets the plane in one point (a
+    // family of lines through a point of the plane after a common factor, or one at infinity:
+    // degenerate scenes), which bounds nothing, as the point traces above.
+    if (pts.size() < 2) return out;
     const auto& [x0, y0] = pts[0];
     const auto& [x1, y1] = pts[1];
     c = {Rational(0), Rational(0), Rational(0), y1 - y0, x0 - x1, x1 * y0 - x0 * y1};

@@ -13,6 +13,47 @@
 using penumbra::testing::data;
 using penumbra::testing::run_cli;
 
+using penumbra::Rational;
+
+// An axis-parallel boundary side of a hand-derived answer: kind, ends (x0 <= x1, y0 <= y1).
+struct Axis_side {
+  std::string kind;
+  Rational x0, y0, x1, y1;
+};
+
+// Every boundary curve of `light` in result.json lies on exactly one of `sides` (of its kind), and
+// the pieces on each side add up to the side's whole length (the output splits sides at
+// arrangement vertices); axis-parallel, so lengths are |dx| + |dy|, exact. At least `min_pieces`.
+void expect_boundaries_are_sides(const nlohmann::json& res, const std::string& light, const std::vector<Axis_side>& sides,
+                                 int min_pieces) {
+  std::vector<Rational> covered(sides.size(), Rational(0));
+  const auto on = [](const Axis_side& sd, const Rational& x, const Rational& y) {
+    return sd.x0 <= x && x <= sd.x1 && sd.y0 <= y && y <= sd.y1;  // the side is its own bounding box
+  };
+  int pieces = 0;
+  for (const auto& b : res["boundaries"]) {
+    if (b["light"] != light) continue;
+    for (const auto& cv : b["curves"]) {
+      ++pieces;
+      const Rational px = penumbra::parse_rational(cv["source"]["x"]["interval"][0]);
+      const Rational py = penumbra::parse_rational(cv["source"]["y"]["interval"][0]);
+      const Rational qx = penumbra::parse_rational(cv["target"]["x"]["interval"][0]);
+      const Rational qy = penumbra::parse_rational(cv["target"]["y"]["interval"][0]);
+      int found = 0;
+      for (std::size_t i = 0; i < sides.size(); ++i)
+        if (sides[i].kind == b["kind"] && on(sides[i], px, py) && on(sides[i], qx, qy)) {
+          ++found;
+          covered[i] += CGAL::abs(qx - px) + CGAL::abs(qy - py);
+        }
+      EXPECT_EQ(found, 1) << b["kind"] << " (" << px << ", " << py << ") - (" << qx << ", " << qy << ")";
+    }
+  }
+  EXPECT_GE(pieces, min_pieces);
+  for (std::size_t i = 0; i < sides.size(); ++i)
+    EXPECT_EQ(covered[i], (sides[i].x1 - sides[i].x0) + (sides[i].y1 - sides[i].y0))
+        << sides[i].kind << " (" << sides[i].x0 << ", " << sides[i].y0 << ") - (" << sides[i].x1 << ", " << sides[i].y1 << ")";
+}
+
 TEST(Cli, ClassifyReadsPointsAndPrintsLabels) {
   const auto r = run_cli("classify " + data("single_occluder.json"), "0 0\n# a comment\n\n2 0.5\n3 0\n7/2 1/3\n");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -89,50 +130,101 @@ TEST(Cli, TouchingObjects) {
   ASSERT_EQ(s.status, 0) << s.err;
   std::ifstream in(dir + "/result.json");
   const nlohmann::json res = nlohmann::json::parse(in);
-  // The sides of the two rectangles (kind, ends): every boundary piece lies on one of them, and
-  // the pieces on each add up to its whole length (the output splits sides at arrangement
-  // vertices); axis-parallel, so lengths are |dx| + |dy|, exact.
-  using penumbra::Rational;
-  struct Side {
-    std::string kind;
-    Rational x0, y0, x1, y1, covered;
-  };
-  std::vector<Side> sides;
+  // The sides of the two rectangles (derived above): no boundary on the shared side x = 0.
+  std::vector<Axis_side> sides;
   for (int sx : {-1, 1}) {
-    sides.push_back({"umbra-penumbra", Rational(5 * sx), Rational(-3), Rational(5 * sx), Rational(3), Rational(0)});
-    sides.push_back({"umbra-penumbra", Rational(-5), Rational(3 * sx), Rational(5), Rational(3 * sx), Rational(0)});
-    sides.push_back({"penumbra-full", Rational(7 * sx), Rational(-5), Rational(7 * sx), Rational(5), Rational(0)});
-    sides.push_back({"penumbra-full", Rational(-7), Rational(5 * sx), Rational(7), Rational(5 * sx), Rational(0)});
+    sides.push_back({"umbra-penumbra", Rational(5 * sx), Rational(-3), Rational(5 * sx), Rational(3)});
+    sides.push_back({"umbra-penumbra", Rational(-5), Rational(3 * sx), Rational(5), Rational(3 * sx)});
+    sides.push_back({"penumbra-full", Rational(7 * sx), Rational(-5), Rational(7 * sx), Rational(5)});
+    sides.push_back({"penumbra-full", Rational(-7), Rational(5 * sx), Rational(7), Rational(5 * sx)});
   }
-  const auto on = [](const Side& sd, const Rational& x, const Rational& y) {
-    return sd.x0 <= x && x <= sd.x1 && sd.y0 <= y && y <= sd.y1;  // the side is its own bounding box
-  };
-  int pieces = 0;
-  for (const auto& b : res["boundaries"]) {
-    if (b["light"] != "L") continue;
-    for (const auto& cv : b["curves"]) {
-      ++pieces;
-      const Rational px = penumbra::parse_rational(cv["source"]["x"]["interval"][0]);
-      const Rational py = penumbra::parse_rational(cv["source"]["y"]["interval"][0]);
-      const Rational qx = penumbra::parse_rational(cv["target"]["x"]["interval"][0]);
-      const Rational qy = penumbra::parse_rational(cv["target"]["y"]["interval"][0]);
-      int found = 0;
-      for (Side& sd : sides)
-        if (sd.kind == b["kind"] && on(sd, px, py) && on(sd, qx, qy)) {
-          ++found;
-          sd.covered += CGAL::abs(qx - px) + CGAL::abs(qy - py);
-        }
-      EXPECT_EQ(found, 1) << b["kind"] << " (" << px << ", " << py << ") - (" << qx << ", " << qy << ")";
-    }
-  }
-  EXPECT_GE(pieces, 8);
-  for (const Side& sd : sides)
-    EXPECT_EQ(sd.covered, (sd.x1 - sd.x0) + (sd.y1 - sd.y0)) << sd.kind << " (" << sd.x0 << ", " << sd.y0 << ")";
+  expect_boundaries_are_sides(res, "L", sides, 8);
   const auto sk = run_cli("skeleton " + scene + " -o " + dir + "/skeleton.json");
   EXPECT_EQ(sk.status, 0) << sk.err;
   const auto r = run_cli("raster " + scene + " --window -4 -4 4 4 --size 8 -o " + dir + "/ref.png");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/ref.png"));
+}
+
+// Degenerate scenes whose exact answer is derived by hand (the scene files' comments):
+// - panel_under_light: the vertical panel x in [-1, 1], y = 0, z in [0, 2] under the light [-2, 2]^2
+//   at z = 6. From the light point l = (l_x, l_y, 6) a panel point p = (p_x, 0, p_z) falls at
+//   q = l + 6 (p - l) / (6 - p_z): the foot (p_z = 0) stays where it is and the top edge (p_z = 2) falls on
+//   y = -l_y / 2, x in [-3/2 - l_x / 2, 3/2 - l_x / 2]; the union of these quadrilaterals over the light is
+//   the rectangle |x| <= 5/2, |y| <= 1 (penumbra: each point of it is reached with the top at its own height,
+//   l_y = -2y, and l_x = -2 or 2 for the far ends); no point has the whole light hidden (no umbra of positive
+//   area), and the footprint y = 0, |x| <= 1 is umbra (the footprint rule): a lower-dimensional
+//   umbra between two penumbra faces. The sides x = +-5/2 come from ev fans whose middle sample line
+//   lies in the panel's plane (the sample is moved off it).
+// - joint_umbra: O1 = [-2, 0] x [-2, 2] at z = 5, O2 = [0, 2] x [-2, 2] at z = 4, light [-1, 1]^2 at z = 10.
+//   From q = (x, y), O1 hides the light points with l_x <= -x (and l_x >= -4 - x, |y + l_y| <= 4),
+//   O2 those with l_x >= -3x/2 (and l_x <= 5 - 3x/2, |3y/2 + l_y| <= 5). Umbra: O1's own [-3, -1] x [-3, 3],
+//   and [0, 8/3] x [-8/3, 8/3], where O2 hides the half l_x >= -3x/2 and O1 the rest (for x >= 0) and O2
+//   alone everything from x = 2/3 on; its side x = 0 lies in the plane of the two occluders' parallel edges
+//   (an eee family of two coplanar edges). Penumbra: the union of the shadows, [-5, 1] x [-5, 5] (O1:
+//   q = 2p - l) and [-2/3, 4] x [-4, 4] (O2: q = (5p - 2l) / 3).
+TEST(Cli, DegenerateScenesHaveTheirHandDerivedBoundaries) {
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto result_of = [&](const std::string& scene) {
+    const auto s = run_cli("shadows " + data(scene) + " -o " + dir + "/result.json");
+    EXPECT_EQ(s.status, 0) << scene << ": " << s.err;
+    std::ifstream in(dir + "/result.json");
+    return nlohmann::json::parse(in);
+  };
+  const Rational h(5, 2);
+  {
+    SCOPED_TRACE("panel_under_light");
+    const nlohmann::json res = result_of("degenerate/panel_under_light.json");
+    expect_boundaries_are_sides(res, "L",
+                                {{"penumbra-full", -h, Rational(-1), -h, Rational(1)},
+                                 {"penumbra-full", h, Rational(-1), h, Rational(1)},
+                                 {"penumbra-full", -h, Rational(-1), h, Rational(-1)},
+                                 {"penumbra-full", -h, Rational(1), h, Rational(1)}},
+                                4);
+    // The footprint: one lower-dimensional umbra segment of L from (-1, 0) to (1, 0).
+    Rational length(0);
+    int segments = 0;
+    for (const auto& ld : res["lower_dimensional"]) {
+      if (ld["light"] != "L") continue;
+      EXPECT_EQ(ld["kind"], "umbra");
+      for (const auto& cv : ld["exact"]) {
+        ++segments;
+        const Rational px = penumbra::parse_rational(cv["source"]["x"]["interval"][0]);
+        const Rational py = penumbra::parse_rational(cv["source"]["y"]["interval"][0]);
+        const Rational qx = penumbra::parse_rational(cv["target"]["x"]["interval"][0]);
+        const Rational qy = penumbra::parse_rational(cv["target"]["y"]["interval"][0]);
+        EXPECT_EQ(py, 0);
+        EXPECT_EQ(qy, 0);
+        EXPECT_TRUE(CGAL::abs(px) <= 1 && CGAL::abs(qx) <= 1) << px << " " << qx;
+        length += CGAL::abs(qx - px);
+      }
+    }
+    EXPECT_GE(segments, 1);
+    EXPECT_EQ(length, 2);
+  }
+  {
+    SCOPED_TRACE("joint_umbra");
+    const nlohmann::json res = result_of("joint_umbra.json");
+    const Rational e(8, 3);
+    std::vector<Axis_side> sides{
+        {"umbra-penumbra", Rational(-3), Rational(-3), Rational(-3), Rational(3)},
+        {"umbra-penumbra", Rational(-1), Rational(-3), Rational(-1), Rational(3)},
+        {"umbra-penumbra", Rational(-3), Rational(-3), Rational(-1), Rational(-3)},
+        {"umbra-penumbra", Rational(-3), Rational(3), Rational(-1), Rational(3)},
+        {"umbra-penumbra", Rational(0), -e, Rational(0), e},
+        {"umbra-penumbra", e, -e, e, e},
+        {"umbra-penumbra", Rational(0), -e, e, -e},
+        {"umbra-penumbra", Rational(0), e, e, e},
+        {"penumbra-full", Rational(-5), Rational(-5), Rational(-5), Rational(5)},
+        {"penumbra-full", Rational(-5), Rational(-5), Rational(1), Rational(-5)},
+        {"penumbra-full", Rational(-5), Rational(5), Rational(1), Rational(5)},
+        {"penumbra-full", Rational(1), Rational(-5), Rational(1), Rational(-4)},
+        {"penumbra-full", Rational(1), Rational(4), Rational(1), Rational(5)},
+        {"penumbra-full", Rational(1), Rational(-4), Rational(4), Rational(-4)},
+        {"penumbra-full", Rational(1), Rational(4), Rational(4), Rational(4)},
+        {"penumbra-full", Rational(4), Rational(-4), Rational(4), Rational(4)}};
+    expect_boundaries_are_sides(res, "L", sides, 16);
+  }
 }
 
 // penumbra irradiance: at points (zero exactly in the umbra; the closed form of a lone square
@@ -362,17 +454,17 @@ TEST(Cli, ShadowsRejectsBadInputWithoutWriting) {
   const std::string scene = penumbra::testing::data("four_triangles.json");
   for (const std::string& args : {"shadows " + d + "/missing.json -o " + out, "shadows " + scene + " --light nobody -o " + out,
                                   "shadows " + scene + " --window 1 0 0 1 -o " + out, "shadows " + scene + " --tolerance -1 -o " + out,
-                                  "shadows " + scene, "shadows " + penumbra::testing::data("joint_umbra.json") + " -o " + out}) {
+                                  "shadows " + scene, "shadows " + penumbra::testing::data("degenerate/unresolved_boxes.json") + " -o " + out}) {
     const auto r = run_cli(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args << ": no partial output";
   }
-  // A degenerate scene the skeleton does not resolve yet (joint_umbra.json: two occluders with
-  // parallel edges, eee-level configurations): the message names the file and the defect of
-  // general position.
-  const auto r = run_cli("shadows " + penumbra::testing::data("joint_umbra.json") + " -o " + out);
-  EXPECT_NE(r.err.find("joint_umbra.json"), std::string::npos) << r.err;
+  // A degenerate scene the skeleton does not resolve yet (degenerate/unresolved_boxes.json: two
+  // boxes with coplanar faces, vee- and eee-level configurations): the message names the file and
+  // the defect of general position.
+  const auto r = run_cli("shadows " + penumbra::testing::data("degenerate/unresolved_boxes.json") + " -o " + out);
+  EXPECT_NE(r.err.find("unresolved_boxes.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("general position"), std::string::npos) << r.err;
 }
 
@@ -454,12 +546,14 @@ TEST(Cli, ShadowsRejectsBadOptions) {
 }
 
 // A scene out of general position is refused as not supported (exit 2, naming the cause), also
-// when the missing boundary shows as a face sample on it (window -6 -6 6 6: exit 1 before).
+// with a window given, where the missing boundary shows as a face sample on it (an internal error,
+// exit 1, before issue 13).
 TEST(Cli, SceneOutOfGeneralPositionIsExit2WithAnyWindow) {
   const std::string d = penumbra::testing::temp_dir();
-  // joint_umbra.json: degenerate beyond the ev level (single_occluder.json, once this test's
-  // scene, is now resolved: Cli.ResolvedDegenerateSceneSucceeds).
-  const auto r = run_cli("shadows " + penumbra::testing::data("joint_umbra.json") + " --window -6 -6 6 6 -o " + d + "/r.json");
+  // degenerate/unresolved_boxes.json: degenerate beyond the ev level (single_occluder.json and
+  // joint_umbra.json, once this test's scenes, are resolved now: Cli.ResolvedDegenerateSceneSucceeds,
+  // Cli.DegenerateScenesHaveTheirHandDerivedBoundaries).
+  const auto r = run_cli("shadows " + penumbra::testing::data("degenerate/unresolved_boxes.json") + " --window -2 -1 3 5 -o " + d + "/r.json");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("not in general position"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;

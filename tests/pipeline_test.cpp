@@ -139,12 +139,12 @@ TEST(Pipeline, PhaseNamesAreTheOnesResultJsonAlwaysHad) {
 }
 
 TEST(Pipeline, ASceneOutOfGeneralPositionIsNotSupported) {
-  // joint_umbra.json: degenerate beyond the ev level (single_occluder.json, the ev level, is
-  // resolved now).
-  const Scene scene = load("joint_umbra.json");
+  // degenerate/unresolved_boxes.json: degenerate beyond the ev level (single_occluder.json, the ev
+  // level, and joint_umbra.json, two coplanar edges, are resolved now).
+  const Scene scene = load("degenerate/unresolved_boxes.json");
   const auto [kind, what] = error_of([&] { shadows_of_scene(scene, Pipeline_options()); });
   EXPECT_EQ(kind, Error_kind::not_supported) << what;
-  EXPECT_NE(what.find("joint_umbra.json"), std::string::npos) << what;
+  EXPECT_NE(what.find("unresolved_boxes.json"), std::string::npos) << what;
   EXPECT_NE(what.find("general position"), std::string::npos) << what;
 }
 

@@ -451,28 +451,30 @@ TEST(ShadowsDegenerate, EvLevelScenesAgreeWithTheClassifier) {
   }
 }
 
-// Degenerate scenes beyond the ev level (vee, eee configurations still skipped): either refused
-// (Inconsistent_shadows, exit 2) or right at 1500 random points per layer, maps and result.json.
-TEST(ShadowsDegenerate, ScenesBeyondTheEvLevelAreRightOrRefused) {
+// Degenerate scenes beyond the ev level (vee, eee configurations; some still skipped, the others
+// resolved: two coplanar edge lines, ev samples in a face plane): answered (a refusal fails the
+// test), and right at 1500 random points per layer, maps and result.json. Scenes still refused are
+// tested as such (degenerate/unresolved_boxes.json: Cli, Pipeline).
+TEST(ShadowsDegenerate, ScenesBeyondTheEvLevelAgreeWithTheClassifier) {
   std::uint32_t seed = 60;
   for (const char* name : {"degenerate/grid_3x3.json", "degenerate/equal_heights.json", "degenerate/three_collinear.json",
                            "degenerate/slit.json", "degenerate/L_mesh.json", "degenerate/U_mesh.json",
                            "degenerate/roof_mesh.json", "joint_umbra.json", "crossing_planes.json", "high_occluder.json",
                            "triangle_light.json", "light_behind_light.json", "tilted_plane.json",
-                           "degenerate/panel_under_light.json"}) {
+                           "degenerate/panel_under_light.json", "resting/lamp_on_edge.json",
+                           "degenerate/coplanar_box_faces.json"}) {
     SCOPED_TRACE(name);
     const Scene s = load(name);
     std::unique_ptr<Computed> c;
     try {
       c = compute(s, Skeleton_scope::shadows, 40);  // with the self-check, as penumbra shadows
     } catch (const Inconsistent_shadows& e) {
-      std::cout << name << ": refused: " << std::string(e.what()).substr(0, 120) << "\n";
+      ADD_FAILURE() << name << ": refused: " << e.what();
       continue;
     }
     std::mt19937 rng(seed++);
     check_exact_maps(*c, 1500, rng, name);
     check_json_regions(*c, 1500, rng, name);
-    std::cout << name << ": answered, " << c->skeleton.candidates.size() << " candidates\n";
   }
 }
 

@@ -748,7 +748,8 @@ TEST(SkeletonDegenerate, ProductAndReferenceAgreeOnTouchingAndRestingScenes) {
   for (const char* name : {"degenerate/stack.json", "degenerate/edge_touch.json", "degenerate/corner_touch.json",
                            "degenerate/light_touch.json", "degenerate/table.json", "touching/squares_edge.json",
                            "touching/triangle_on_face.json", "degenerate/on_floor_face.json", "degenerate/on_floor_vertex.json",
-                           "resting/panel.json", "resting/floor_lamp.json"}) {
+                           "resting/panel.json", "resting/floor_lamp.json", "degenerate/panel_under_light.json",
+                           "resting/lamp_on_edge.json"}) {
     const Scene s = load(name);
     const Skeleton ref = brute_force_skeleton(s);
     const Skeleton prod = compute_skeleton(s);

@@ -246,14 +246,14 @@ class ShadowsTest(unittest.TestCase):
         self.assertEqual(penumbra.read_scene(data("single_occluder.json")).resting, [])
 
     def test_scene_out_of_general_position_names_the_cause(self):
-        # joint_umbra.json: two occluders with parallel edges, degenerate beyond the ev level (not
-        # resolved yet); refused like `penumbra shadows` does, naming what the skeleton skipped
-        # and the first defect of general position.
-        scene = penumbra.read_scene(data("joint_umbra.json"))
+        # degenerate/unresolved_boxes.json: two boxes with coplanar faces, degenerate beyond the
+        # ev level (not resolved yet); refused like `penumbra shadows` does, naming what the
+        # skeleton skipped and the first defect of general position.
+        scene = penumbra.read_scene(data(os.path.join("degenerate", "unresolved_boxes.json")))
         with self.assertRaises(ValueError) as e:
             scene.shadows()
         msg = str(e.exception)
-        self.assertIn("joint_umbra.json", msg)
+        self.assertIn("unresolved_boxes.json", msg)
         self.assertIn("the skeleton skipped", msg)
         self.assertIn("not in general position", msg)
 
@@ -324,10 +324,10 @@ class ErrorKindsTest(unittest.TestCase):
         self.assertNotIn("lower_dimensional", penumbra.read_scene(data("four_triangles.json")).shadows())
 
     def test_unresolved_degenerate_scene_raises_value_error(self):
-        scene = penumbra.read_scene(data("joint_umbra.json"))
+        scene = penumbra.read_scene(data(os.path.join("degenerate", "unresolved_boxes.json")))
         with self.assertRaises(ValueError) as e:
             scene.shadows()
-        self.assertIn("joint_umbra.json", str(e.exception))
+        self.assertIn("unresolved_boxes.json", str(e.exception))
         self.assertIn("general position", str(e.exception))
 
 
