@@ -99,13 +99,30 @@ std::vector<Shadow_layer::Marked_curve> edge_polylines(const Plane_arrangement& 
 // Side marks from the exact local view (the germ made visible): at the trace q0 of an arc's
 // sample line, from q0 +- delta grad F(q0), the part of the light near the ray's direction is
 // compared (View_classifier::local_visibility); the side that sees more of it is the lit side.
-void mark_sides(const Skeleton& sk, const View_classifier& vc, int li, std::vector<Trace>& traces, const Rational& delta) {
+// An arc with a feature on the plane (a vertex of a resting object, or an edge of its footprint)
+// gives no side mark: on one side of its trace lies the footprint, where every local view is
+// hidden whatever the light does, so the two views compare the footprint rule, not the arc's germ
+// (the footprint's outline is a candidate curve; the mark stays unknown unless another arc gives it).
+bool arc_touches_plane(const Scene& scene, const Skeleton_arc& a) {
+  for (const Feature& f : a.features) {
+    const Polytope& P = scene.objects[f.object].shape;
+    if (f.is_vertex ? P.vertices[f.index].z() == 0
+                    : P.vertices[P.edges[f.index].v0].z() == 0 && P.vertices[P.edges[f.index].v1].z() == 0)
+      return true;
+  }
+  return false;
+}
+
+void mark_sides(const Scene& scene, const Skeleton& sk, const View_classifier& vc, int li, std::vector<Trace>& traces,
+                const Rational& delta) {
   using L = View_classifier::Local;
   const Rational r(1, 1000);
+  const bool resting = !scene.resting.empty();
   const auto mark = [&](Trace& tr) {
     for (int ai : tr.arcs) {
       const Skeleton_arc& a = sk.arcs[ai];
       if (a.up < 0) continue;
+      if (resting && arc_touches_plane(scene, a)) continue;
       const Vector_3 D = a.up == 0 ? a.sample.direction : -a.sample.direction;
       const Point_3& P = a.sample.point;
       const Point_3 q0 = P - (P.z() / D.z()) * D;
@@ -177,8 +194,8 @@ Light_traces trim_stage(const Stage_context& c, std::vector<Trace>& traces, Shad
 void side_marks_stage(const Stage_context& c, int li, const std::string& name, Light_traces& t) {
   c.say("light " + name + ": side marks of " + std::to_string(t.a.size() + t.b.size()) + " traces");
   const Rational delta = simplest_rational(Rational(c.diag) / Rational(2000000000), Rational(c.diag) / Rational(1000000000));
-  mark_sides(c.sk, c.vc, li, t.a, delta);
-  mark_sides(c.sk, c.vc, li, t.b, delta);
+  mark_sides(c.scene, c.sk, c.vc, li, t.a, delta);
+  mark_sides(c.scene, c.sk, c.vc, li, t.b, delta);
 }
 
 // Stage "arrangement": the exact arrangement of `traces` inside the window, with its counts

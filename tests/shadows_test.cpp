@@ -528,7 +528,7 @@ TEST(ShadowsTouching, TouchingObjectsAgreeWithTheClassifier) {
                            "degenerate/stack.json", "degenerate/table.json", "degenerate/window_wall.json",
                            "touching/light_wall.json", "touching/squares_edge.json", "touching/table_raised.json",
                            "touching/triangle_on_face.json", "degenerate/L_mesh.json", "degenerate/U_mesh.json",
-                           "degenerate/roof_mesh.json"}) {
+                           "degenerate/roof_mesh.json", "degenerate/chair.json"}) {
     SCOPED_TRACE(name);
     const Scene s = load(name);
     ASSERT_FALSE(s.contacts.empty());
