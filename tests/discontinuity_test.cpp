@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <set>
@@ -512,4 +513,19 @@ TEST(Discontinuity, FaceExpressionsAgainstPointEvaluation) {
       EXPECT_TRUE(f.lo <= c.hi * (1 + 1e-12) && c.lo <= f.hi * (1 + 1e-12)) << d << ": " << f.value() << " vs " << c.value();
     }
   }
+}
+
+// (g) Through the CLI, the refusal of (e) is exit 2 with the message, and no output file at all:
+// neither result.json (the shadows themselves would succeed) nor the pictures.
+TEST(Discontinuity, CliRefusalWritesNoFile) {
+  const std::string dir = penumbra::testing::temp_dir();
+  const auto r = penumbra::testing::run_cli("shadows " + penumbra::testing::data("resting/floor_lamp.json") +
+                                            " --discontinuity-mesh -o " + dir + "/r.json --svg " + dir + "/r.svg --png " +
+                                            dir + "/r.png");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("'lamp' rests on the receiving plane"), std::string::npos) << r.err;
+  for (const char* f : {"/r.json", "/r.svg", "/r.png"}) EXPECT_FALSE(std::filesystem::exists(dir + f)) << f;
+  const auto ok = penumbra::testing::run_cli("shadows " + penumbra::testing::data("resting/floor_lamp.json") + " -o " + dir +
+                                             "/r.json");
+  EXPECT_EQ(ok.status, 0) << ok.err;  // the same scene without the mesh: the refusal is the mesh's
 }
