@@ -123,6 +123,17 @@ struct Builder {
     object_tree = Box_tree3(boxes);
     touching.assign(geo.size(), 0);
     for (const Contact& c : s.contacts) touching[c.a] = touching[c.b] = 1;
+    if (!s.contacts.empty()) {
+      contact_vertices.resize(geo.size());
+      for (std::size_t o = 0; o < geo.size(); ++o) contact_vertices[o].assign(geo[o].vertices.size(), 0);
+      for (const Contact& c : s.contacts)
+        for (const auto& [X, O] : {std::pair<int, int>{c.a, c.b}, std::pair<int, int>{c.b, c.a}})
+          for (std::size_t w = 0; w < geo[X].vertices.size(); ++w) {
+            bool inside = true;  // in the closed object O: every n . x + c <= 0
+            for (const auto& [n, k] : geo[O].halfspaces) inside = inside && detail::dot(n, geo[X].vertices[w]) + k <= 0;
+            if (inside) contact_vertices[X][w] = 1;
+          }
+    }
   }
 
   // The objects' boxes (object_box) in a tree: the loops over every object that ask whether a
@@ -132,6 +143,9 @@ struct Builder {
   // touching[o]: o touches another object (Scene::contacts); free_span then asks whether a
   // segment is blocked by o (segment_blocked), not whether it meets o.
   std::vector<char> touching;
+  // contact_vertices[o][w]: vertex w of o lies in (the closed) another object that o touches; empty
+  // when the scene has no contacts.
+  std::vector<std::vector<char>> contact_vertices;
 
   // The objects, in increasing order, whose boxes and bounding spheres may meet the closed segment
   // [a, b] (every other object certainly misses it), in `out`.

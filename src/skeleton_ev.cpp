@@ -118,8 +118,15 @@ void Builder::ev_family(int A, int v, int B, int e) {
   const Edge& EB = scene.objects[B].shape.edges[e];
   const int sa = plane_side(A, n, pv, 1, v);
   const int sb = plane_side(B, n, pv, 2, EB.v0, EB.v1);
-  if (sa == 2 || sb == 2) return;  // plane(v, e) does not support both
-  if (sa == 0 || sb == 0) {
+  // plane(v, e) does not support both: no event of the shadows' labels (the image of v crosses the
+  // image of e inside A's image or B's). Except at a contact vertex of A (on another object that A
+  // touches, touching scenes only): there the union of the two may be tangent where A alone is not
+  // (a box's corner on the edge of the box above it leaves a gap beside the corner), so the fan is
+  // walked and each piece decided by its own lines (tangency at v, freeness by the blocking rule),
+  // with cuts where a line of the fan crosses a face plane at v (the tangency at v changes there).
+  const bool contact_fan = sa == 2 && sb != 2 && sb != 0 && !contact_vertices.empty() && contact_vertices[A][v];
+  if ((sa == 2 || sb == 2) && !contact_fan) return;
+  if (!contact_fan && (sa == 0 || sb == 0)) {
     // Only after an exact zero: generic scenes never get here.
     degenerate("ev-plane-through-vertex", fs, "plane(v, e) contains another vertex of its objects",
                ev_plane_candidate(A, B, n, pv, fs));
@@ -129,6 +136,7 @@ void Builder::ev_family(int A, int v, int B, int e) {
   struct Event {
     Rational tau;
     Feature edge;
+    bool face_plane = false;  // contact_fan: a line of the fan in a face plane at v (no node there)
   };
   V3<Interval> in, ip, ie0, iu;
   {
@@ -171,6 +179,15 @@ void Builder::ev_family(int A, int v, int B, int e) {
       events.push_back({*tau, {C, false, f}});
     }
   }
+  if (contact_fan)
+    for (int f : g[A].vertex_faces[v]) {
+      // N . (e0 + tau u - v) = 0
+      const V3<Rational>& N = g[A].face_normals[f];
+      const Rational nu = detail::dot(N, u);
+      if (nu == 0) continue;
+      const Rational tau = -detail::dot(N, detail::sub(e0, pv)) / nu;
+      if (tau > 0 && tau < 1) events.push_back({tau, {A, true, v}, true});
+    }
   std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.tau < b.tau; });
   std::vector<Rational> cuts{Rational(0)};
   for (const Event& ev : events) cuts.push_back(ev.tau);
@@ -180,6 +197,7 @@ void Builder::ev_family(int A, int v, int B, int e) {
   auto node_at = [&](std::size_t i) -> int {
     if (i == 0) return find_node(Node_kind::vv, {{A, true, v}, {B, true, E.v0}});
     if (i + 1 == cuts.size()) return find_node(Node_kind::vv, {{A, true, v}, {B, true, E.v1}});
+    if (events[i - 1].face_plane) return -1;
     return find_node(Node_kind::vee, {{A, true, v}, {B, false, e}, events[i - 1].edge});
   };
   int open_start = -1;  // index of the cut where the current arc starts

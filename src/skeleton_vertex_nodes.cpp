@@ -240,8 +240,10 @@ void Builder::vertex_nodes(int A, int v, bool arcs) {
     for (int B = 0; B < k; ++B) {
       if (B == A || !pair_wanted(A, B)) continue;
       const Sil& sb = sil_of(B);
+      // A contact vertex's fans are walked even where plane(v, e) cuts A (ev_family, contact_fan).
+      const bool contact = !contact_vertices.empty() && contact_vertices[A][v];
       for (std::size_t i = 0; i < sb.edges.size(); ++i)
-        if (supports_maybe(A, v, sb.normals[i])) ev_family(A, v, B, sb.edges[i]);
+        if (contact || supports_maybe(A, v, sb.normals[i])) ev_family(A, v, B, sb.edges[i]);
     }
     return;
   }

@@ -225,6 +225,32 @@ TEST(Cli, DegenerateScenesHaveTheirHandDerivedBoundaries) {
         {"penumbra-full", Rational(4), Rational(-4), Rational(4), Rational(4)}};
     expect_boundaries_are_sides(res, "L", sides, 16);
   }
+  {
+    // edge_touching_boxes (its comment): the joint umbra strip's side x = 5/7 runs from y = 2 (below,
+    // a ray beside B1's corner (1, 2, 2) would pass inside B1 before it clears x = 1) to y = 22/7
+    // (where B0 alone hides the light: the lower side 7y/9 - 4/9 of the light's image at z = 2
+    // reaches B0's bottom y = 2), as an umbra/penumbra boundary.
+    SCOPED_TRACE("edge_touching_boxes");
+    const nlohmann::json res = result_of("degenerate/edge_touching_boxes.json");
+    Rational covered(0), lo(100), hi(-100);
+    for (const auto& b : res["boundaries"]) {
+      if (b["light"] != "L") continue;
+      for (const auto& cv : b["curves"]) {
+        const Rational px = penumbra::parse_rational(cv["source"]["x"]["interval"][0]);
+        const Rational qx = penumbra::parse_rational(cv["target"]["x"]["interval"][0]);
+        if (px != Rational(5, 7) || qx != Rational(5, 7)) continue;
+        EXPECT_EQ(b["kind"], "umbra-penumbra");
+        const Rational py = penumbra::parse_rational(cv["source"]["y"]["interval"][0]);
+        const Rational qy = penumbra::parse_rational(cv["target"]["y"]["interval"][0]);
+        covered += CGAL::abs(qy - py);
+        lo = CGAL::min(lo, CGAL::min(py, qy));
+        hi = CGAL::max(hi, CGAL::max(py, qy));
+      }
+    }
+    EXPECT_EQ(lo, 2);
+    EXPECT_EQ(hi, Rational(22, 7));
+    EXPECT_EQ(covered, Rational(8, 7));
+  }
 }
 
 // penumbra irradiance: at points (zero exactly in the umbra; the closed form of a lone square
