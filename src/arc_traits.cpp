@@ -443,7 +443,14 @@ Alg parametric_coordinate(const Point_2& p, int coordinate) {
     const Z e[2] = {-ck, wk};
     return Poly1(e, e + 2);
   };
-  const Poly1 res = resultant_with_quadratic(m, coeff(2), coeff(1), coeff(0));
+  Poly1 res = resultant_with_quadratic(m, coeff(2), coeff(1), coeff(0));
+  if (CGAL::is_zero(res) && CGAL::degree(W) >= 1) {
+    // tau's polynomial m shares a root with W and C (a parameter where the trace is at infinity
+    // and this coordinate's numerator vanishes too: degenerate scenes). tau itself is not one:
+    // the point is finite. Those roots are removed from m and the resultant taken again.
+    const Poly1 g = CGAL::gcd(m, W);
+    if (CGAL::degree(g) >= 1) res = resultant_with_quadratic(CGAL::integral_division(m, g), coeff(2), coeff(1), coeff(0));
+  }
   return select_root(p, res, coordinate == 0 ? r.s->X : r.s->Y, coordinate);
 }
 

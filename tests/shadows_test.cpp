@@ -462,7 +462,8 @@ TEST(ShadowsDegenerate, ScenesBeyondTheEvLevelAgreeWithTheClassifier) {
                            "degenerate/roof_mesh.json", "joint_umbra.json", "crossing_planes.json", "high_occluder.json",
                            "triangle_light.json", "light_behind_light.json", "tilted_plane.json",
                            "degenerate/panel_under_light.json", "resting/lamp_on_edge.json",
-                           "degenerate/coplanar_box_faces.json", "degenerate/edge_touching_boxes.json"}) {
+                           "degenerate/coplanar_box_faces.json", "degenerate/edge_touching_boxes.json",
+                           "degenerate/trace_parameter_at_infinity.json"}) {
     SCOPED_TRACE(name);
     const Scene s = load(name);
     std::unique_ptr<Computed> c;
