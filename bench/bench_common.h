@@ -107,11 +107,18 @@ inline bool parse_args(int argc, char** argv, const char* prog, bool lights_opti
       return false;
     }
   }
-  if (c.family != "cube" && c.family != "slices" && c.family != "cone") {
-    std::cerr << prog << ": --family: '" << c.family << "' is not one of cube, slices, cone\n";
+  if (c.family != "cube" && c.family != "slices" && c.family != "cone" && c.family != "boxes" && c.family != "city") {
+    std::cerr << prog << ": --family: '" << c.family << "' is not one of cube, slices, cone, boxes, city\n";
     std::exit(2);
   }
   c.g.family = parse_family(c.family);
+  // boxes and city have no p (generate.h): 0 in the CSV lines.
+  const bool boxes = c.g.family == Scene_family::boxes || c.g.family == Scene_family::city;
+  if (boxes) c.g.p = 0;
+  if (c.g.family == Scene_family::city && c.g.lights != 1) {
+    std::cerr << prog << ": the city family has one light (--lights 1)\n";
+    std::exit(2);
+  }
   // The generator's other bounds (generate.h), said here rather than by an exception.
   if (static_cast<long long>(c.g.k) * c.g.p > limits::max_generate_points || c.g.lights > c.g.k ||
       (c.g.family == Scene_family::cone && c.g.k < 2)) {

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   args.g.p = 16;
   int raster = 0;
   bool full_skeleton = false;
-  if (!bench::parse_args(argc, argv, "shadows_bench", true, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--lights L] [--threads T] [--raster N] [--full-skeleton] [--no-header] [--commit ID]", args,
+  if (!bench::parse_args(argc, argv, "shadows_bench", true, "[--family cube|slices|cone|boxes|city] [--k K] [--p P] [--seed S] [--lights L] [--threads T] [--raster N] [--full-skeleton] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
                            if (a == "--raster") raster = bench::int_option<int>("shadows_bench", a, next(), 0, 16384);
                            else if (a == "--full-skeleton") full_skeleton = true;
@@ -35,7 +35,13 @@ int main(int argc, char** argv) {
   const int threads = args.threads;
   const bool header = args.header;
   const std::string &family = args.family, &commit = args.commit;
-  const Scene scene = generate_scene(g);
+  Scene scene;
+  try {
+    scene = generate_scene(g);
+  } catch (const Error& e) {
+    std::cerr << "shadows_bench: " << e.what() << "\n";
+    return exit_status(e.kind());
+  }
   Pipeline_options po;
   po.threads = threads;
   po.full_skeleton = full_skeleton;
@@ -44,6 +50,15 @@ int main(int argc, char** argv) {
   try {
     res = shadows_of_scene(scene, po);
   } catch (const Error& e) {
+    // A refusal (not supported: exit 2) or an error is a recorded outcome: one comment line on
+    // stdout with the seconds until it and the peak memory, then the message on stderr.
+    std::string msg = e.what();
+    for (char& ch : msg)
+      if (ch == '\n' || ch == ',') ch = ';';
+    std::printf("# %s,%s,%s,%s,%d,%d,%llu,%d,%d,%.3f,%.0f,%s\n",
+                e.kind() == Error_kind::not_supported ? "refused" : "error", bench::cpu_model().c_str(), bench::build_type(),
+                family.c_str(), g.k, g.p, static_cast<unsigned long long>(g.seed), g.lights, threads,
+                bench::seconds_since(t0), bench::peak_memory_mb(), msg.substr(0, 200).c_str());
     std::cerr << "shadows_bench: " << e.what() << "\n";
     return exit_status(e.kind());
   }

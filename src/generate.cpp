@@ -265,8 +265,178 @@ std::vector<Point_3> sphere_points(Rng& rng, const Generator_options& opt, const
   return pts;
 }
 
+
+// ---- boxes and city: axis-aligned boxes with integer coordinates -------------------------------
+
+// A box [lo, hi] (integers, lo < hi on every axis).
+struct Int_box {
+  std::array<i64, 3> lo, hi;
+};
+
+// Whether the interiors of two boxes meet (touching boxes, sharing a face, an edge or a corner,
+// do not).
+bool interiors_meet(const Int_box& a, const Int_box& b) {
+  for (int i = 0; i < 3; ++i)
+    if (!(a.lo[i] < b.hi[i] && b.lo[i] < a.hi[i])) return false;
+  return true;
+}
+
+Polytope box_polytope(const Int_box& b, bool flat) {
+  std::vector<Point_3> pts;
+  const i64 zs[2] = {b.lo[2], b.hi[2]};
+  for (int iz = 0; iz < (flat ? 1 : 2); ++iz)
+    for (i64 x : {b.lo[0], b.hi[0]})
+      for (i64 y : {b.lo[1], b.hi[1]}) pts.emplace_back(Rational(x), Rational(y), Rational(zs[iz]));
+  return make_polytope(pts);
+}
+
+Point_3 box_centre(const Int_box& b) {
+  return Point_3(ratio(b.lo[0] + b.hi[0], 2), ratio(b.lo[1] + b.hi[1], 2), ratio(b.lo[2] + b.hi[2], 2));
+}
+
+constexpr int kMaxBoxTries = 100000;  // per box
+constexpr i64 kBoxesHeight = 6;       // boxes of the boxes family lie in 0 <= z <= 6
+
+struct Box_layout {
+  std::vector<Int_box> boxes;  // the k non-light objects
+  std::vector<Int_box> lights;
+  std::vector<bool> light_flat;  // lights[i] is a flat rectangle (its lo[2] == hi[2])
+};
+
+i64 boxes_side(int k) {  // smallest n with n^2 >= 3 k
+  i64 n = 1;
+  while (n * n < 3LL * k) ++n;
+  return n;
+}
+
+Box_layout boxes_layout(Rng& rng, const Generator_options& opt) {
+  const i64 n = boxes_side(opt.k);
+  Box_layout out;
+  std::vector<Int_box>& boxes = out.boxes;
+  for (int i = 0; i < opt.k; ++i) {
+    bool placed = false;
+    for (int t = 0; t < kMaxBoxTries && !placed; ++t) {
+      const std::array<i64, 3> size{rng.between(1, 3), rng.between(1, 3), rng.between(1, 3)};
+      // 0, 1: against a placed box; 2: on the floor; 3: floating. B0 stands on the floor, B1
+      // is against B0: every scene has a resting box, and a touching pair when k >= 2.
+      const u64 drawn = rng.below(4);
+      const u64 mode = i == 0 ? 2 : i == 1 ? 0 : drawn;
+      Int_box b;
+      if (mode <= 1) {
+        const Int_box& o = boxes[rng.below(boxes.size())];
+        const int axis = static_cast<int>(rng.below(3));
+        const bool above = rng.below(2) == 1;
+        for (int a = 0; a < 3; ++a) {
+          if (a == axis) b.lo[a] = above ? o.hi[a] : o.lo[a] - size[a];
+          else b.lo[a] = rng.between(o.lo[a] - size[a], o.hi[a]);  // overlapping, or meeting at an end
+        }
+      } else {
+        b.lo[0] = rng.between(0, std::max<i64>(0, n - size[0]));
+        b.lo[1] = rng.between(0, std::max<i64>(0, n - size[1]));
+        b.lo[2] = mode == 3 ? rng.between(1, kBoxesHeight - size[2]) : 0;
+      }
+      for (int a = 0; a < 3; ++a) b.hi[a] = b.lo[a] + size[a];
+      if (b.lo[0] < 0 || b.lo[1] < 0 || b.lo[2] < 0 || b.hi[0] > n || b.hi[1] > n || b.hi[2] > kBoxesHeight) continue;
+      bool free = true;
+      for (const Int_box& o : boxes) free = free && !interiors_meet(b, o);
+      if (!free) continue;
+      boxes.push_back(b);
+      placed = true;
+    }
+    if (!placed)
+      throw Error(Error_kind::not_supported, "generate_scene (boxes, k=" + std::to_string(opt.k) + ", seed=" +
+                                                 std::to_string(opt.seed) + "): could not place box " + std::to_string(i) +
+                                                 " after " + std::to_string(kMaxBoxTries) + " tries");
+  }
+  // Lights above every box (strictly: they touch nothing): a row along x, pitch 4, sides 1 to 3.
+  i64 top = 0;
+  for (const Int_box& b : boxes) top = std::max(top, b.hi[2]);
+  const i64 row = 4LL * opt.lights - 1;
+  const i64 x_off = rng.between(0, std::max<i64>(0, n - row));
+  for (int j = 0; j < opt.lights; ++j) {
+    const bool flat = rng.below(2) == 0;
+    const i64 w = rng.between(1, 3), d = rng.between(1, 3);
+    Int_box l;
+    l.lo = {x_off + 4LL * j, rng.between(0, std::max<i64>(0, n - d)), top + rng.between(1, 2)};
+    l.hi = {l.lo[0] + w, l.lo[1] + d, l.lo[2] + (flat ? 0 : rng.between(1, 2))};
+    out.lights.push_back(l);
+    out.light_flat.push_back(flat);
+  }
+  return out;
+}
+
+Box_layout city_layout(Rng& rng, const Generator_options& opt) {
+  i64 g = 1;  // blocks per side: smallest g with g^2 >= k (every block holds one or two buildings)
+  while (g * g < opt.k) ++g;
+  std::vector<i64> x0(g), w(g), y0(g), d(g);
+  i64 x = 0, y = 0;
+  for (i64 c = 0; c < g; ++c) {
+    if (c > 0) x += rng.between(1, 2);  // a street
+    x0[c] = x;
+    w[c] = rng.between(2, 4);
+    x += w[c];
+  }
+  for (i64 r = 0; r < g; ++r) {
+    if (r > 0) y += rng.between(1, 2);
+    y0[r] = y;
+    d[r] = rng.between(2, 4);
+    y += d[r];
+  }
+  Box_layout out;
+  int placed = 0;
+  for (i64 r = 0; r < g && placed < opt.k; ++r)
+    for (i64 c = 0; c < g && placed < opt.k; ++c) {
+      const Int_box block{{x0[c], y0[r], 0}, {x0[c] + w[c], y0[r] + d[r], 0}};
+      const bool split = opt.k - placed >= 2 && rng.below(2) == 0;
+      if (!split) {
+        Int_box b = block;
+        b.hi[2] = rng.between(1, 6);
+        out.boxes.push_back(b);
+        ++placed;
+        continue;
+      }
+      // Two buildings sharing a wall: the block cut across its longer side (x on ties).
+      const int axis = w[c] >= d[r] ? 0 : 1;
+      const i64 cut = block.lo[axis] + rng.between(1, block.hi[axis] - block.lo[axis] - 1);
+      Int_box a = block, b = block;
+      a.hi[axis] = cut;
+      b.lo[axis] = cut;
+      a.hi[2] = rng.between(1, 6);
+      b.hi[2] = rng.between(1, 6);
+      out.boxes.push_back(a);
+      out.boxes.push_back(b);
+      placed += 2;
+    }
+  // The sky: one flat rectangle over the whole city, as high above the tallest building as the
+  // city is wide.
+  i64 top = 0, x1 = 0, y1 = 0;  // the buildings' bounding box (the last rows of the grid may be empty)
+  for (const Int_box& b : out.boxes) top = std::max(top, b.hi[2]), x1 = std::max(x1, b.hi[0]), y1 = std::max(y1, b.hi[1]);
+  const i64 z = top + std::max(x1, y1);
+  out.lights.push_back(Int_box{{0, 0, z}, {x1, y1, z}});
+  out.light_flat.push_back(true);
+  return out;
+}
+
+bool box_family(Scene_family f) { return f == Scene_family::boxes || f == Scene_family::city; }
+
 void check_options(const Generator_options& opt) {
   const std::string fam = family_name(opt.family);
+  if (box_family(opt.family)) {  // p has no meaning here: ignored
+    if (opt.k < 1)
+      throw Error(Error_kind::bad_input, "generate_scene: k must be at least 1 (the number of " +
+                                             std::string(opt.family == Scene_family::city ? "buildings" : "boxes") +
+                                             "), got " + std::to_string(opt.k));
+    if (opt.k > limits::max_generate_k)
+      throw Error(Error_kind::bad_input, "generate_scene: k must be at most " + std::to_string(limits::max_generate_k) +
+                                             ", got " + std::to_string(opt.k));
+    if (opt.family == Scene_family::city && opt.lights != 1)
+      throw Error(Error_kind::bad_input, "generate_scene: the city family has one light, the sky (lights must be 1), got " +
+                                             std::to_string(opt.lights));
+    if (opt.lights < 1 || opt.lights > opt.k)
+      throw Error(Error_kind::bad_input, "generate_scene: lights must be between 1 and k=" + std::to_string(opt.k) +
+                                             ", got " + std::to_string(opt.lights));
+    return;
+  }
   if (opt.k < 1)
     throw Error(Error_kind::bad_input, "generate_scene: k must be at least 1 (the number of spheres), got " +
                                        std::to_string(opt.k));
@@ -298,7 +468,9 @@ Scene_family parse_family(const std::string& name) {
   if (name == "cube") return Scene_family::cube;
   if (name == "slices") return Scene_family::slices;
   if (name == "cone") return Scene_family::cone;
-  throw Error(Error_kind::bad_input, "unknown scene family '" + name + "' (expected one of: cube, slices, cone)");
+  if (name == "boxes") return Scene_family::boxes;
+  if (name == "city") return Scene_family::city;
+  throw Error(Error_kind::bad_input, "unknown scene family '" + name + "' (expected one of: cube, slices, cone, boxes, city)");
 }
 
 std::string family_name(Scene_family family) {
@@ -306,24 +478,57 @@ std::string family_name(Scene_family family) {
     case Scene_family::cube: return "cube";
     case Scene_family::slices: return "slices";
     case Scene_family::cone: return "cone";
+    case Scene_family::boxes: return "boxes";
+    case Scene_family::city: return "city";
   }
   throw Error(Error_kind::internal, "family_name: invalid Scene_family value");
 }
 
+namespace {
+
+// The boxes and city families (p ignored: it does not enter the stream either).
+Generated_scene box_scene(Rng& rng, const Generator_options& opt) {
+  const Box_layout lay = opt.family == Scene_family::city ? city_layout(rng, opt) : boxes_layout(rng, opt);
+  Generated_scene out;
+  Scene& scene = out.scene;
+  scene.source = "generated: " + family_name(opt.family) + " k=" + std::to_string(opt.k) + " seed=" +
+                 std::to_string(opt.seed) + (opt.lights != 1 ? " lights=" + std::to_string(opt.lights) : std::string());
+  for (std::size_t i = 0; i < lay.boxes.size() + lay.lights.size(); ++i) {
+    const bool light = i >= lay.boxes.size();
+    const std::size_t j = light ? i - lay.boxes.size() : i;
+    const Int_box& b = light ? lay.lights[j] : lay.boxes[j];
+    Scene_object o;
+    o.name = (light ? "L" : "B") + std::to_string(j);
+    o.light = light;
+    o.origin = "generated";
+    o.shape = box_polytope(b, light && lay.light_flat[j]);
+    scene.objects.push_back(std::move(o));
+    out.centres.push_back(box_centre(b));
+  }
+  scene.contacts = validate_scene(scene);
+  scene.resting = resting_objects(scene);
+  return out;
+}
+
+}  // namespace
+
 Generated_scene generate_scene_with_centres(const Generator_options& opt) {
   check_options(opt);
   const u64 fam = static_cast<u64>(opt.family) + 1;
+  const int p = box_family(opt.family) ? 0 : opt.p;
   u64 state = mix64(opt.seed);
   state = mix64(state ^ (fam * 0xD1B54A32D192ED03ULL));
   state = mix64(state ^ ((static_cast<u64>(static_cast<std::uint32_t>(opt.k)) << 32) |
-                         static_cast<std::uint32_t>(opt.p)));
+                         static_cast<std::uint32_t>(p)));
   Rng rng(state);
+  if (box_family(opt.family)) return box_scene(rng, opt);
 
   std::vector<Centre> centres;
   switch (opt.family) {
     case Scene_family::cube: centres = cube_centres(rng, opt); break;
     case Scene_family::slices: centres = slice_centres(rng, opt); break;
     case Scene_family::cone: centres = cone_centres(rng, opt); break;
+    default: throw Error(Error_kind::internal, "generate_scene: unexpected family");
   }
   // Translate so that the lowest centre has z = 2 (every sphere's lowest point at z >= 1).
   i64 zmin = centres[0][2];

@@ -115,7 +115,14 @@ void try_plane(const Impl& impl, int light_object, int occ, int vobj, int vi, in
   };
   if (!scan(light_object, light_side) || !scan(occ, occ_side)) return;
   if (light_side != 0 && occ_side != 0 && light_side == occ_side) return;
-  if (light_side == 0 && occ_side == 0) return;  // impossible for solid disjoint objects
+  if (light_side == 0 && occ_side == 0) {
+    // Both flat, in one plane (impossible for solids). In a plane parallel to z = 0 (two
+    // ceiling panels side by side) a segment from a point of z = 0 to the light stays below
+    // that plane until its end point: the occluder never hides any of the light.
+    const Vector_3 m = CGAL::cross_product(e0 - v, e1 - v);
+    if (m.x() == 0 && m.y() == 0 && m.z() != 0) never = true;
+    return;
+  }
   // Orient: occluder negative.
   Vector_3 n = CGAL::cross_product(e0 - v, e1 - v);
   const int osign = occ_side != 0 ? occ_side : -light_side;

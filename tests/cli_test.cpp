@@ -308,6 +308,35 @@ TEST(Cli, GenerateIsDeterministic) {
   EXPECT_FALSE(sa.empty());
 }
 
+// The degenerate families (generate.h): byte-identical files for the same options, `check`
+// accepts them (contacts and resting objects reported), --p refused with a message, no file.
+TEST(Cli, GenerateBoxesAndCity) {
+  const std::string d = penumbra::testing::temp_dir();
+  for (const char* fam : {"boxes", "city"}) {
+    SCOPED_TRACE(fam);
+    const std::string f = fam;
+    const auto a = run_cli("generate " + f + " --k 6 --seed 3 -o " + d + "/" + f + "_a.json");
+    const auto b = run_cli("generate " + f + " --k 6 --seed 3 -o " + d + "/" + f + "_b.json");
+    ASSERT_EQ(a.status, 0) << a.err;
+    ASSERT_EQ(b.status, 0) << b.err;
+    std::ifstream fa(d + "/" + f + "_a.json"), fb(d + "/" + f + "_b.json");
+    std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_EQ(sa, sb);
+    EXPECT_FALSE(sa.empty());
+    const auto c = run_cli("check " + d + "/" + f + "_a.json");
+    EXPECT_EQ(c.status, 0) << c.err;
+    EXPECT_NE(c.out.find("7 objects (1 lights)"), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("resting: "), std::string::npos) << c.out;
+    const auto p = run_cli("generate " + f + " --k 6 --p 8 --seed 3 -o " + d + "/" + f + "_p.json");
+    EXPECT_EQ(p.status, 2);
+    EXPECT_NE(p.err.find("--p has no meaning for the " + f + " family"), std::string::npos) << p.err;
+    EXPECT_FALSE(std::filesystem::exists(d + "/" + f + "_p.json"));
+  }
+  const auto l = run_cli("generate city --k 6 --lights 2 -o " + d + "/l.json");
+  EXPECT_EQ(l.status, 2);
+  EXPECT_NE(l.err.find("lights must be 1"), std::string::npos) << l.err;
+}
+
 TEST(Cli, UnknownCommandAndOption) {
   EXPECT_EQ(run_cli("frobnicate").status, 2);
   const auto r = run_cli("classify " + data("single_occluder.json") + " --pionts x");

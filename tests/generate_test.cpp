@@ -397,16 +397,201 @@ TEST(GenerateTest, BadOptionsThrow) {
   bad(options(Scene_family::cube, 10, 2, 1), "p must be at least 4");
 }
 
+// ---- boxes and city (generate.h): checked from the written vertices, independently of the
+// generator's own bookkeeping, and against validate_scene's exact contacts -----------------------
+
+// The closed axis-aligned box of an object's vertices, with integer bounds (fails otherwise).
+struct Read_box {
+  std::array<Rational, 3> lo, hi;
+};
+
+Read_box read_box(const Scene_object& o) {
+  Read_box b;
+  for (int a = 0; a < 3; ++a) b.lo[a] = b.hi[a] = o.shape.vertices.at(0)[a];
+  for (const Point_3& v : o.shape.vertices)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(v[a].denominator(), CGAL::Gmpz(1)) << o.name << ": integer coordinates";
+      b.lo[a] = std::min(b.lo[a], v[a]);
+      b.hi[a] = std::max(b.hi[a], v[a]);
+    }
+  // Axis-aligned: the vertices are exactly the corners of the box (8, or 4 for a flat rectangle).
+  std::set<std::tuple<Rational, Rational, Rational>> corners, got;
+  for (const Rational& x : {b.lo[0], b.hi[0]})
+    for (const Rational& y : {b.lo[1], b.hi[1]})
+      for (const Rational& z : {b.lo[2], b.hi[2]}) corners.emplace(x, y, z);
+  for (const Point_3& v : o.shape.vertices) got.emplace(v.x(), v.y(), v.z());
+  EXPECT_EQ(got, corners) << o.name << " is not an axis-aligned box";
+  EXPECT_EQ(o.shape.flat, b.lo[2] == b.hi[2]) << o.name;
+  EXPECT_TRUE(b.lo[0] < b.hi[0] && b.lo[1] < b.hi[1]) << o.name;
+  return b;
+}
+
+// Dimension of the intersection of two closed boxes: -1 empty, 0 a corner, 1 an edge, 2 a face
+// (part of one), 3 interiors meet.
+int meet_dimension(const Read_box& a, const Read_box& b) {
+  int dim = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Rational lo = std::max(a.lo[i], b.lo[i]), hi = std::min(a.hi[i], b.hi[i]);
+    if (lo > hi) return -1;
+    if (lo < hi) ++dim;
+  }
+  return dim;
+}
+
+struct Family_counts {
+  int scenes = 0, contacts = 0, faces = 0, edges = 0, corners = 0, resting = 0, floating = 0, flat_lights = 0,
+      box_lights = 0;
+};
+
+// Every invariant of the boxes and city families on one scene; adds to `n`.
+void check_boxes_scene(const Generator_options& opt, Family_counts& n) {
+  SCOPED_TRACE(describe(opt));
+  const Generated_scene g = generate_scene_with_centres(opt);
+  const Scene& s = g.scene;
+  ASSERT_EQ(static_cast<int>(s.objects.size()), opt.k + opt.lights);
+  ASSERT_EQ(g.centres.size(), s.objects.size());
+  EXPECT_EQ(s.source.rfind("generated: " + family_name(opt.family) + " k=" + std::to_string(opt.k) + " seed=", 0), 0u)
+      << s.source;
+  const std::vector<Contact> contacts = validate_scene(s);  // throws on overlapping interiors
+  EXPECT_EQ(contacts, s.contacts);
+  EXPECT_EQ(resting_objects(s), s.resting);
+  std::vector<Read_box> boxes;
+  Rational top = 0;
+  for (int i = 0; i < static_cast<int>(s.objects.size()); ++i) {
+    const Scene_object& o = s.objects[i];
+    const bool light = i >= opt.k;
+    EXPECT_EQ(o.light, light);
+    EXPECT_EQ(o.name, (light ? "L" : "B") + std::to_string(light ? i - opt.k : i));
+    EXPECT_EQ(o.origin, "generated");
+    boxes.push_back(read_box(o));
+    const Read_box& b = boxes.back();
+    EXPECT_EQ(g.centres[i], Point_3((b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2));
+    EXPECT_GE(b.lo[2], Rational(0));
+    if (!light) {
+      EXPECT_FALSE(o.shape.flat) << o.name;
+      top = std::max(top, b.hi[2]);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(b.hi[a] - b.lo[a], Rational(1));
+        if (opt.family == Scene_family::boxes) EXPECT_LE(b.hi[a] - b.lo[a], Rational(3)) << o.name;
+      }
+      if (opt.family == Scene_family::city) {
+        EXPECT_EQ(b.lo[2], Rational(0)) << o.name << ": buildings stand on the floor";
+        EXPECT_LE(b.hi[2], Rational(6)) << o.name;
+      }
+      if (b.lo[2] == 0) ++n.resting;
+      else ++n.floating;
+    } else {
+      (o.shape.flat ? n.flat_lights : n.box_lights)++;
+    }
+  }
+  if (opt.family == Scene_family::boxes) {
+    EXPECT_EQ(boxes[0].lo[2], Rational(0)) << "B0 stands on the floor";
+    if (opt.k >= 2) EXPECT_EQ(meet_dimension(boxes[0], boxes[1]) >= 0, true) << "B1 is against B0";
+  }
+  // Lights above every box top, touching nothing.
+  for (int i = opt.k; i < static_cast<int>(boxes.size()); ++i) EXPECT_GT(boxes[i].lo[2], top) << s.objects[i].name;
+  if (opt.family == Scene_family::city) {
+    // The sky covers the city's bounding box, as high above the tallest building as it is wide.
+    const Read_box& sky = boxes.back();
+    Rational x1 = 0, y1 = 0;
+    for (int i = 0; i < opt.k; ++i) x1 = std::max(x1, boxes[i].hi[0]), y1 = std::max(y1, boxes[i].hi[1]);
+    EXPECT_EQ(sky.lo[0], Rational(0));
+    EXPECT_EQ(sky.lo[1], Rational(0));
+    EXPECT_EQ(sky.hi[0], x1);
+    EXPECT_EQ(sky.hi[1], y1);
+    EXPECT_EQ(sky.lo[2], top + std::max(x1, y1));
+  }
+  // No two interiors meet, and the touching pairs are exactly the validator's contacts.
+  std::vector<Contact> meeting;
+  for (int i = 0; i < static_cast<int>(boxes.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(boxes.size()); ++j) {
+      const int d = meet_dimension(boxes[i], boxes[j]);
+      EXPECT_LT(d, 3) << s.objects[i].name << " and " << s.objects[j].name << " overlap";
+      if (d < 0) continue;
+      meeting.push_back(Contact{i, j});
+      ++n.contacts;
+      (d == 2 ? n.faces : d == 1 ? n.edges : n.corners)++;
+    }
+  EXPECT_EQ(meeting, s.contacts);
+  ++n.scenes;
+}
+
+TEST(GenerateTest, BoxesFamily) {
+  Family_counts n;
+  for (int k : {1, 2, 3, 5, 12, 40})
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const int lights = 1 + static_cast<int>(seed % 3) % std::min(k, 3);
+      check_boxes_scene(options(Scene_family::boxes, k, 4, seed, lights), n);
+    }
+  check_boxes_scene(options(Scene_family::boxes, 200, 4, 1, 3), n);
+  std::cout << "boxes: " << n.scenes << " scenes, " << n.contacts << " contacts (" << n.faces << " faces, " << n.edges
+            << " edges, " << n.corners << " corners), " << n.resting << " resting and " << n.floating << " floating boxes, "
+            << n.flat_lights << " flat and " << n.box_lights << " box lights\n";
+  // Every kind of degeneracy the family is for occurs.
+  EXPECT_GT(n.faces, 0);
+  EXPECT_GT(n.edges, 0);
+  EXPECT_GT(n.corners, 0);
+  EXPECT_GT(n.floating, 0);
+  EXPECT_GT(n.flat_lights, 0);
+  EXPECT_GT(n.box_lights, 0);
+}
+
+TEST(GenerateTest, CityFamily) {
+  Family_counts n;
+  for (int k : {1, 2, 3, 5, 12, 40})
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) check_boxes_scene(options(Scene_family::city, k, 4, seed, 1), n);
+  check_boxes_scene(options(Scene_family::city, 200, 4, 1, 1), n);
+  std::cout << "city: " << n.scenes << " scenes, " << n.contacts << " shared walls (" << n.faces << " faces, " << n.edges
+            << " edges, " << n.corners << " corners)\n";
+  EXPECT_GT(n.faces, 0) << "some buildings share a wall";
+  EXPECT_EQ(n.edges + n.corners, 0) << "buildings of different blocks are apart (streets)";
+  EXPECT_EQ(n.floating, 0);
+  EXPECT_EQ(n.flat_lights, n.scenes);
+}
+
+TEST(GenerateTest, BoxesAndCityAreDeterministicAndIgnoreP) {
+  for (Scene_family f : {Scene_family::boxes, Scene_family::city}) {
+    SCOPED_TRACE(family_name(f));
+    const std::string a = scene_to_json(generate_scene(options(f, 9, 4, 42)));
+    EXPECT_EQ(a, scene_to_json(generate_scene(options(f, 9, 4, 42))));
+    EXPECT_EQ(a, scene_to_json(generate_scene(options(f, 9, 999, 42)))) << "p is ignored";
+    EXPECT_NE(a, scene_to_json(generate_scene(options(f, 9, 4, 43))));
+    EXPECT_NE(a, scene_to_json(generate_scene(options(f, 10, 4, 42))));
+    const Scene r = parse_scene(a, "x");
+    EXPECT_EQ(scene_to_json(r), a) << "JSON round trip";
+  }
+  // More lights do not move the boxes.
+  const Scene one = generate_scene(options(Scene_family::boxes, 7, 4, 5, 1)),
+              three = generate_scene(options(Scene_family::boxes, 7, 4, 5, 3));
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(sorted_vertices(one.objects[i].shape), sorted_vertices(three.objects[i].shape));
+  EXPECT_NE(scene_to_json(generate_scene(options(Scene_family::boxes, 6, 4, 1))),
+            scene_to_json(generate_scene(options(Scene_family::city, 6, 4, 1))));
+}
+
+TEST(GenerateTest, BoxesAndCityBadOptions) {
+  const auto bad = [](const Generator_options& o, const std::string& part) {
+    testing::expect_error_kind([&] { generate_scene(o); }, Error_kind::bad_input, part);
+  };
+  bad(options(Scene_family::boxes, 0, 4, 1), "k must be at least 1 (the number of boxes)");
+  bad(options(Scene_family::city, 0, 4, 1), "k must be at least 1 (the number of buildings)");
+  bad(options(Scene_family::boxes, 3, 4, 1, 4), "lights must be between 1 and k");
+  bad(options(Scene_family::boxes, 3, 4, 1, 0), "lights must be between 1 and k");
+  bad(options(Scene_family::city, 5, 4, 1, 2), "the city family has one light");
+  EXPECT_NO_THROW(generate_scene(options(Scene_family::boxes, 3, 0, 1, 3)));  // p is not checked
+}
+
 TEST(GenerateTest, FamilyNames) {
   EXPECT_EQ(parse_family("cube"), Scene_family::cube);
   EXPECT_EQ(parse_family("slices"), Scene_family::slices);
   EXPECT_EQ(parse_family("cone"), Scene_family::cone);
-  for (Scene_family f : {Scene_family::cube, Scene_family::slices, Scene_family::cone})
+  EXPECT_EQ(parse_family("boxes"), Scene_family::boxes);
+  EXPECT_EQ(parse_family("city"), Scene_family::city);
+  for (Scene_family f : {Scene_family::cube, Scene_family::slices, Scene_family::cone, Scene_family::boxes, Scene_family::city})
     EXPECT_EQ(parse_family(family_name(f)), f);
   for (const std::string bad : {"", "Cube", "slice", "sphere", "cone "}) {
     SCOPED_TRACE("'" + bad + "'");
     testing::expect_error_kind([&] { parse_family(bad); }, Error_kind::bad_input,
-                               "'" + bad + "' (expected one of: cube, slices, cone)");
+                               "'" + bad + "' (expected one of: cube, slices, cone, boxes, city)");
   }
 }
 

@@ -259,6 +259,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Resting_case{"degenerate/on_floor_vertex.json", -2, -2, 2, 2},
                       Resting_case{"degenerate/two_lights_floor.json", -7, -5, 7, 6},
                       Resting_case{"degenerate/table.json", -4, -4, 4, 4},
+                      Resting_case{"degenerate/coplanar_lights.json", -8, -8, 12, 10},
                       Resting_case{"resting/cube_small_light.json", -1, -1, 2, 2},
                       Resting_case{"resting/floor_lamp.json", -7, -7, 8, 13},
                       Resting_case{"resting/lamp_on_edge.json", -4, -4, 7, 6},

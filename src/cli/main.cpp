@@ -54,7 +54,11 @@ usage:
       irradiance image, one certified value per pixel centre: linear float OpenEXR (channels
       total and one per light; --error adds the certified bound), --png a tone-mapped picture
   penumbra generate cube|slices|cone --k K --p P --seed S [--lights N] -o SCENE.json
-      random scene of the paper's experiments
+      random scene of the paper's experiments (k spheres, p points on each)
+  penumbra generate boxes|city --k K --seed S [--lights N] -o SCENE.json
+      random degenerate scene: k axis-aligned boxes with integer corners, touching and on the
+      floor, under flat or box lights (boxes), or k buildings on a grid of streets under one
+      sky light (city); include/penumbra/generate.h
   penumbra check SCENE
       validate a scene; report touching objects and what breaks general position
   penumbra skeleton SCENE [--classical] [--brute-force] [--threads N] [-o skeleton.json [--stats-only]]
@@ -375,7 +379,7 @@ int cmd_irradiance(int argc, char** argv) {
 
 int cmd_generate(int argc, char** argv) {
   Args a = scan(argc, argv, 2, {{"--k", {1, 1}}, {"--p", {1, 1}}, {"--seed", {1, 1}}, {"--lights", {1, 1}}, {"-o", {1, 1}}});
-  if (a.positional.size() != 1) throw Usage_error("generate needs a family: cube, slices or cone");
+  if (a.positional.size() != 1) throw Usage_error("generate needs a family: cube, slices, cone, boxes or city");
   Generator_options g;
   try {
     g.family = parse_family(a.positional[0]);
@@ -383,7 +387,12 @@ int cmd_generate(int argc, char** argv) {
     throw Usage_error(e.what());
   }
   if (const std::string* s = opt1(a, "--k")) g.k = to_int(*s, "--k");
-  if (const std::string* s = opt1(a, "--p")) g.p = to_int(*s, "--p");
+  if (const std::string* s = opt1(a, "--p")) {
+    if (g.family == Scene_family::boxes || g.family == Scene_family::city)
+      throw Usage_error("--p has no meaning for the " + family_name(g.family) +
+                        " family (axis-aligned boxes, not points on spheres): leave it out");
+    g.p = to_int(*s, "--p");
+  }
   if (const std::string* s = opt1(a, "--seed")) g.seed = static_cast<std::uint64_t>(to_int(*s, "--seed"));
   if (const std::string* s = opt1(a, "--lights")) g.lights = to_int(*s, "--lights");
   const std::string* out = opt1(a, "-o");

@@ -300,14 +300,23 @@ NB_MODULE(_core, m) {
   m.def("parse_scene", [](const std::string& text, const std::string& source) {
           return new Py_scene{penumbra::parse_scene(text, source), nullptr};
         }, "text"_a, "source"_a = "<string>", nb::rv_policy::take_ownership, "Reads and validates a scene from JSON text.");
-  m.def("generate", [](const std::string& family, int k, int p, std::uint64_t seed, int lights) {
+  m.def("generate", [](const std::string& family, int k, std::optional<int> p, std::uint64_t seed, int lights) {
           penumbra::Generator_options o;
           o.family = penumbra::parse_family(family);
+          const bool boxes = o.family == penumbra::Scene_family::boxes || o.family == penumbra::Scene_family::city;
+          if (boxes && p)
+            throw penumbra::Error(penumbra::Error_kind::bad_input,
+                                  "generate: p has no meaning for the " + family + " family (axis-aligned boxes): leave it out");
+          if (!boxes && !p)
+            throw penumbra::Error(penumbra::Error_kind::bad_input,
+                                  "generate: the " + family + " family needs p (points per sphere)");
           o.k = k;
-          o.p = p;
+          if (p) o.p = *p;
           o.seed = seed;
           o.lights = lights;
           return new Py_scene{penumbra::generate_scene(o), nullptr};
-        }, "family"_a, "k"_a, "p"_a, "seed"_a = 1, "lights"_a = 1, nb::rv_policy::take_ownership,
-        "A random scene of the paper's experiments: family 'cube', 'slices' or 'cone', k spheres of p points.");
+        }, "family"_a, "k"_a, "p"_a = nb::none(), "seed"_a = 1, "lights"_a = 1, nb::rv_policy::take_ownership,
+        "A random scene: family 'cube', 'slices' or 'cone' (the paper's experiments: k spheres of p points), or "
+        "'boxes' or 'city' (degenerate scenes of k axis-aligned boxes with integer corners, touching and on the floor; "
+        "no p; include/penumbra/generate.h).");
 }

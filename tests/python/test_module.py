@@ -156,6 +156,24 @@ class ShadowsTest(unittest.TestCase):
                 checked += 1
         self.assertGreater(checked, 900)
 
+    def test_generate_boxes_and_city(self):
+        # The degenerate families (include/penumbra/generate.h): no p, k non-light boxes plus
+        # the lights; the same scene for the same seed; p refused.
+        boxes = penumbra.generate("boxes", k=5, seed=3, lights=2)
+        self.assertEqual(len(boxes.lights), 2)
+        self.assertEqual(boxes.to_json(), penumbra.generate("boxes", 5, seed=3, lights=2).to_json())
+        self.assertTrue(boxes.resting or boxes.contacts)
+        city = penumbra.generate("city", k=4, seed=1)
+        self.assertEqual(city.lights, ["L0"])
+        with self.assertRaises(ValueError) as e:
+            penumbra.generate("boxes", 5, 8)
+        self.assertIn("p has no meaning", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            penumbra.generate("cube", 5)
+        self.assertIn("needs p", str(e.exception))
+        with self.assertRaises(ValueError):
+            penumbra.generate("city", 4, lights=2)
+
     def test_skeleton(self):
         scene = penumbra.generate("cone", k=5, p=5, seed=2)
         sk = scene.skeleton()
