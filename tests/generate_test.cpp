@@ -516,14 +516,22 @@ void check_boxes_scene(const Generator_options& opt, Family_counts& n) {
   ++n.scenes;
 }
 
+#ifdef PENUMBRA_SANITIZE_BUILD
+constexpr std::uint64_t kBoxSeeds = 4;  // the sanitizers' run is 3-5x slower: a subset
+constexpr bool kLargeBoxScenes = false;
+#else
+constexpr std::uint64_t kBoxSeeds = 12;
+constexpr bool kLargeBoxScenes = true;
+#endif
+
 TEST(GenerateTest, BoxesFamily) {
   Family_counts n;
   for (int k : {1, 2, 3, 5, 12, 40})
-    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    for (std::uint64_t seed = 1; seed <= kBoxSeeds; ++seed) {
       const int lights = 1 + static_cast<int>(seed % 3) % std::min(k, 3);
       check_boxes_scene(options(Scene_family::boxes, k, 4, seed, lights), n);
     }
-  check_boxes_scene(options(Scene_family::boxes, 200, 4, 1, 3), n);
+  if (kLargeBoxScenes) check_boxes_scene(options(Scene_family::boxes, 200, 4, 1, 3), n);
   std::cout << "boxes: " << n.scenes << " scenes, " << n.contacts << " contacts (" << n.faces << " faces, " << n.edges
             << " edges, " << n.corners << " corners), " << n.resting << " resting and " << n.floating << " floating boxes, "
             << n.flat_lights << " flat and " << n.box_lights << " box lights\n";
@@ -539,8 +547,8 @@ TEST(GenerateTest, BoxesFamily) {
 TEST(GenerateTest, CityFamily) {
   Family_counts n;
   for (int k : {1, 2, 3, 5, 12, 40})
-    for (std::uint64_t seed = 1; seed <= 12; ++seed) check_boxes_scene(options(Scene_family::city, k, 4, seed, 1), n);
-  check_boxes_scene(options(Scene_family::city, 200, 4, 1, 1), n);
+    for (std::uint64_t seed = 1; seed <= kBoxSeeds; ++seed) check_boxes_scene(options(Scene_family::city, k, 4, seed, 1), n);
+  if (kLargeBoxScenes) check_boxes_scene(options(Scene_family::city, 200, 4, 1, 1), n);
   std::cout << "city: " << n.scenes << " scenes, " << n.contacts << " shared walls (" << n.faces << " faces, " << n.edges
             << " edges, " << n.corners << " corners)\n";
   EXPECT_GT(n.faces, 0) << "some buildings share a wall";
