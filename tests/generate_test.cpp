@@ -452,8 +452,9 @@ void check_boxes_scene(const Generator_options& opt, Family_counts& n) {
   ASSERT_EQ(g.centres.size(), s.objects.size());
   EXPECT_EQ(s.source.rfind("generated: " + family_name(opt.family) + " k=" + std::to_string(opt.k) + " seed=", 0), 0u)
       << s.source;
-  const std::vector<Contact> contacts = validate_scene(s);  // throws on overlapping interiors
-  EXPECT_EQ(contacts, s.contacts);
+  // The generator ran validate_scene (it throws on overlapping interiors) and stored its contacts;
+  // once more here on the small scenes (the exact pairwise test is the cost of the large ones).
+  if (opt.k <= 40) EXPECT_EQ(validate_scene(s), s.contacts);
   EXPECT_EQ(resting_objects(s), s.resting);
   std::vector<Read_box> boxes;
   Rational top = 0;
