@@ -9,8 +9,9 @@
 // A scene the pipeline refuses (Inconsistent_shadows or another not-supported error: exit
 // status 2 of `penumbra shadows`; the degenerate-scene support is not complete yet) is counted
 // and its seed printed, not failed. A wrong label, an internal error or any other error fails.
-// The scenes run in chunks of 50 (one ctest test each, under a minute in Release); built with
-// the sanitizers (PENUMBRA_SANITIZE_BUILD) only the first 10 of each chunk (40 per family).
+// The scenes run in chunks of 25 (one ctest test each: 10-30 s in Release on a loaded 2-core
+// machine); built with the sanitizers (PENUMBRA_SANITIZE_BUILD) only the first 5 of each chunk
+// (40 per family).
 #include "penumbra/error.h"
 #include "penumbra/generate.h"
 #include "penumbra/shadows.h"
@@ -29,10 +30,10 @@ using namespace penumbra;
 
 namespace {
 
-constexpr int kChunk = 50;  // scenes per test
-constexpr int kChunks = 4;  // 200 scenes per family
+constexpr int kChunk = 25;  // scenes per test
+constexpr int kChunks = 8;  // 200 scenes per family
 #ifdef PENUMBRA_SANITIZE_BUILD
-constexpr int kPerChunk = 10;
+constexpr int kPerChunk = 5;
 #else
 constexpr int kPerChunk = kChunk;
 #endif
