@@ -124,6 +124,11 @@ struct Builder {
     touching.assign(geo.size(), 0);
     for (const Contact& c : s.contacts) touching[c.a] = touching[c.b] = 1;
   }
+  // A fresh builder on the same scene data as `like` (its object tree and contacts copied, not
+  // rebuilt: find_eeee makes one per new quadruple of edges).
+  struct Same_scene {};
+  Builder(const Builder& like, Same_scene)
+      : scene(like.scene), g(like.g), spheres(like.spheres), object_tree(like.object_tree), touching(like.touching) {}
 
   // The objects' boxes (object_box) in a tree: the loops over every object that ask whether a
   // segment or a plane meets it visit only the objects whose boxes may meet it (in increasing
@@ -405,7 +410,13 @@ struct Builder {
     V3<Rational> a[3], u[3];
     // s(t) = (sn0 + sn1 t) / (sd0 + sd1 t), r(t) likewise
     Rational sn0, sn1, sd0, sd1, rn0, rn1, rd0, rd1;
+    // The same coefficients as intervals: isn = {sn0, sn1}, ...
+    Interval isn[2], isd[2], irn[2], ird[2];
+    // Exact meet products: set by eee_triple when a meet with a fourth edge is first computed
+    // (meet_ready), not by make_family (families left unwalked, or with no candidate meet, never
+    // need them).
     Meet_products<Rational> meet;
+    bool meet_ready = false;
     Meet_products<Interval> imeet;
     V3<Interval> ia[3], iu[3];
     unsigned moebius_parts = 0;  // see moebius_parts()
@@ -474,6 +485,20 @@ struct Builder {
 
   // Whether some line of the family meets the three edge segments (closed): a cheap exact test.
   bool triple_admissible(const Family& F);
+  // Whether the family's line at t exists (family_line) with both Moebius contacts in the closed
+  // [0, 1]: decided in intervals when they are certain, exactly otherwise.
+  bool contacts_in_edges(const Family& F, const Rational& t);
+  // The admissible stretches of t: the closed intervals between consecutive critical parameters
+  // of the Moebius contacts (moebius_cuts, 0 and 1) where both contacts lie in their edges, as
+  // outward-rounded double intervals. A cut outside all of them bounds no valid stretch (every
+  // such stretch lies inside one of them, whose ends are end_vertex or pole cuts).
+  using Stretches = std::vector<std::pair<double, double>>;
+  Stretches admissible_stretches(const Family& F);
+  static bool meets_stretches(const std::pair<double, double>& iv, const Stretches& adm) {
+    for (const auto& [lo, hi] : adm)
+      if (!(iv.second < lo || iv.first > hi)) return true;
+    return false;
+  }
 
   // The valid stretches (pieces) of the family of edges e1 of A, e2 of B, e3 of C, appended to
   // `pieces` with their ends (nodes, or joints to be chained): the steps below in order.
@@ -486,7 +511,7 @@ struct Builder {
   void joint_cuts(const Family& F, std::vector<Cut>& cuts, const std::vector<Feature>& fs);
   // Irrational cuts certainly outside every admissible stretch of t (where both Moebius contacts
   // lie in their edges) cannot bound a valid interval: dropped before the exact sort.
-  void drop_inadmissible_cuts(const Family& F, std::vector<Cut>& cuts);
+  void drop_inadmissible_cuts(const Stretches& adm, std::vector<Cut>& cuts);
   // The pieces between the sorted cuts: a rational sample decides each interval; a cut between
   // two valid intervals splits them only at an eeee node.
   void family_pieces(const Family& F, const std::vector<Cut>& cuts, const std::vector<Feature>& fs);
@@ -510,10 +535,13 @@ struct Builder {
   // Whether the family may meet edge ex of X at a t in [0, 1] with the meet inside the edge
   // (interval filter; false is certain): first as quadruple_maybe does (subdivision of [0, 1]
   // with the Moebius contacts and q), then on q's roots.
-  bool meet_maybe(const Family& F, int X, int ex);
+  // Roots whose enclosure misses every admissible stretch (adm) count as failing too: their cuts
+  // would be dropped by drop_inadmissible_cuts.
+  bool meet_maybe(const Family& F, int X, int ex, const Stretches& adm);
 
-  // The meets of the family with edge ex of X (call after meet_maybe).
-  void meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs);
+  // The meets of the family with edge ex of X (call after meet_maybe, with F.meet_ready), those
+  // certainly outside every admissible stretch left out (drop_inadmissible_cuts would drop them).
+  void meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs, const Stretches& adm);
 
   // The eeee node at a meet cut, if it exists: same four edges, same line (same parameter on the
   // fourth edge).

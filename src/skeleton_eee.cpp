@@ -31,7 +31,8 @@ Builder::Family Builder::make_family(int A, int e1, int B, int e2, int C, int e3
   // s: contact on line 2 in the plane through P and line 3.
   lin(F.u[2], F.a[2], detail::sub(F.a[2], F.a[1]), F.sn0, F.sn1);
   lin(F.u[2], F.a[2], F.u[1], F.sd0, F.sd1);
-  F.meet.set(F.a, F.u);
+  F.isn[0] = to_interval(F.sn0), F.isn[1] = to_interval(F.sn1), F.isd[0] = to_interval(F.sd0), F.isd[1] = to_interval(F.sd1);
+  F.irn[0] = to_interval(F.rn0), F.irn[1] = to_interval(F.rn1), F.ird[0] = to_interval(F.rd0), F.ird[1] = to_interval(F.rd1);
   for (int i = 0; i < 3; ++i) {
     F.ia[i] = g[F.obj[i]].iedges[F.edge[i]].first;
     F.iu[i] = g[F.obj[i]].iedges[F.edge[i]].second;
@@ -137,13 +138,34 @@ bool Builder::triple_admissible(const Family& F) {
     // The cut itself and the middle of the next interval.
     std::vector<Rational> probes{rc[i]};
     if (i + 1 < rc.size() && rc[i + 1] <= 1) probes.push_back((rc[i] + rc[i + 1]) / 2);
-    for (const Rational& m : probes) {
-      V3<Rational> P, d;
-      Rational s, r;
-      if (family_line(F, m, P, d, s, r) && s >= 0 && s <= 1 && r >= 0 && r <= 1) return true;
-    }
+    for (const Rational& m : probes)
+      if (contacts_in_edges(F, m)) return true;
   }
   return false;
+}
+
+bool Builder::contacts_in_edges(const Family& F, const Rational& t) {
+  const std::optional<bool> certain = filtered(
+      [&]() -> std::optional<bool> {
+        const Interval T = to_interval(t);
+        const Interval sd = F.isd[0] + F.isd[1] * T, rd = F.ird[0] + F.ird[1] * T;
+        if (!(sd.inf() > 0 || sd.sup() < 0) || !(rd.inf() > 0 || rd.sup() < 0)) return std::nullopt;
+        const Interval s = (F.isn[0] + F.isn[1] * T) / sd, r = (F.irn[0] + F.irn[1] * T) / rd;
+        // Certainly outside: family_line fails, or gives s or r outside [0, 1].
+        if (s.sup() < 0 || s.inf() > 1 || r.sup() < 0 || r.inf() > 1) return false;
+        if (!(s.inf() >= 0 && s.sup() <= 1 && r.inf() >= 0 && r.sup() <= 1)) return std::nullopt;
+        // Certainly inside: family_line succeeds when d = a3 + r u3 - P(t) is certainly not zero.
+        for (int k = 0; k < 3; ++k) {
+          const Interval dk = F.ia[2][k] + F.iu[2][k] * r - (F.ia[0][k] + F.iu[0][k] * T);
+          if (dk.inf() > 0 || dk.sup() < 0) return true;
+        }
+        return std::nullopt;
+      },
+      [] { return std::optional<bool>(); });
+  if (certain) return *certain;
+  V3<Rational> P, d;
+  Rational s, r;
+  return family_line(F, t, P, d, s, r) && s >= 0 && s <= 1 && r >= 0 && r <= 1;
 }
 
 void Builder::eee_triple(int A, int e1, int B, int e2, int C, int e3) {
@@ -153,7 +175,7 @@ void Builder::eee_triple(int A, int e1, int B, int e2, int C, int e3) {
     decline(A, e1, B, e2, C, e3);
     return;
   }
-  const Family F = make_family(A, e1, B, e2, C, e3);
+  Family F = make_family(A, e1, B, e2, C, e3);
   if (!triple_admissible(F)) return;
   const std::vector<Feature> fs{{A, false, e1}, {B, false, e2}, {C, false, e3}};
   // 2. All cuts in [0, 1].
@@ -181,12 +203,19 @@ void Builder::eee_triple(int A, int e1, int B, int e2, int C, int e3) {
   } else {
     for (int X = 0; X < static_cast<int>(scene.objects.size()); ++X) near.push_back(X);
   }
+  const Stretches adm = admissible_stretches(F);
   for (int X : near) {
     if (X == A || X == B || X == C || !sphere_meets_family_maybe(X, sweep)) continue;
     for (int ex = 0; ex < static_cast<int>(g[X].edges.size()); ++ex)
-      if (meet_maybe(F, X, ex)) meet_cuts(F, X, ex, cuts, fs);
+      if (meet_maybe(F, X, ex, adm)) {
+        if (!F.meet_ready) {
+          F.meet.set(F.a, F.u);
+          F.meet_ready = true;
+        }
+        meet_cuts(F, X, ex, cuts, fs, adm);
+      }
   }
-  drop_inadmissible_cuts(F, cuts);
+  drop_inadmissible_cuts(adm, cuts);
   std::sort(cuts.begin(), cuts.end(), [](const Cut& a, const Cut& b) { return a.t < b.t; });
   // 3. Walk the intervals between distinct cuts.
   family_pieces(F, cuts, fs);
@@ -279,8 +308,8 @@ void Builder::joint_cuts(const Family& F, std::vector<Cut>& cuts, const std::vec
   }
 }
 
-void Builder::drop_inadmissible_cuts(const Family& F, std::vector<Cut>& cuts) {
-  std::vector<std::pair<double, double>> adm;
+Builder::Stretches Builder::admissible_stretches(const Family& F) {
+  Stretches adm;
   std::vector<Rational> rc{Rational(0), Rational(1)};
   moebius_cuts(F.sn0, F.sn1, F.sd0, F.sd1, rc);
   moebius_cuts(F.rn0, F.rn1, F.rd0, F.rd1, rc);
@@ -288,19 +317,17 @@ void Builder::drop_inadmissible_cuts(const Family& F, std::vector<Cut>& cuts) {
   rc.erase(std::unique(rc.begin(), rc.end()), rc.end());
   for (std::size_t i = 0; i + 1 < rc.size(); ++i) {
     if (rc[i] < 0 || rc[i + 1] > 1) continue;
-    V3<Rational> P, d;
-    Rational s, r;
     const Rational m = (rc[i] + rc[i + 1]) / 2;
-    if (family_line(F, m, P, d, s, r) && s >= 0 && s <= 1 && r >= 0 && r <= 1)
-      adm.push_back({to_interval(rc[i]).inf(), to_interval(rc[i + 1]).sup()});
+    if (contacts_in_edges(F, m)) adm.push_back({to_interval(rc[i]).inf(), to_interval(rc[i + 1]).sup()});
   }
+  return adm;
+}
+
+void Builder::drop_inadmissible_cuts(const Stretches& adm, std::vector<Cut>& cuts) {
   cuts.erase(std::remove_if(cuts.begin(), cuts.end(),
                             [&](const Cut& c) {
                               if (c.kind != Cut_kind::joint && c.kind != Cut_kind::meet) return false;
-                              const auto iv = c.t.to_interval();
-                              for (const auto& [lo, hi] : adm)
-                                if (!(iv.second < lo || iv.first > hi)) return false;
-                              return true;
+                              return !meets_stretches(c.t.to_interval(), adm);
                             }),
              cuts.end());
 }
@@ -441,7 +468,8 @@ void Builder::add_quadratic_roots(const Rational& qa, const Rational& qb, const 
   push(Root(a0, a1, disc), 1);
 }
 
-void Builder::meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs) {
+void Builder::meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, const std::vector<Feature>& fs,
+                        const Stretches& adm) {
   const auto& [ad, ud] = g[X].edges[ex];
   const auto L = F.meet.lins(ad, ud);
   const auto& num = L.num;
@@ -455,11 +483,16 @@ void Builder::meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, 
   proto.other = {X, false, ex};
   add_quadratic_roots(qa, qb, qc, proto, found, fs);
   for (Cut& c : found) {
-    // Keep only meets inside the edge segment: sigma(t) = num(t) / den(t) in [0, 1].
+    // A meet certainly outside every admissible stretch: drop_inadmissible_cuts would drop it.
+    if (!meets_stretches(c.t.to_interval(), adm)) continue;
+    // Keep only meets inside the edge segment: sigma(t) = num(t) / den(t) in [0, 1], decided by
+    // signs (no division in Q(sqrt D)): sigma < 0 iff num and den have opposite signs, sigma > 1
+    // iff num - den and den have the same strict sign.
     const Root dn = Root(den.first) + Root(den.second) * c.t;
-    if (CGAL::is_zero(dn)) continue;
-    const Root sigma = (Root(num.first) + Root(num.second) * c.t) / dn;
-    if (sigma < Root(0) || Root(1) < sigma) continue;
+    const CGAL::Sign sd = CGAL::sign(dn);
+    if (sd == CGAL::ZERO) continue;
+    const Root nm = Root(num.first) + Root(num.second) * c.t;
+    if (CGAL::sign(nm) * sd < 0 || CGAL::sign(nm - dn) * sd > 0) continue;
     c.root = -1;  // resolved against the node set on demand
     cuts.push_back(c);
   }

@@ -163,7 +163,7 @@ int Builder::find_eeee(const Family& F, const Cut& c) {
       if (it == registry->by_quadruple.end()) {
         lock.unlock();
         // Compute the lines through these four edges on a private builder, then publish them.
-        Builder local(scene, g, spheres);
+        Builder local(*this, Same_scene{});
         std::array<Edge_ref, 4> E;
         for (int i = 0; i < 4; ++i) E[i] = {key[i].object, key[i].index};
         local.eeee_candidate(E);

@@ -268,10 +268,8 @@ bool Builder::event_maybe(const V3<Interval>& n, const V3<Interval>& pv, const s
 std::optional<bool> Builder::family_valid_interval(const Family& F, const Rational& t, std::vector<int>* order) const {
   const Interval it = to_interval(t);
   return filtered([&]() -> std::optional<bool> {
-    auto mob = [&](const Rational& n0, const Rational& n1, const Rational& d0, const Rational& d1) {
-      return (to_interval(n0) + to_interval(n1) * it) / (to_interval(d0) + to_interval(d1) * it);
-    };
-    const Interval si = mob(F.sn0, F.sn1, F.sd0, F.sd1), ri = mob(F.rn0, F.rn1, F.rd0, F.rd1);
+    auto mob = [&](const Interval n[2], const Interval d[2]) { return (n[0] + n[1] * it) / (d[0] + d[1] * it); };
+    const Interval si = mob(F.isn, F.isd), ri = mob(F.irn, F.ird);
     if (si <= Interval(0) || si >= Interval(1) || ri <= Interval(0) || ri >= Interval(1)) return false;
     const auto& e1 = g[F.obj[0]].iedges[F.edge[0]];
     const auto& e2 = g[F.obj[1]].iedges[F.edge[1]];
@@ -318,7 +316,7 @@ bool Builder::sphere_meets_family_maybe(int X, const Family_sweep& w) const {
   });
 }
 
-bool Builder::meet_maybe(const Family& F, int X, int ex) {
+bool Builder::meet_maybe(const Family& F, int X, int ex, const Stretches& adm) {
   return maybe([&]() -> bool {
     const auto& [ad, ud] = g[X].iedges[ex];
     const auto L = F.imeet.lins(ad, ud);
@@ -336,6 +334,8 @@ bool Builder::meet_maybe(const Family& F, int X, int ex) {
     const Interval sq = CGAL::sqrt(disc);
     for (const Interval& t : {(-qb - sq) / (2 * qa), (-qb + sq) / (2 * qa)}) {
       if (t.sup() < 0 || t.inf() > 1) continue;
+      // t encloses the root: missing every admissible stretch, its cut would be dropped.
+      if (!meets_stretches({t.inf(), t.sup()}, adm)) continue;
       const Interval dn = den.first + den.second * t;
       if (dn.inf() <= 0 && dn.sup() >= 0) return true;
       const Interval sigma = (num.first + num.second * t) / dn;
