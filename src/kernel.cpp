@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace penumbra {
 
@@ -144,17 +145,61 @@ std::vector<CGAL::Gmpz> scaled_to_integers(const Rational* c, std::size_t n) {
   return out;
 }
 
+namespace {
+// An owned mpz_t (simplest_rational's integer steps, without CGAL::Gmpz's shared handles).
+struct Mpz {
+  mpz_t v;
+  Mpz() { mpz_init(v); }
+  explicit Mpz(const CGAL::Gmpz& x) { mpz_init_set(v, x.mpz()); }
+  Mpz(const Mpz& x) { mpz_init_set(v, x.v); }
+  Mpz& operator=(const Mpz& x) {
+    mpz_set(v, x.v);
+    return *this;
+  }
+  ~Mpz() { mpz_clear(v); }
+};
+}  // namespace
+
 Rational simplest_rational(const Rational& lo, const Rational& hi) {
   if (hi < lo) throw Error(Error_kind::internal, "simplest_rational: empty interval");
   if (lo <= 0 && 0 <= hi) return Rational(0);
   if (hi < 0) return -simplest_rational(-hi, -lo);
-  // 0 < lo <= hi: continued-fraction descent.
-  CGAL::Gmpz fl;
-  mpz_fdiv_q(fl.mpz(), lo.numerator().mpz(), lo.denominator().mpz());
-  const Rational f(fl);
-  if (f == lo) return f;
-  if (f + 1 <= hi) return f + 1;
-  return f + Rational(1) / simplest_rational(Rational(1) / (hi - f), Rational(1) / (lo - f));
+  // 0 < lo <= hi: continued-fraction descent, on integer pairs (no normalisation per step).
+  // Level i holds lo = a / b <= hi = c / d (b, d > 0) and f = floor(a / b): the answer is f when
+  // f = lo, f + 1 when f + 1 <= hi, and otherwise f + 1 / x with x the answer on
+  // [1 / (hi - f), 1 / (lo - f)] = [d / (c - f d), b / (a - f b)] (both positive: f < lo <= hi < f + 1).
+  // The partial quotients then give the answer as a continued fraction, already in lowest terms.
+  Mpz a(lo.numerator()), b(lo.denominator()), c(hi.numerator()), d(hi.denominator());
+  std::vector<Mpz> quotients;
+  Mpz f, r, t;
+  while (true) {
+    mpz_fdiv_qr(f.v, r.v, a.v, b.v);
+    if (mpz_sgn(r.v) == 0) break;  // f = lo
+    mpz_add_ui(t.v, f.v, 1);
+    mpz_mul(t.v, t.v, d.v);
+    if (mpz_cmp(t.v, c.v) <= 0) {  // (f + 1) d <= c: f + 1 <= hi
+      mpz_add_ui(f.v, f.v, 1);
+      break;
+    }
+    quotients.push_back(f);
+    // (a, b, c, d) <- (d, c - f d, b, a - f b), with a - f b = r
+    mpz_mul(t.v, f.v, d.v);
+    mpz_sub(t.v, c.v, t.v);  // t = c - f d
+    mpz_swap(a.v, d.v);      // a = old d
+    mpz_swap(c.v, b.v);      // c = old b
+    mpz_swap(b.v, t.v);      // b = c - f d
+    mpz_swap(d.v, r.v);      // d = a - f b
+  }
+  // The value f_0 + 1 / (f_1 + 1 / (... + 1 / f)): p / q from the innermost level out.
+  Mpz p(f), q;
+  mpz_set_ui(q.v, 1);
+  for (std::size_t i = quotients.size(); i-- > 0;) {
+    mpz_mul(t.v, quotients[i].v, p.v);
+    mpz_add(t.v, t.v, q.v);
+    mpz_swap(q.v, p.v);  // q = old p
+    mpz_swap(p.v, t.v);  // p = quotient * old p + old q
+  }
+  return Rational(CGAL::Gmpz(p.v), CGAL::Gmpz(q.v));
 }
 
 }  // namespace penumbra

@@ -62,6 +62,14 @@ bool boxes_may_reach(const Interval_box& far, const Interval_box& near, const In
   return maybe([&] { return boxes_may_reach_in<Interval>(far, near, target); });
 }
 
+bool boxes_reach(const Box3& far, const Box3& near, const Box3& target, const Interval_box& ifar, const Interval_box& inear,
+                 const Interval_box& itarget) {
+  // Every comparison certain: the interval run takes the rational run's branches (its numbers
+  // enclose the rational ones), so its answer is the rational answer.
+  return filtered([&] { return boxes_may_reach_in<Interval>(ifar, inear, itarget); },
+                  [&] { return boxes_may_reach_in<Rational>(far, near, target); });
+}
+
 Interval_box to_interval_box(const Box3& b) {
   Interval_box out;
   for (int k = 0; k < 3; ++k) {

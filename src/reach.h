@@ -42,6 +42,10 @@ struct Interval_box {
 };
 Interval_box to_interval_box(const Box3& b);
 bool boxes_may_reach(const Interval_box& far, const Interval_box& near, const Interval_box& target);
+// The exact answer of boxes_may_reach(far, near, target) when the interval computation on the
+// enclosures (ifar, inear, itarget of the same boxes) is certain, the rational one otherwise.
+bool boxes_reach(const Box3& far, const Box3& near, const Box3& target, const Interval_box& ifar, const Interval_box& inear,
+                 const Interval_box& itarget);
 
 // Whether some half-line from a point f of [f0, f0 + df] directed away from a point n of
 // [n0, n0 + dn] may meet the box [lo, hi] (false: certainly not).

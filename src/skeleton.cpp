@@ -135,11 +135,41 @@ Shadow_scope::Shadow_scope(const Scene& scene, int light_rank) {
   boxes = light_boxes(scene);
   if (light_rank >= 0) boxes = {boxes.at(light_rank)};
   for (const auto& b : boxes) light_iboxes.push_back(to_interval_box(b));
+  // objects_may_reach[f * k + n] = boxes_may_reach(box f, box n, a light's box) for some light,
+  // f != n. Per (f, light) a tree of the objects' boxes (outward-rounded doubles) gives the n
+  // whose box may satisfy it: "some half-line from box f away from a point of box n meets the
+  // light's box" holds for a box whenever it holds for a box inside it, and its interval test
+  // answers "maybe" when unsure, so no n with a true answer is left out; the candidates are then
+  // decided exactly (boxes_reach), as every pair was.
+  std::vector<Interval_box> iobject(k);
+  std::vector<Box3d> dobject(k);
+  for (int i = 0; i < k; ++i) {
+    iobject[i] = to_interval_box(object_box[i]);
+    for (int c = 0; c < 3; ++c) {
+      dobject[i].lo[c] = iobject[i].lo[c].inf();
+      dobject[i].hi[c] = iobject[i].hi[c].sup();
+    }
+  }
+  const Box_tree3 tree(dobject);
   objects_may_reach.assign(static_cast<std::size_t>(k) * k, 0);
+  std::vector<int> near;
   for (int f = 0; f < k; ++f)
-    for (int n = 0; n < k; ++n)
-      for (const auto& b : boxes)
-        if (f != n && boxes_may_reach(object_box[f], object_box[n], b)) objects_may_reach[f * k + n] = 1;
+    for (std::size_t l = 0; l < boxes.size(); ++l) {
+      tree.collect(
+          [&](const Box3d& b) {
+            Interval_box q;
+            for (int c = 0; c < 3; ++c) {
+              q.lo[c] = Interval(b.lo[c]);
+              q.hi[c] = Interval(b.hi[c]);
+            }
+            return boxes_may_reach(iobject[f], q, light_iboxes[l]);
+          },
+          near);
+      for (int n : near) {
+        char& m = objects_may_reach[static_cast<std::size_t>(f) * k + n];
+        if (n != f && !m && boxes_reach(object_box[f], object_box[n], boxes[l], iobject[f], iobject[n], light_iboxes[l])) m = 1;
+      }
+    }
 }
 
 }  // namespace detail

@@ -322,6 +322,11 @@ struct Builder {
   // Interval version of the checks below, at an enclosure of t: false when the line certainly is
   // not a node.
   bool eeee_line_maybe(const std::array<Edge_ref, 4>& E, const Interval& t) const;
+  // Whether the intervals at an enclosure of t prove the line a generic node: its direction not
+  // zero, every contact strictly inside its edge and strictly tangent, the contacts on one free
+  // segment (then `order` is their order along the line, as the exact test would give). The
+  // exact tangency and freeness tests are then skipped (the exact line is still computed).
+  bool eeee_line_certain(const std::array<Edge_ref, 4>& E, const Interval& t, std::vector<int>& order) const;
 
   template <class FT>
   void eeee_line(const std::array<Edge_ref, 4>& E, const std::vector<Feature>& fs, const FT& t, int root);
@@ -572,7 +577,8 @@ struct Builder {
 
   // For each plane (through p, with the given interval normals) and each silhouette edge of
   // object C (given by its two ends among the vertices `verts`): 0 when the edge certainly misses
-  // the plane (both ends strictly on one side), 1 otherwise. Row-major: planes x edges.
+  // the plane (both ends strictly on one side, or C's bounding sphere certainly on one side), 1
+  // otherwise. Row-major: planes x edges.
   void plane_sides(const V3<Interval>& ip, const std::vector<V3<Interval>>& normals, int C, const std::vector<int>& verts,
                    const std::vector<std::pair<int, int>>& ends, std::vector<signed char>& out) const;
 

@@ -81,7 +81,11 @@ void Builder::eeee_candidate(const std::array<Edge_ref, 4>& E) {
 template <class FT>
 void Builder::eeee_line(const std::array<Edge_ref, 4>& E, const std::vector<Feature>& fs, const FT& t, int root) {
   if (t < 0 || t > 1) return;
-  if (!eeee_line_maybe(E, Interval(CGAL::to_interval(t)))) return;
+  const Interval it(CGAL::to_interval(t));
+  if (!eeee_line_maybe(E, it)) return;
+  // Proven a generic node in intervals: only the exact line and contacts are left to compute.
+  std::vector<int> order;
+  const bool certain = eeee_line_certain(E, it, order);
   const V3<FT> aa = detail::lift<FT>(g[E[0].object].edges[E[0].edge].first);
   const V3<FT> ua = detail::lift<FT>(g[E[0].object].edges[E[0].edge].second);
   const V3<FT> P = detail::add(aa, detail::scale(ua, t));
@@ -109,13 +113,12 @@ void Builder::eeee_line(const std::array<Edge_ref, 4>& E, const std::vector<Feat
     const auto s = detail::meet_parameter(P, d, a, u);
     if (!s || *s < 0 || *s > 1) return;
     if (CGAL::is_zero(*s) || *s == 1) at_end = true;
-    const int tg = detail::edge_tangency(scene, g, E[i].object, E[i].edge, d);
+    const int tg = certain ? -1 : detail::edge_tangency(scene, g, E[i].object, E[i].edge, d);
     if (tg > 0) return;
     tang.push_back(tg);
     c.push_back({E[i].object, false, E[i].edge, detail::add(a, detail::scale(u, *s))});
   }
-  std::vector<int> order;
-  if (!free_span(c, d, &order)) return;
+  if (!certain && !free_span(c, d, &order)) return;
   if (at_end) {
     degenerate("eeee-through-vertex", fs, "a free line through four edges passes through an edge's endpoint");
     return;

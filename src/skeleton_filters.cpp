@@ -251,6 +251,34 @@ bool Builder::eeee_line_maybe(const std::array<Edge_ref, 4>& E, const Interval& 
   });
 }
 
+bool Builder::eeee_line_certain(const std::array<Edge_ref, 4>& E, const Interval& t, std::vector<int>& order) const {
+  return filtered(
+      [&]() -> bool {
+        const auto& [aa, ua] = g[E[0].object].iedges[E[0].edge];
+        const auto& [ab, ub] = g[E[1].object].iedges[E[1].edge];
+        const auto& [ad, ud] = g[E[3].object].iedges[E[3].edge];
+        const V3<Interval> P = detail::add(aa, detail::scale(ua, t));
+        const V3<Interval> nb = detail::cross(ub, detail::sub(ab, P));
+        const Interval dn = detail::dot(nb, ud);
+        if (!(dn.inf() > 0 || dn.sup() < 0)) return false;
+        const Interval sigma = detail::dot(nb, detail::sub(P, ad)) / dn;
+        const V3<Interval> d = detail::sub(detail::add(ad, detail::scale(ud, sigma)), P);
+        bool nonzero = false;
+        for (int k = 0; k < 3; ++k) nonzero = nonzero || d[k].inf() > 0 || d[k].sup() < 0;
+        if (!nonzero) return false;
+        std::vector<Contact_point<Interval>> c;
+        for (int i = 0; i < 4; ++i) {
+          const auto& [a, u] = g[E[i].object].iedges[E[i].edge];
+          const auto s = detail::meet_parameter(P, d, a, u);
+          if (!s || !(s->inf() > 0 && s->sup() < 1)) return false;
+          if (detail::edge_tangency(scene, g, E[i].object, E[i].edge, d) >= 0) return false;
+          c.push_back({E[i].object, false, E[i].edge, detail::add(a, detail::scale(u, *s))});
+        }
+        return free_span(c, d, &order);
+      },
+      [] { return false; });
+}
+
 bool Builder::event_maybe(const V3<Interval>& n, const V3<Interval>& pv, const std::pair<V3<Interval>, V3<Interval>>& edge,
                         const V3<Interval>& e0, const V3<Interval>& eu) {
   return maybe([&]() -> bool {
@@ -386,8 +414,18 @@ void Builder::plane_sides(const V3<Interval>& ip, const std::vector<V3<Interval>
   rel.resize(verts.size());
   CGAL::Protect_FPU_rounding<true> guard;
   for (std::size_t w = 0; w < verts.size(); ++w) rel[w] = detail::sub(g[C].ivertices[verts[w]], ip);
+  // C's bounding sphere certainly on one side of a plane: every vertex of C strictly on that
+  // side, so every edge misses the plane (the vertex test would answer 0 or "unsure" for each;
+  // an unsure edge only goes on to exact tests that reject it: its line through v in both planes
+  // meets e2's line outside the edge).
+  const V3<Interval> cs = detail::sub(spheres[C].c, ip);
   for (std::size_t i = 0; i < normals.size(); ++i) {
     const V3<Interval>& n = normals[i];
+    const Interval h = detail::dot(n, cs);
+    if (CGAL::square(h).inf() > (spheres[C].r2 * detail::dot(n, n)).sup()) {
+      std::fill(out.begin() + i * ends.size(), out.begin() + (i + 1) * ends.size(), 0);
+      continue;
+    }
     for (std::size_t w = 0; w < verts.size(); ++w) {
       const Interval h = detail::dot(n, rel[w]);
       side[w] = h.inf() > 0 ? 1 : h.sup() < 0 ? -1 : 0;

@@ -1,8 +1,11 @@
-// Exact number parsing and printing.
+// Exact number parsing and printing; simplest_rational against its definition.
 #include "penumbra/kernel.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
+
+#include <random>
+#include <utility>
 
 using namespace penumbra;
 using penumbra::testing::expect_error_kind;
@@ -45,4 +48,48 @@ TEST(Kernel, IntervalsEncloseTheRational) {
   EXPECT_TRUE(Rational(i.inf()) < r && r < Rational(i.sup()));
   EXPECT_EQ(sign_of(Rational(-1, 7)), -1);
   EXPECT_EQ(sign_of(Rational(0)), 0);
+}
+
+namespace {
+// The definition, written apart: the continued-fraction descent on rationals (the recursive form
+// simplest_rational had before it worked on integer pairs).
+Rational simplest_reference(const Rational& lo, const Rational& hi) {
+  if (lo <= 0 && 0 <= hi) return Rational(0);
+  if (hi < 0) return -simplest_reference(-hi, -lo);
+  CGAL::Gmpz fl;
+  mpz_fdiv_q(fl.mpz(), lo.numerator().mpz(), lo.denominator().mpz());
+  const Rational f(fl);
+  if (f == lo) return f;
+  if (f + 1 <= hi) return f + 1;
+  return f + Rational(1) / simplest_reference(Rational(1) / (hi - f), Rational(1) / (lo - f));
+}
+}  // namespace
+
+TEST(Kernel, SimplestRationalIsTheContinuedFractionDescent) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<long> num(-2000000, 2000000), den(1, 3000000), width(0, 40);
+  int checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Rational lo(num(rng), den(rng)), hi;
+    switch (trial % 4) {
+      case 0: hi = lo; break;                                        // a point
+      case 1: hi = lo + Rational(width(rng), den(rng) * 1000); break;  // narrow
+      case 2: hi = lo + Rational(width(rng), 7L); break;               // wide
+      default: hi = Rational(num(rng), den(rng)); break;              // anything (ordered below)
+    }
+    if (hi < lo) std::swap(lo, hi);
+    const Rational s = simplest_rational(lo, hi), want = simplest_reference(lo, hi);
+    ASSERT_EQ(s, want) << lo << " " << hi;
+    ASSERT_TRUE(lo <= s && s <= hi);
+    ++checked;
+  }
+  // Narrow intervals around irrational-looking points: long continued fractions.
+  for (int n = 1; n < 200; ++n) {
+    const Rational x(CGAL::Gmpz(314159265) * n + 271828, CGAL::Gmpz(100000007));
+    const Rational lo = x - Rational(1, CGAL::Gmpz(1000000000) * n), hi = x + Rational(1, CGAL::Gmpz(999999937));
+    ASSERT_EQ(simplest_rational(lo, hi), simplest_reference(lo, hi));
+    ASSERT_EQ(simplest_rational(-hi, -lo), simplest_reference(-hi, -lo));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 20000 + 199);
 }
