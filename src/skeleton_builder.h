@@ -493,6 +493,9 @@ struct Builder {
   // Whether the family's line at t exists (family_line) with both Moebius contacts in the closed
   // [0, 1]: decided in intervals when they are certain, exactly otherwise.
   bool contacts_in_edges(const Family& F, const Rational& t);
+  // Whether the intervals prove that the family's line at t exists (family_line succeeds) with a
+  // Moebius contact outside the open (0, 1) (false: unsure, or not so).
+  bool contacts_outside_edges(const Family& F, const Rational& t) const;
   // The admissible stretches of t: the closed intervals between consecutive critical parameters
   // of the Moebius contacts (moebius_cuts, 0 and 1) where both contacts lie in their edges, as
   // outward-rounded double intervals. A cut outside all of them bounds no valid stretch (every

@@ -144,6 +144,23 @@ bool Builder::triple_admissible(const Family& F) {
   return false;
 }
 
+bool Builder::contacts_outside_edges(const Family& F, const Rational& t) const {
+  return filtered(
+      [&]() -> bool {
+        const Interval T = to_interval(t);
+        const Interval sd = F.isd[0] + F.isd[1] * T, rd = F.ird[0] + F.ird[1] * T;
+        if (!(sd.inf() > 0 || sd.sup() < 0) || !(rd.inf() > 0 || rd.sup() < 0)) return false;
+        const Interval s = (F.isn[0] + F.isn[1] * T) / sd, r = (F.irn[0] + F.irn[1] * T) / rd;
+        if (!(s.sup() <= 0 || s.inf() >= 1 || r.sup() <= 0 || r.inf() >= 1)) return false;
+        for (int k = 0; k < 3; ++k) {
+          const Interval dk = F.ia[2][k] + F.iu[2][k] * r - (F.ia[0][k] + F.iu[0][k] * T);
+          if (dk.inf() > 0 || dk.sup() < 0) return true;  // family_line succeeds
+        }
+        return false;
+      },
+      [] { return false; });
+}
+
 bool Builder::contacts_in_edges(const Family& F, const Rational& t) {
   const std::optional<bool> certain = filtered(
       [&]() -> std::optional<bool> {
@@ -422,6 +439,7 @@ bool Builder::may_be_window(const Family& F, std::vector<Cut> cuts, const std::v
     if (!(cuts[i].t < cuts[i + 1].t)) continue;
     const Rational t = between(cuts[i].t, cuts[i + 1].t);
     if (t <= 0 || t >= 1) continue;
+    if (contacts_outside_edges(F, t)) continue;  // what the exact test below would conclude
     V3<Rational> P, d;
     Rational s, r;
     if (!family_line(F, t, P, d, s, r)) return true;
