@@ -139,7 +139,8 @@ struct Builder {
   // rebuilt: find_eeee makes one per new quadruple of edges).
   struct Same_scene {};
   Builder(const Builder& like, Same_scene)
-      : scene(like.scene), g(like.g), spheres(like.spheres), object_tree(like.object_tree), touching(like.touching) {}
+      : scene(like.scene), g(like.g), spheres(like.spheres), object_tree(like.object_tree), touching(like.touching),
+        contact_vertices(like.contact_vertices) {}
 
   // The objects' boxes (object_box) in a tree: the loops over every object that ask whether a
   // segment or a plane meets it visit only the objects whose boxes may meet it (in increasing
