@@ -160,8 +160,11 @@ def read_scene(path):
         else:
             pts = [[number(c, f"object '{name}'") for c in p] for p in o["vertices"]]
         V, F, N, flat = hull(pts)
-        if V[:, 2].min() <= 0:
-            raise InputError(f"object '{name}' is not strictly above z = 0")
+        if V[:, 2].min() < 0:
+            raise InputError(f"object '{name}' has a vertex below z = 0")
+        # Objects resting on the plane (vertices at z = 0: docs/scene-format.md) are accepted: a
+        # shadow ray from a point of the footprint starts on the object's bottom and leaves it
+        # through another face, so Mitsuba finds it blocked, as the footprint rule says.
         objects.append({"name": name, "light": bool(o.get("light", False)),
                         "V": V, "F": F, "N": N, "flat": flat})
     if not any(o["light"] for o in objects):
