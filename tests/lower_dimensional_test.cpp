@@ -14,6 +14,7 @@
 #include "penumbra/shadows.h"
 #include "penumbra/skeleton.h"
 #include "penumbra/traces.h"
+#include "shadow_checks.h"
 #include "test_support.h"
 
 #include <gtest/gtest.h>
@@ -27,37 +28,17 @@ using penumbra::testing::load;
 
 namespace {
 
-struct Computed {
-  Scene scene;  // the classifier keeps a reference to it
-  Skeleton skeleton;
-  std::unique_ptr<View_classifier> vc;
-  Shadow_result result;
-  nlohmann::json json;
-};
+using penumbra::testing::Computed;
+using penumbra::testing::truth;
 
-// As `penumbra shadows` computes it (shadows scope, the 40 x 40 self-check on).
+// As `penumbra shadows` computes it (shadows scope, the 40 x 40 self-check on), by the shared
+// checks (shadow_checks.h). The classifier keeps a reference to its scene: each file's scene is
+// loaded once and kept for the whole test binary.
 std::unique_ptr<Computed> compute(const std::string& name) {
-  auto c = std::make_unique<Computed>();
-  c->scene = load(name);
-  const Scene& s = c->scene;
-  Skeleton_options so;
-  so.scope = Skeleton_scope::shadows;
-  c->skeleton = compute_skeleton(s, so);
-  c->vc = std::make_unique<View_classifier>(s);
-  Shadow_options o;
-  c->result = compute_shadows(s, c->skeleton, *c->vc, o);
-  c->json = nlohmann::json::parse(shadows_to_json(c->result));
-  return c;
-}
-
-Label truth(const Computed& c, const std::string& layer, const Rational& x, const Rational& y) {
-  const Scene& s = c.vc->scene();
-  const auto lights = s.light_indices();
-  if (layer == "*") return lights.size() == 1 ? c.vc->classify_light(0, x, y) : c.vc->classify(x, y).combined;
-  for (std::size_t i = 0; i < lights.size(); ++i)
-    if (s.objects[lights[i]].name == layer) return c.vc->classify_light(static_cast<int>(i), x, y);
-  ADD_FAILURE() << "no light " << layer;
-  return Label::full;
+  static std::map<std::string, std::unique_ptr<Scene>> scenes;
+  std::unique_ptr<Scene>& s = scenes[name];
+  if (!s) s = std::make_unique<Scene>(load(name));
+  return penumbra::testing::compute(*s, Skeleton_scope::shadows, 40);
 }
 
 std::size_t layer_index(const Computed& c, const std::string& layer) {
