@@ -202,7 +202,8 @@ def run_child(cmd, cwd, deadline=None, memory_bytes=None):
     Peak RSS: the rusage wait4 returns for this one child (ru_maxrss). Linux folds into it the
     memory the child had at exec, a copy of this process's (the Dask worker's, about 60 MB), so
     ru_maxrss is the child's own peak when it is above this process's VmHWM; otherwise the
-    highest VmHWM of /proc/PID/status read while the child ran (every 5-100 ms) is used."""
+    highest VmHWM of /proc/PID/status read while the child ran (every 5-100 ms) is used, unless
+    that is below 1 MB (read during the exec: no real figure), when ru_maxrss, an upper bound, is."""
     c = Child(cmd)
     n = len([f for f in os.listdir(cwd) if f.startswith("stdout")])
     out_path, err_path = os.path.join(cwd, "stdout%d" % n), os.path.join(cwd, "stderr%d" % n)
@@ -241,7 +242,13 @@ def run_child(cmd, cwd, deadline=None, memory_bytes=None):
     proc.returncode = c.code
     # Read after the child's exit: VmHWM only grows, so this bounds what the child inherited.
     inherited_kb = _status_kb("self", "VmHWM")
-    c.maxrss_kb = usage.ru_maxrss if usage.ru_maxrss > inherited_kb else polled_kb
+    # A child that ends within the first polls may have been read only while it was still being
+    # exec'ed (VmHWM of a few kB: seen in CI, 4 kB): no real peak. Then the only sound figure is
+    # ru_maxrss, an upper bound (it includes what the child inherited).
+    if usage.ru_maxrss > inherited_kb or polled_kb < 1024:
+        c.maxrss_kb = usage.ru_maxrss
+    else:
+        c.maxrss_kb = polled_kb
     with open(out_path, errors="replace") as f:
         c.stdout = f.read()
     with open(err_path, errors="replace") as f:
