@@ -174,8 +174,12 @@ std::vector<Contact> validate_scene(const Scene& scene) {
   const std::size_t n = scene.objects.size();
   std::vector<std::size_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  // Ties in x broken by the index, so that equal boxes (copies of one object) are visited in
+  // index order and the first overlapping pair found is the smallest one.
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return scene.objects[a].shape.box_lo[0] < scene.objects[b].shape.box_lo[0];
+    const double xa = scene.objects[a].shape.box_lo[0];
+    const double xb = scene.objects[b].shape.box_lo[0];
+    return xa < xb || (xa == xb && a < b);
   });
   auto apart = [](const Polytope& a, const Polytope& b) {
     for (int k = 0; k < 3; ++k)
@@ -191,6 +195,10 @@ std::vector<Contact> validate_scene(const Scene& scene) {
       if (B.box_lo[0] > A.box_hi[0]) break;  // and every later one in the order
       if (apart(A, B)) continue;
       std::pair<std::size_t, std::size_t> ij(std::min(order[a], order[b]), std::max(order[a], order[b]));
+      // Once an overlapping pair is known the scene is refused, and only a smaller pair can change
+      // the message: the others are not tested (1,000 copies of one object were 500,000 exact
+      // Minkowski hulls, minutes, before this; issue 14).
+      if (first_bad.first < n && !(ij < first_bad)) continue;
       if (separate(A, B).disjoint) continue;
       const Contact_kind kind = weak_separate(A, B).kind;
       if (kind == Contact_kind::touching)

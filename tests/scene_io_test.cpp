@@ -204,6 +204,24 @@ TEST(SceneIo, DuplicateKey) {
   }
 }
 
+// 1,000 copies of one tetrahedron (a black-box fuzz case of issue 14 that ran past 20 s in `check`:
+// every pair was tested). The smallest overlapping pair in the objects' order is the one named,
+// whatever the sweep visits first; a light sits above them.
+TEST(SceneIo, ThousandCopiesOfAnObjectAreRefusedNamingTheFirstPair) {
+  std::string text = "{\"objects\": [\n{\"name\": \"L\", \"light\": true, \"vertices\": [[0,0,50],[1,0,50],[0,1,50]]}";
+  for (int i = 0; i < 1000; ++i)
+    text += ",\n{\"name\": \"c" + std::to_string(i) + "\", \"vertices\": [[0,0,1],[2,0,1],[0,2,1],[0,0,3]]}";
+  text += "]}";
+  try {
+    parse_scene(text, "copies.json");
+    FAIL() << "overlapping copies accepted";
+  } catch (const Scene_error& e) {
+    const std::string msg = e.what();
+    expect_all(msg, {"copies.json:3: object 'c0'", "copies.json:4: object 'c1'", "intersect"});
+    EXPECT_EQ(msg.find("'c2'"), std::string::npos) << msg;
+  }
+}
+
 TEST(SceneIo, WriteAtomicallyLeavesNoPartialFile) {
   const std::string dir = penumbra::testing::temp_dir();
   write_file_atomically(dir + "/a.txt", "hello");
