@@ -284,14 +284,15 @@ if(PENUMBRA_BUILD_FUZZ)
   # library, built once more with coverage instrumentation (a short clang build: none of the
   # arrangement code). A fuzz target that fails to link after a change needs its unit added here.
   add_library(penumbra_fuzz_lib STATIC
-    src/kernel.cpp src/json_tree.cpp src/polytope.cpp src/scene.cpp src/scene_io.cpp src/mesh_pieces.cpp src/separation.cpp)
+    src/kernel.cpp src/json_tree.cpp src/polytope.cpp src/scene.cpp src/scene_io.cpp src/mesh_pieces.cpp src/separation.cpp
+    src/points_io.cpp)
   target_include_directories(penumbra_fuzz_lib PUBLIC include PRIVATE src)
   target_link_libraries(penumbra_fuzz_lib PUBLIC CGAL::CGAL Threads::Threads nlohmann_json::nlohmann_json)
   target_compile_options(penumbra_fuzz_lib PUBLIC -frounding-math)
   # scene_fuzz: parse_scene on the bytes, then validate_scene and general_position_report;
   # mesh_fuzz: the bytes as a mesh file (.off, .obj, .ply, .stl) read through a scene;
-  # number_fuzz: parse_rational.
-  foreach(f scene_fuzz mesh_fuzz number_fuzz)
+  # number_fuzz: parse_rational; points_fuzz: read_points (the points files of classify).
+  foreach(f scene_fuzz mesh_fuzz number_fuzz points_fuzz)
     add_executable(${f} tests/fuzz/${f}.cpp)
     target_link_libraries(${f} PRIVATE penumbra_fuzz_lib)
     target_link_options(${f} PRIVATE -fsanitize=fuzzer)

@@ -103,7 +103,7 @@ test-sanitize: deps $(SAN_BUILD)/CMakeCache.txt
 # timeouts to build-fuzz/artifacts/TARGET/). `make fuzz-regressions` reruns tests/fuzz/regressions/.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS ?= scene_fuzz mesh_fuzz number_fuzz
+FUZZ_TARGETS ?= scene_fuzz mesh_fuzz number_fuzz points_fuzz
 FUZZ_FLAGS ?= -rss_limit_mb=4000 -timeout=20 -print_final_stats=1
 FUZZ_ENV := ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 

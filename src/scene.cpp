@@ -93,6 +93,9 @@ std::string coordinate_bound_problem(const Rational& x) {
 
 std::string object_name_problem(const std::string& name) {
   if (name.empty()) return "the name is empty";
+  if (name.size() > limits::max_name_length)
+    return "the name has " + std::to_string(name.size()) + " bytes, more than the limit " +
+           std::to_string(limits::max_name_length) + " (the '#k' of a mesh piece included)";
   for (char ch : name) {
     const unsigned char c = static_cast<unsigned char>(ch);
     if (c < 0x20 || c == 0x7f) {
@@ -110,9 +113,16 @@ std::string where(const Scene_object& o) {
   return (o.origin.empty() ? std::string() : o.origin + ": ") + "object '" + o.name + "'";
 }
 // Same, with the name as a JSON string literal (escaped control characters).
+// A name longer than the limit is shortened to its first 40 bytes (cut at a UTF-8 character).
 std::string where_named(const Scene_object& o) {
+  std::string shown = o.name;
+  if (shown.size() > limits::max_name_length) {
+    std::size_t cut = 40;
+    while (cut > 0 && (static_cast<unsigned char>(shown[cut]) & 0xC0) == 0x80) --cut;
+    shown = shown.substr(0, cut) + "...";
+  }
   std::string n;
-  for (char ch : o.name) {
+  for (char ch : shown) {
     const unsigned char c = static_cast<unsigned char>(ch);
     if (c < 0x20 || c == 0x7f) {
       char buf[8];
@@ -123,6 +133,70 @@ std::string where_named(const Scene_object& o) {
     }
   }
   return (o.origin.empty() ? std::string() : o.origin + ": ") + "object '" + n + "'";
+}
+}  // namespace
+
+namespace {
+// The contact of `a` and `b` decided across a face plane of `a`, exactly and cheaply (two boxes
+// that share a face: 1.5 ms for separate's exact distance and weak_separate's Minkowski hull,
+// 30 s for 5,000 boxes touching one; a fuzz_cli case of issue 14). When the plane H of a face f
+// of `a` has all of `b` on its closed outer side, `b` not inside H, the two are disjoint or
+// touch, and they meet exactly where f meets B n H = conv(the vertices of b on H): two convex
+// polygons of H, compared by separating axes in a coordinate plane onto which H projects
+// one to one. Returns 0 (disjoint), 1 (touching: they meet, interiors disjoint) or -1 (no such
+// face: the general tests decide).
+int contact_across_a_face(const Polytope& a, const Polytope& b) {
+  for (const Face& f : a.faces) {
+    bool below = false, off = false;
+    std::vector<const Point_3*> on;
+    for (const Point_3& q : b.vertices) {
+      const CGAL::Oriented_side side = f.plane.oriented_side(q);
+      if (side == CGAL::ON_NEGATIVE_SIDE) {
+        below = true;
+        break;
+      }
+      if (side == CGAL::ON_POSITIVE_SIDE) off = true;
+      else on.push_back(&q);
+    }
+    if (below || !off) continue;
+    if (on.empty()) return 0;  // strictly separated by H
+    // Drop the coordinate of the largest |normal| component: the projection is one to one on H.
+    const Vector_3 n = f.plane.orthogonal_vector();
+    int drop = 0;
+    for (int k = 1; k < 3; ++k)
+      if (CGAL::abs(n[k]) > CGAL::abs(n[drop])) drop = k;
+    const int u = drop == 0 ? 1 : 0, v = drop == 2 ? 1 : 2;
+    std::vector<std::pair<Rational, Rational>> P, Q;
+    for (int i : f.vertices) P.emplace_back(a.vertices[i][u], a.vertices[i][v]);
+    for (const Point_3* q : on) Q.emplace_back((*q)[u], (*q)[v]);
+    // Axes: the normals of f's sides and of every pair of Q's points (a superset of the sides of
+    // Q's hull). Disjoint iff some axis separates the projections strictly.
+    std::vector<std::pair<Rational, Rational>> axes;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const auto& p0 = P[i];
+      const auto& p1 = P[(i + 1) % P.size()];
+      axes.emplace_back(p0.second - p1.second, p1.first - p0.first);
+    }
+    for (std::size_t i = 0; i < Q.size(); ++i)
+      for (std::size_t j = i + 1; j < Q.size(); ++j)
+        axes.emplace_back(Q[i].second - Q[j].second, Q[j].first - Q[i].first);
+    for (const auto& d : axes) {
+      if (d.first == 0 && d.second == 0) continue;
+      const auto range = [&](const std::vector<std::pair<Rational, Rational>>& pts) {
+        Rational lo = d.first * pts[0].first + d.second * pts[0].second, hi = lo;
+        for (const auto& p : pts) {
+          const Rational t = d.first * p.first + d.second * p.second;
+          if (t < lo) lo = t;
+          if (t > hi) hi = t;
+        }
+        return std::make_pair(lo, hi);
+      };
+      const auto rp = range(P), rq = range(Q);
+      if (rp.second < rq.first || rq.second < rp.first) return 0;
+    }
+    return 1;
+  }
+  return -1;
 }
 }  // namespace
 
@@ -199,8 +273,11 @@ std::vector<Contact> validate_scene(const Scene& scene) {
       // the message: the others are not tested (1,000 copies of one object were 500,000 exact
       // Minkowski hulls, minutes, before this; issue 14).
       if (first_bad.first < n && !(ij < first_bad)) continue;
-      if (separate(A, B).disjoint) continue;
-      const Contact_kind kind = weak_separate(A, B).kind;
+      int across = contact_across_a_face(A, B);
+      if (across < 0) across = contact_across_a_face(B, A);
+      if (across == 0) continue;
+      if (across < 0 && separate(A, B).disjoint) continue;
+      const Contact_kind kind = across == 1 ? Contact_kind::touching : weak_separate(A, B).kind;
       if (kind == Contact_kind::touching)
         contacts.push_back({static_cast<int>(ij.first), static_cast<int>(ij.second)});
       else if (kind == Contact_kind::overlapping && ij < first_bad)

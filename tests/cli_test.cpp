@@ -450,6 +450,11 @@ TEST(Cli, GenerateBoxesAndCity) {
     EXPECT_NE(p.err.find("--p has no meaning for the " + f + " family"), std::string::npos) << p.err;
     EXPECT_FALSE(std::filesystem::exists(d + "/" + f + "_p.json"));
   }
+  // A negative seed was read modulo 2^64 (-1 became 18446744073709551615) without a word.
+  const auto neg = run_cli("generate boxes --k 3 --seed -1 -o " + d + "/neg.json");
+  EXPECT_EQ(neg.status, 2);
+  EXPECT_NE(neg.err.find("--seed: '-1' is negative"), std::string::npos) << neg.err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/neg.json"));
   const auto l = run_cli("generate city --k 6 --lights 2 -o " + d + "/l.json");
   EXPECT_EQ(l.status, 2);
   EXPECT_NE(l.err.find("lights must be 1"), std::string::npos) << l.err;

@@ -204,6 +204,27 @@ TEST(Hardening, LightNamedStarAndControlCharactersInNamesAreRefused) {
             "(no error)");
 }
 
+// Names are at most limits::max_name_length bytes (a light named with 100,000 characters and
+// 20,000 points made `classify` build a 2 GB output: std::bad_alloc under 4 GB, a fuzz_cli case).
+// The message shows the first 40 bytes, not the whole name, cut between UTF-8 characters.
+TEST(Hardening, LongNamesAreRefusedWithAShortMessage) {
+  const auto occluder_named = [](const std::string& name) {
+    return with_occluder(R"({"name": ")" + name + R"(", "vertices": [[0, 0, 5], [1, 0, 5], [0, 1, 5]]})");
+  };
+  const auto contains = [](const std::string& msg, const std::string& part) {
+    EXPECT_NE(msg.find(part), std::string::npos) << "missing '" << part << "' in: " << msg;
+  };
+  EXPECT_EQ(scene_error(occluder_named(std::string(limits::max_name_length, 'n'))), "(no error)");
+  const std::string msg = scene_error(occluder_named(std::string(100000, 'n')));
+  contains(msg, "100000 bytes, more than the limit 256");
+  contains(msg, "object '" + std::string(40, 'n') + "...'");
+  EXPECT_LT(msg.size(), 400u) << msg.size();
+  // 39 ASCII bytes, then 'ü' (0xC3 0xBC) straddling byte 40: the cut keeps whole characters.
+  std::string u(39, 'a');
+  for (int i = 0; i < 150; ++i) u += "\xc3\xbc";
+  contains(scene_error(occluder_named(u)), "object '" + std::string(39, 'a') + "...'");
+}
+
 TEST(Hardening, PlyHeaderIsCheckedBeforeReading) {
   const std::string dir = penumbra::testing::temp_dir();
   write(dir, "a.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n");

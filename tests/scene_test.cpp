@@ -160,3 +160,41 @@ TEST(Scene, LightPositionByName) {
   EXPECT_EQ(s.light_position("no such object"), -1);
   EXPECT_EQ(s.light_names(), s.objects[lights[0]].name + ", " + s.objects[lights[1]].name);
 }
+
+// validate_scene's contacts (decided across a face plane when one separates weakly, else by
+// separate + weak_separate) equal the brute force: weak_separate on every pair, none
+// overlapping. Hand-made touching scenes (shared faces, edges, corners, flat objects on faces and
+// along edges) and generated boxes, some touching, some resting, with flat lights.
+TEST(Scene, ContactsEqualWeakSeparationOfEveryPair) {
+  std::vector<Scene> scenes;
+  for (const char* f : {"touching/light_wall.json", "touching/squares_edge.json", "touching/table_raised.json",
+                        "touching/triangle_on_face.json", "degenerate/corner_touch.json", "degenerate/edge_touch.json",
+                        "degenerate/light_touch.json", "degenerate/stack.json", "degenerate/table.json",
+                        "degenerate/window_wall.json", "degenerate/chair.json", "degenerate/edge_touching_boxes.json",
+                        "degenerate/L_mesh.json", "degenerate/U_mesh.json", "degenerate/roof_mesh.json"})
+    scenes.push_back(read_scene(penumbra::testing::data(f)));
+  for (int k = 2; k <= 9; ++k)
+    for (std::uint64_t seed = 1; seed <= 25; ++seed) {
+      Generator_options o;
+      o.family = (seed % 2) ? Scene_family::boxes : Scene_family::city;
+      o.k = k;
+      o.seed = seed;
+      scenes.push_back(generate_scene(o));
+    }
+  std::size_t touching_pairs = 0;
+  for (const Scene& s : scenes) {
+    SCOPED_TRACE(s.source);
+    std::set<std::pair<int, int>> want, got;
+    const int n = static_cast<int>(s.objects.size());
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const Contact_kind kind = weak_separate(s.objects[i].shape, s.objects[j].shape).kind;
+        ASSERT_NE(kind, Contact_kind::overlapping) << i << " " << j;
+        if (kind == Contact_kind::touching) want.insert({i, j});
+      }
+    for (const Contact& c : validate_scene(s)) got.insert({c.a, c.b});
+    EXPECT_EQ(got, want);
+    touching_pairs += want.size();
+  }
+  EXPECT_GT(touching_pairs, 100u);  // the scenes do exercise contacts
+}

@@ -39,6 +39,10 @@ constexpr double min_plane_axes_sine = 1e-6;
 constexpr int max_generate_k = 5000;
 constexpr int max_generate_p = 10000;
 constexpr long long max_generate_points = 20000;
+// Bytes of an object's name, the '#k' of a mesh piece included (a name is printed on every line
+// of `classify` and in every message: 20,000 points under a light named with 100,000 characters
+// made a 2 GB output and std::bad_alloc).
+constexpr std::size_t max_name_length = 256;
 // Threads of one run (0 means every core).
 constexpr int max_threads = 1024;
 

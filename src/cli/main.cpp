@@ -393,7 +393,11 @@ int cmd_generate(int argc, char** argv) {
                         " family (axis-aligned boxes, not points on spheres): leave it out");
     g.p = to_int(*s, "--p");
   }
-  if (const std::string* s = opt1(a, "--seed")) g.seed = static_cast<std::uint64_t>(to_int(*s, "--seed"));
+  if (const std::string* s = opt1(a, "--seed")) {
+    const int seed = to_int(*s, "--seed");
+    if (seed < 0) throw Usage_error("--seed: '" + *s + "' is negative (a seed is an integer from 0 to 2147483647)");
+    g.seed = static_cast<std::uint64_t>(seed);
+  }
   if (const std::string* s = opt1(a, "--lights")) g.lights = to_int(*s, "--lights");
   const std::string* out = opt1(a, "-o");
   if (!out) throw Usage_error("generate needs -o SCENE.json");
