@@ -753,6 +753,101 @@ struct Plane_arrangement::Impl {
     }
   }
 
+  // Plane_arrangement::face_probes (arrangements.h). Deterministic: the edges in the
+  // arrangement's order, the jitter from a running counter.
+  std::vector<Face_probe> face_probes() const {
+    std::vector<Face_probe> out;
+    const Edge_index ix = edge_index();
+    std::vector<std::size_t> candidates;
+    std::vector<Point> vertical_queries;  // offset horizontally from vertical halfedges: located below
+    std::size_t counter = 0;
+    const auto jitter = [&](int denominator) {  // in [0, 1), a fraction of denominator 1009 * denominator
+      const long j = static_cast<long>((counter * 7919) % 1009);
+      return Rational(j, 1009L * denominator);
+    };
+    const Rational ts[3] = {Rational(1, 16), Rational(1, 2), Rational(15, 16)};
+    const double fallback = CGAL::to_double(window.x1 - window.x0) * 1e-9;
+    for (auto e = arr.edges_begin(); e != arr.edges_end(); ++e) {
+      for (Arr::Halfedge_const_handle h : {Arr::Halfedge_const_handle(e), Arr::Halfedge_const_handle(e->twin())}) {
+        const int label = h->face()->data();
+        if (label < 0) continue;
+        const Base_xcv& c = h->curve();
+        const Point &L = c.left(), &R = c.right();  // bottom and top of a vertical curve
+        const bool l2r = h->direction() == CGAL::ARR_LEFT_TO_RIGHT;
+        const int axis = c.is_vertical() ? 1 : 0;
+        const double lo = L.approx()[axis], hi = R.approx()[axis];
+        const double extent = hi - lo;
+        const bool usable = std::isfinite(extent) && extent > 0 && std::isfinite(lo);
+        const Rational step(usable ? extent : fallback);
+        for (const Rational& t : ts) {
+          ++counter;
+          // The coordinate along the curve (x; y on a vertical curve), strictly inside its range.
+          Rational along;
+          bool inside = false;
+          if (usable) {
+            along = Rational(lo) + step * (t + jitter(64));
+            const Point q = axis == 0 ? Point(along, Rational(0)) : Point(Rational(0), along);
+            inside = axis == 0 ? arc::compare_x(L, q) < 0 && arc::compare_x(q, R) < 0
+                               : arc::compare_y(L, q) < 0 && arc::compare_y(q, R) < 0;
+          }
+          if (c.is_vertical()) {
+            if (!inside || !L.x_is_rational()) continue;
+            // Up (left to right) along a vertical curve, the face on the left is at smaller x.
+            const Rational d = step / 1024 * (Rational(1, 2) + jitter(2));
+            vertical_queries.emplace_back(l2r ? L.rational_x() - d : L.rational_x() + d, along);
+            continue;
+          }
+          if (!inside) {
+            if (t != ts[1]) continue;  // the ends: only with room; the middle always
+            along = l2r ? arc::rational_between_x(h->source()->point(), h->target()->point())
+                        : arc::rational_between_x(h->target()->point(), h->source()->point());
+          }
+          const Rational& x = along;
+          Point on;
+          Rational y_on_lo, y_on_hi;
+          bool rational_on = false;
+          if (const Curve_info* line = linear_curve(h)) {
+            const auto& F = line->conic;
+            y_on_lo = y_on_hi = -(F[3] * x + F[5]) / F[4];
+            on = Point(x, y_on_lo);
+            rational_on = true;
+          } else {
+            on = c.point_at_x(x);
+            if (on.is_rational()) {
+              y_on_lo = y_on_hi = on.rational_y();
+              rational_on = true;
+            }
+          }
+          Rational d = step / 1024 * (Rational(1, 2) + jitter(2));
+          for (int round = 0; round < 6; ++round, d /= 8) {
+            if (!rational_on)
+              for (int prec = 16;; prec *= 2) {
+                const auto b = arc::kernel().approximate_absolute_1_object()(on.y(), prec);
+                y_on_lo = b.first;
+                y_on_hi = b.second;
+                if (y_on_hi - y_on_lo <= d / 4 || prec > 1 << 16) break;
+              }
+            if (!rational_on && y_on_hi - y_on_lo > d / 4) break;
+            const Rational y = l2r ? y_on_hi + d : y_on_lo - d;
+            if (segment_is_free(ix, h, on, Point(x, y), l2r, candidates)) {
+              out.push_back({x, y, label});
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (!vertical_queries.empty()) {
+      const std::vector<Arr::Face_const_handle> faces = locate_faces(vertical_queries);
+      for (std::size_t i = 0; i < faces.size(); ++i)
+        if (faces[i] != Arr::Face_const_handle() && faces[i]->data() >= 0) {
+          const Point& q = vertical_queries[i];
+          out.push_back({q.rational_x(), q.rational_y(), faces[i]->data()});
+        }
+    }
+    return out;
+  }
+
   // The edge e (not a window side) from its left end to its right end, with its faces' labels,
   // exact end points (when `exact`) and polyline.
   Boundary_edge boundary_edge(Arr::Halfedge_const_handle e, double tolerance, bool exact) const {
@@ -983,6 +1078,8 @@ std::vector<int> Plane_arrangement::labels_at(const std::vector<std::pair<Ration
     if (!impl_->window.contains(points[i].first, points[i].second)) out[i] = -1;
   return out;
 }
+
+std::vector<Plane_arrangement::Face_probe> Plane_arrangement::face_probes() const { return impl_->face_probes(); }
 
 const std::vector<Curve_info>& Plane_arrangement::curves() const { return impl_->curves; }
 

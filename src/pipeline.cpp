@@ -124,7 +124,7 @@ Shadow_result shadows_of_scene(const Scene& scene, const Pipeline_options& o) {
     const Degeneracy& first = skipped ? *skipped : sk.degeneracies[0];
     w += " (first " + std::string(skipped ? "skipped" : "resolved") + ": " + first.kind + ": " + first.description + ")";
     w += o.verify_grid > 0 ? "; the result passed the self-check on a " + std::to_string(o.verify_grid) + " x " +
-                                 std::to_string(o.verify_grid) + " grid"
+                                 std::to_string(o.verify_grid) + " grid and beside the boundary of every face"
                            : "; the self-check was off";
     res.warnings.push_back(std::move(w));
   }

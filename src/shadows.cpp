@@ -272,11 +272,15 @@ void output_stage(Shadow_layer& layer, const Plane_arrangement& map, double tol)
   }
 }
 
+}  // namespace
+
+namespace detail {
+
 // Locates a grid of the window in `map` (one point per cell, see below) and compares with `truth`.
 // Stage "verify" (verify_grid > 0): the map's labels at a grid of points must equal the
 // classifier's; a mismatch throws Inconsistent_shadows (a boundary is missing).
-void verify_stage(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
-            const std::function<Label(const Rational&, const Rational&)>& truth) {
+void verify_on_grid(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
+                    const std::function<Label(const Rational&, const Rational&)>& truth) {
   if (n <= 0) return;
   std::vector<std::pair<Rational, Rational>> pts;
   const Rational dx = (w.x1 - w.x0) / n, dy = (w.y1 - w.y0) / n;
@@ -300,6 +304,42 @@ void verify_stage(const Plane_arrangement& map, const Window& w, int n, const st
                                  " but the classifier says " + label_name(want) +
                                  ": a boundary is missing (is the scene in general position? see `penumbra check`)");
   }
+}
+
+// The per-face self-check: Plane_arrangement::face_probes (at most 3 points per halfedge of a face
+// inside the window, each proved to lie in its face, near a vertex of the face or beside the
+// middle of one of its edges) classified by `truth` on every core (the classifier is
+// thread-safe; the arrangement is only read before), then compared in the probes' order, so the
+// first mismatch reported does not depend on the scheduling. Points the classifier puts on a
+// penumbra/full boundary are skipped, as on the grid.
+std::size_t verify_faces(const Plane_arrangement& map, const std::string& layer,
+                         const std::function<Label(const Rational&, const Rational&)>& truth) {
+  const std::vector<Plane_arrangement::Face_probe> probes = map.face_probes();
+  std::vector<Label> want(probes.size(), Label::penumbra_full);
+  parallel_for(probes.size(), [&](std::size_t i) { want[i] = truth(probes[i].x, probes[i].y); });
+  for (std::size_t k = 0; k < probes.size(); ++k) {
+    if (want[k] == Label::penumbra_full || static_cast<int>(want[k]) == probes[k].label) continue;
+    throw Inconsistent_shadows("shadows: the per-face self-check: the exact map of light " + layer + " says " +
+                               label_name(static_cast<Label>(probes[k].label)) + " at " +
+                               point_text(probes[k].x, probes[k].y) + " (near a boundary of its face) but the classifier says " +
+                               label_name(want[k]) +
+                               ": a boundary is missing (is the scene in general position? see `penumbra check`)");
+  }
+  return probes.size();
+}
+
+}  // namespace detail
+
+namespace {
+
+// Stage "verify" (verify_grid > 0): the grid (detail::verify_on_grid), then, when `per_face`
+// (scenes whose completeness rests on the self-check: compute_shadows' `degenerate`), the
+// per-face check (detail::verify_faces). Generic scenes: the grid only, as always.
+void verify_stage(const Plane_arrangement& map, const Window& w, int n, bool per_face, const std::string& layer,
+                  const std::function<Label(const Rational&, const Rational&)>& truth) {
+  if (n <= 0) return;
+  detail::verify_on_grid(map, w, n, layer, truth);
+  if (per_face) detail::verify_faces(map, layer, truth);
 }
 
 
@@ -554,6 +594,9 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
   std::vector<Plane_arrangement> maps;
   std::vector<Trace> all_candidates;  // degenerate scenes: every light's trimmed candidate curves
   const bool lower_dim = may_have_lower_dimensional(scene, sk);
+  // Scenes whose completeness rests on the self-check (skipped or resolved configurations,
+  // candidates, resting or touching objects): the per-face check runs after the grid.
+  const bool degenerate = lower_dim || !scene.contacts.empty();
   std::vector<Trace> all_traces;  // lower_dim: every light's trimmed traces, for "*"
   for (int li = 0; li < static_cast<int>(lights.size()); ++li) {
     if (opt.light_rank >= 0 && li != opt.light_rank) continue;
@@ -600,7 +643,8 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     Plane_arrangement map = map_stage(c, li, arr_a, arr_b, candidates, layer);
     for (Trace& tr : candidates) all_candidates.push_back(std::move(tr));
     timer.lap("map");
-    verify_stage(map, w, opt.verify_grid, layer.light, [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
+    verify_stage(map, w, opt.verify_grid, degenerate, layer.light,
+                 [&](const Rational& x, const Rational& y) { return vc.classify_light(li, x, y); });
     timer.lap("verify");
     output_stage(layer, map, c.tol);
     timer.lap("output");
@@ -630,7 +674,8 @@ Shadow_result compute_shadows(const Scene& scene, const Skeleton& sk, const View
     all.lower_dimensional = only.lower_dimensional;
     all.lower_dimensional_algebraic_skipped = only.lower_dimensional_algebraic_skipped;
   } else {
-    verify_stage(combined, w, opt.verify_grid, "*", [&](const Rational& x, const Rational& y) { return vc.classify(x, y).combined; });
+    verify_stage(combined, w, opt.verify_grid, degenerate, "*",
+                 [&](const Rational& x, const Rational& y) { return vc.classify(x, y).combined; });
     timer.lap("verify");
     output_stage(all, combined, c.tol);
     timer.lap("output");

@@ -15,6 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <iostream>
+#include <optional>
+#include <sstream>
 #include <random>
 #include <set>
 
@@ -493,4 +496,138 @@ TEST(Shadows, OneLightOfTwo) {
         compute_shadows(s, sk, vc, bad);
       },
       penumbra::Error);
+}
+
+// The per-face self-check (shadows.h, detail::verify_faces) against maps with a boundary
+// deliberately removed. A correct map of a small degenerate scene (every boundary a segment
+// with rational ends) is rebuilt from its kept edges as linear traces, once with all of them
+// (both checks pass) and once without each edge in turn: the rebuilt map is labelled and
+// filtered by the classifier like a light's map, so it misses that boundary piece, as a map
+// does when the skeleton skips the configuration behind it. The 40 x 40 grid lets some of
+// those wrong maps through; the per-face check must refuse at least one of those, and it may
+// never refuse a correct map. Its cost stays within 6 points per edge (window sides included).
+namespace {
+
+std::optional<Rational> rational_of(const Exact_coordinate& e) {
+  if (e.lo == e.hi) return parse_rational(e.lo);
+  if (e.polynomial.size() == 2) return -parse_rational(e.polynomial[0]) / parse_rational(e.polynomial[1]);
+  return std::nullopt;
+}
+
+struct Dropped_edge_counts {
+  int edges = 0, wrong = 0, grid_caught = 0, faces_caught = 0, only_faces = 0;
+};
+
+// The window: the default one widened `widen` times about its centre (a coarser grid, as with
+// `--window`: the grid's cells grow, the faces do not).
+Dropped_edge_counts drop_each_edge(const std::string& name, int layer, int widen) {
+  Dropped_edge_counts n;
+  // "boxes K SEED" or "city K SEED": a generated scene (generate.h), else a file of tests/data.
+  Scene s;
+  if (name.rfind("boxes ", 0) == 0 || name.rfind("city ", 0) == 0) {
+    std::istringstream is(name);
+    std::string family;
+    int k = 0, seed = 0;
+    is >> family >> k >> seed;
+    s = generate_scene(penumbra::testing::generator_options(family == "boxes" ? Scene_family::boxes : Scene_family::city, k, 4,
+                                                            static_cast<std::uint64_t>(seed), 1));
+  } else {
+    s = load(name);
+  }
+  Computed computed;
+  Computed* c = &computed;
+  Skeleton_options so;
+  so.scope = Skeleton_scope::shadows;
+  c->skeleton = compute_skeleton(s, so);
+  c->vc = std::make_unique<View_classifier>(s);
+  Shadow_options o;
+  o.verify_grid = 0;
+  const Window d = default_window(*c->vc);
+  const Rational cx = (d.x0 + d.x1) / 2, cy = (d.y0 + d.y1) / 2, hx = (d.x1 - d.x0) * widen / 2, hy = (d.y1 - d.y0) * widen / 2;
+  o.window = Window{cx - hx, cy - hy, cx + hx, cy + hy};
+  c->result = compute_shadows(s, c->skeleton, *c->vc, o);
+  const Plane_arrangement& map = c->result.maps.at(layer);
+  const Window& w = c->result.window;
+  const auto truth_of = [&](const Rational& x, const Rational& y) { return truth(*c, c->result.layers.at(layer).light, x, y); };
+  std::vector<Trace> traces;
+  for (const Boundary_edge& e : map.edges(c->result.tolerance, true)) {
+    const Curve_info& ci = map.curves().at(e.curve);
+    const auto sx = rational_of(e.source[0]), sy = rational_of(e.source[1]);
+    const auto tx = rational_of(e.target[0]), ty = rational_of(e.target[1]);
+    if (!ci.linear || !sx || !sy || !tx || !ty) {
+      ADD_FAILURE() << name << ": an edge that is not a segment with rational ends";
+      return n;
+    }
+    Trace tr;
+    tr.linear = true;
+    tr.conic = ci.conic;
+    tr.X.c[0] = *sx;
+    tr.X.c[1] = *tx - *sx;
+    tr.Y.c[0] = *sy;
+    tr.Y.c[1] = *ty - *sy;
+    tr.W.c[0] = Rational(1);
+    tr.t0 = Rational(0);
+    tr.t1 = Rational(1);
+    traces.push_back(tr);
+  }
+  const auto rebuilt = [&](std::size_t without) {
+    std::vector<Trace> kept;
+    for (std::size_t i = 0; i < traces.size(); ++i)
+      if (i != without) kept.push_back(traces[i]);
+    Plane_arrangement m(w);
+    m.insert_traces(kept);
+    m.label_faces([&](const Rational& x, const Rational& y) {
+      const Label l = truth_of(x, y);
+      EXPECT_NE(l, Label::penumbra_full) << "a face sample on a boundary";
+      return static_cast<int>(l);
+    });
+    m.remove_unlabelled_edges();
+    return m;
+  };
+  const auto refuses = [](const auto& check) {
+    try {
+      check();
+    } catch (const Inconsistent_shadows& e) {
+      return true;
+    }
+    return false;
+  };
+  {
+    const Plane_arrangement whole = rebuilt(traces.size());
+    EXPECT_EQ(whole.edge_count(), map.edge_count()) << name;
+    EXPECT_FALSE(refuses([&] { detail::verify_on_grid(whole, w, 40, "L", truth_of); })) << name;
+    std::size_t points = 0;
+    EXPECT_FALSE(refuses([&] { points = detail::verify_faces(whole, "L", truth_of); })) << name;
+    EXPECT_GT(points, whole.edge_count()) << name;
+    EXPECT_LE(points, 6 * whole.stats().edges) << name;  // stats().edges counts the window's sides
+  }
+  for (std::size_t i = 0; i < traces.size(); ++i) {
+    const Plane_arrangement m = rebuilt(i);
+    ++n.edges;
+    // The dropped edge separated two different labels: one of them now covers both sides, so
+    // the map is wrong on an open set (the face beside the dropped edge that lost its label).
+    EXPECT_LT(m.edge_count(), map.edge_count()) << name;
+    ++n.wrong;
+    const bool grid = refuses([&] { detail::verify_on_grid(m, w, 40, "L", truth_of); });
+    const bool faces = refuses([&] { detail::verify_faces(m, "L", truth_of); });
+    n.grid_caught += grid;
+    n.faces_caught += faces;
+    n.only_faces += faces && !grid;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(ShadowsSelfCheck, PerFaceCheckRefusesAMapWithABoundaryTheGridMisses) {
+  // A generated boxes scene (k = 4, seed 2: 42 kept edges in the light's map) in a window 30
+  // times the default one: the grid's cells are then wider than many of its faces, as with a
+  // wide `--window`. On 2026-12-22: the grid refused 23 of the 42 damaged maps, the per-face
+  // check all 42.
+  const Dropped_edge_counts n = drop_each_edge("boxes 4 2", 0, 30);
+  std::cout << n.edges << " edges dropped one at a time: " << n.wrong << " wrong maps, the grid refuses " << n.grid_caught
+            << ", the per-face check " << n.faces_caught << ", only the per-face check " << n.only_faces << "\n";
+  EXPECT_GT(n.edges, 10);
+  EXPECT_GT(n.only_faces, 0) << "no wrong map that the grid accepts and the per-face check refuses";
+  EXPECT_GE(n.faces_caught, n.grid_caught);
 }

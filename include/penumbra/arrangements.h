@@ -143,6 +143,25 @@ class Plane_arrangement {
   // Label of the face containing (x, y): -1 outside the window, -2 on an edge or a vertex.
   std::vector<int> labels_at(const std::vector<std::pair<Rational, Rational>>& points) const;
 
+  // After label_faces: exact rational points just inside the faces inside the window, near their
+  // boundaries, each with its face's label (the per-face self-check of compute_shadows, which
+  // compares them with the classifier). For every halfedge of a face inside the window (its outer
+  // boundary and its holes, window sides included), at three rational x inside the halfedge's
+  // x-range (1/16, 1/2 and 15/16 of the way, plus a jitter with the prime denominator 1009, so
+  // that no point falls on the scene's simple rational lines), the point at a small vertical
+  // distance d from the curve, on the face's side: d = (x-extent / 1024) times 1/2 .. 1 (jittered),
+  // divided by 8 until the vertical segment from the curve to the point is proved (exactly, as in
+  // label_faces) to meet no other edge, at most 5 times; a probe that is still blocked is dropped.
+  // The points near the ends sit in the corner of the face at each vertex, those at the middle
+  // beside the edge. On a vertical halfedge the points are offset horizontally (y at 1/16, 1/2,
+  // 15/16 of its y-range) and their face is found by point location. At most 3 points per
+  // halfedge, so at most 6 per edge (window sides included); a face's label is its face data.
+  struct Face_probe {
+    Rational x, y;
+    int label;
+  };
+  std::vector<Face_probe> face_probes() const;
+
   const std::vector<Curve_info>& curves() const;
   // Faces by label: for each face inside the window, its label and rings (polylines within
   // `tolerance`; an edge's polyline is shared by both faces, so the rings of all faces tile the window).

@@ -38,9 +38,15 @@ struct Shadow_options {
   // Keep the unfiltered (a) and (b) edges as polylines, and compute the side marks of every
   // trace (Trace::lit_side: two exact local views per trace, which costs seconds on large scenes).
   bool keep_arrangement_curves = false;
-  // Self-check: the labels of verify_grid^2 points of the window (one per cell of a grid) located in
-  // each layer's map must equal the classifier's (0: off). A mismatch means a boundary is missing,
-  // which general position excludes; compute_shadows then throws Inconsistent_shadows.
+  // Self-check (0: off): the labels of verify_grid^2 points of the window (one per cell of a grid)
+  // located in each layer's map must equal the classifier's. A mismatch means a boundary is
+  // missing, which general position excludes; compute_shadows then throws Inconsistent_shadows.
+  // Scenes whose completeness rests on the check (the skeleton skipped or resolved degenerate
+  // configurations or emitted candidate curves, objects rest on the plane or touch) also get the
+  // per-face check (detail::verify_faces): up to 3 exact points inside each face beside each
+  // halfedge of its boundary (near both of its ends and its middle), at most 6 per edge of the
+  // map, each compared with the classifier; it catches a missing boundary that cuts a corner or
+  // a side of a face between the grid's points. Generic scenes: the grid only.
   int verify_grid = 40;
   // Called with a short description at the start of each phase (the CLI shows it on a terminal).
   std::function<void(const std::string&)> progress;
@@ -156,11 +162,28 @@ Window default_window(const View_classifier& classifier, std::vector<std::string
 // carry Shadow_layer::lower_dimensional). Options are taken as given: shadows_of_scene (pipeline.h)
 // validates them for every caller. Throws penumbra::Error: not_supported for a degenerate input
 // the arrangements cannot represent (the message names it) and Inconsistent_shadows when a
-// boundary is missing (the self-check fails, or a face's sample point lies on a penumbra/full
+// boundary is missing (the self-check, grid or per-face, fails, or a face's sample point lies on a penumbra/full
 // boundary the arrangement lacks); bad_input for an empty window or a light out of range;
 // internal for an inconsistency of penumbra itself.
 Shadow_result compute_shadows(const Scene& scene, const Skeleton& skeleton, const View_classifier& classifier,
                               const Shadow_options& options);
+
+namespace detail {
+// The two parts of the self-check (stage "verify" of compute_shadows), exposed for the tests.
+// verify_on_grid: the labels of `map` at an n x n grid of the window (one point per cell, offsets
+// with prime denominators) against `truth`; throws Inconsistent_shadows at the first mismatch
+// (points on an edge of the map, or that truth puts on a penumbra/full boundary, are skipped).
+void verify_on_grid(const Plane_arrangement& map, const Window& w, int n, const std::string& layer,
+                    const std::function<Label(const Rational&, const Rational&)>& truth);
+// verify_faces: the per-face check: each of map.face_probes() (arrangements.h: exact rational
+// points proved to lie in their face, near the vertices and the middles of its boundary edges;
+// at most 6 per edge of the map) must have its face's label under `truth` (penumbra/full points
+// are skipped); throws Inconsistent_shadows ("the per-face self-check: ...") at the first
+// mismatch, in the probes' order; `truth` is called on every core (it must be thread-safe, as
+// View_classifier is). Returns the number of points checked.
+std::size_t verify_faces(const Plane_arrangement& map, const std::string& layer,
+                         const std::function<Label(const Rational&, const Rational&)>& truth);
+}  // namespace detail
 
 // The message for an Inconsistent_shadows `e` that compute_shadows threw on `scene` with
 // `skeleton`: its text, then what causes it: the configurations the skeleton skipped as
