@@ -7,7 +7,8 @@
 //   arrangements  arrangement_stage   the exact arrangements (a) and (b) of the traces (arrangements.h)
 //   filter        crossing_filter     the one crossing filter: label faces, drop same-label edges
 //   map           map_stage           the light's map: kept edges of (a) and (b), filtered again
-//   verify        verify_stage        the self-check of a map against the classifier on a grid
+//   verify        verify_stage        the self-check of a map against the classifier on a grid,
+//                                     and (degenerate scenes) beside the boundary of every face
 //   output        output_stage        regions and boundary curves of a layer, as polylines
 //   combine       combine_stage       the combined map "*" of every light's map
 //   lower dim.    lower_dimensional_stage  (degenerate scenes only) points and curve pieces whose
