@@ -553,6 +553,15 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
   std::vector<std::string> whats;
   std::vector<bool> is_piece;  // a piece of a split mesh: convex by construction, no hull warning
   std::size_t total_points = 0;
+  // Meshes already split in this scene, by their vertices and faces: an object that names the
+  // same mesh again (a room of equal chairs) reuses the exact split instead of another Nef
+  // decomposition (5,000 objects naming one L-shaped mesh took more than 20 s; a fuzz_cli case).
+  struct Split_mesh_seen {
+    std::vector<Point_3> vertices;
+    std::vector<std::vector<std::size_t>> faces;
+    Mesh_split split;
+  };
+  std::vector<Split_mesh_seen> meshes_seen;
   for (std::size_t i = 0; i < objs.items.size(); ++i) {
     const Json_node& o = objs.items[i];
     const std::string idx = "object #" + std::to_string(i + 1);
@@ -587,11 +596,19 @@ Scene parse_scene(const std::string& text, const std::string& source, const std:
       std::string file;
       worlds[0] = r.mesh_points(*mesh, what, faces, file);
       Mesh_split split;
-      try {
-        split = split_mesh(worlds[0], faces);
-      } catch (const Error& e) {
-        if (e.kind() != Error_kind::bad_input) throw;
-        r.fail(*mesh, what + ": mesh file '" + file + "': " + e.what());
+      const auto seen = std::find_if(meshes_seen.begin(), meshes_seen.end(), [&](const Split_mesh_seen& m) {
+        return m.faces == faces && m.vertices == worlds[0];
+      });
+      if (seen != meshes_seen.end()) {
+        split = seen->split;
+      } else {
+        try {
+          split = split_mesh(worlds[0], faces);
+        } catch (const Error& e) {
+          if (e.kind() != Error_kind::bad_input) throw;
+          r.fail(*mesh, what + ": mesh file '" + file + "': " + e.what());
+        }
+        if (!faces.empty()) meshes_seen.push_back({worlds[0], faces, split});
       }
       if (split.kind != Mesh_kind::hull) {
         pieces = true;

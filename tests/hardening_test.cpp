@@ -629,3 +629,14 @@ TEST(Hardening, HugeCoefficientsAndTinyTolerancesKeepPolylinesBounded) {
   EXPECT_EQ(points[0], points[1]);
   EXPECT_EQ(points[0], points[2]);
 }
+
+// 2,000 objects naming one non-convex mesh (a fuzz_cli case: 5,000 took more than 20 s, one exact
+// Nef decomposition each). The reader splits the mesh once and reuses the split for the same
+// vertices and faces; the copies overlap, and the first two objects' first pieces are named.
+TEST(Hardening, ManyObjectsNamingOneNonConvexMeshAreSplitOnce) {
+  std::string text = std::string(R"({"objects": [)") + R"({"name": "L", "light": true, "vertices": [[0, 0, 50], [1, 0, 50], [0, 1, 50]]})";
+  for (int i = 0; i < 2000; ++i) text += ",\n" + std::string(R"({"name": "m)") + std::to_string(i) + R"(", "mesh": "L_shape.obj"})";
+  text += "]}";
+  const std::string msg = scene_error(text, penumbra::testing::data("degenerate"));
+  expect_has(msg, {"t.json:2: object 'm0#0'", "t.json:3: object 'm1#0'", "intersect"});
+}

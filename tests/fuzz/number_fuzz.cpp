@@ -2,8 +2,7 @@
 //
 // parse_rational (kernel.h); a number it accepts must print and convert without trouble. Every
 // std::exception is an answer; only signals, sanitizer reports, leaks and timeouts are findings.
-// TODO: read_points (the points parser of `classify`) is to be added to io.h; fuzz it here too
-// (the bytes as a points file) once it is public. docs/reliability.md.
+// The points files of `classify` have their own target, points_fuzz.cpp. docs/reliability.md.
 #include "penumbra/kernel.h"
 
 #include <cstddef>
