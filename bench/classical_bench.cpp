@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   args.g.seed = 1;
   std::string scene_file;
   if (!bench::parse_args(argc, argv, "classical_bench", false,
-                         "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--threads T] [--scene FILE] [--no-header] [--commit ID]", args,
+                         "[--family cube|slices|cone|boxes|city] [--k K] [--p P] [--seed S] [--threads T] [--scene FILE] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
                            if (a == "--scene") scene_file = next();
                            else return false;

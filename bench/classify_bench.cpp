@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   args.g.p = 32;
   long points = 1000000;
   std::string method = "classifier";
-  if (!bench::parse_args(argc, argv, "classify_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--points N] [--threads T] [--method classifier|map|auto] [--no-header] [--commit ID]", args,
+  if (!bench::parse_args(argc, argv, "classify_bench", false, "[--family cube|slices|cone|boxes|city] [--k K] [--p P] [--seed S] [--points N] [--threads T] [--method classifier|map|auto] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
                            if (a == "--points") points = bench::int_option<long>("classify_bench", a, next(), 1, 100000000);
                            else if (a == "--method") {

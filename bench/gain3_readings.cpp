@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   args.g.k = 10;
   args.g.p = 8;
   if (!bench::parse_args(argc, argv, "gain3_readings", true,
-                         "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--lights L] [--threads T] [--no-header] [--commit ID]",
+                         "[--family cube|slices|cone|boxes|city] [--k K] [--p P] [--seed S] [--lights L] [--threads T] [--no-header] [--commit ID]",
                          args, [](const std::string&, const std::function<std::string()>&) { return false; }))
     return 2;
   const Scene scene = generate_scene(args.g);

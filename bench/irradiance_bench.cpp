@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   int size = 128;
   std::string window = "default";
   if (!bench::parse_args(argc, argv, "irradiance_bench", false,
-                         "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--size N] [--window default|objects] [--no-header] [--commit ID]",
+                         "[--family cube|slices|cone|boxes|city] [--k K] [--p P] [--seed S] [--size N] [--window default|objects] [--no-header] [--commit ID]",
                          args, [&](const std::string& a, const std::function<std::string()>& next) {
                            if (a == "--size") size = bench::int_option<int>("irradiance_bench", a, next(), 1, 4096);
                            else if (a == "--window") window = next();

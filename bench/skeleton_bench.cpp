@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   args.g.k = 10;
   args.g.p = 16;
   bool brute = false, classical = false;
-  if (!bench::parse_args(argc, argv, "skeleton_bench", false, "[--family cube|slices|cone] [--k K] [--p P] [--seed S] [--threads T] [--brute-force] [--classical] [--no-header] [--commit ID]", args,
+  if (!bench::parse_args(argc, argv, "skeleton_bench", false, "[--family cube|slices|cone|boxes|city] [--k K] [--p P] [--seed S] [--threads T] [--brute-force] [--classical] [--no-header] [--commit ID]", args,
                          [&](const std::string& a, const std::function<std::string()>& next) {
                            (void)next;
                            if (a == "--brute-force") brute = true;

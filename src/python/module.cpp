@@ -262,14 +262,14 @@ NB_MODULE(_core, m) {
             std::vector<std::pair<std::string, std::string>> out;
             for (const auto& c : s.scene.contacts) out.emplace_back(s.scene.objects[c.a].name, s.scene.objects[c.b].name);
             return out;
-          }, "The touching pairs of objects, as (name, name) in file order (classify handles them; shadows and "
-             "skeleton raise ValueError).")
+          }, "The touching pairs of objects, as (name, name) in file order (the blocking rule of "
+             "docs/classifier.md; classify, skeleton and shadows handle them).")
       .def_prop_ro("resting", [](const Py_scene& s) {
             std::vector<std::string> out;
             for (int r : s.scene.resting) out.push_back(s.scene.objects[r].name);
             return out;
           }, "The objects resting on the receiving plane (a face, an edge or a vertex on it), in file order: their "
-             "footprints are umbra for every light (classify handles them; shadows and skeleton raise ValueError).")
+             "footprints are umbra for every light (classify, skeleton and shadows handle them).")
       .def("to_json", [](const Py_scene& s) { return penumbra::scene_to_json(s.scene); },
            "The scene in penumbra's JSON format (docs/scene-format.md), exact rationals as strings.")
       .def("classify", &classify, "x"_a, "y"_a,
