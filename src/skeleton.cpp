@@ -262,6 +262,8 @@ Skeleton brute_force_skeleton(const Scene& scene) {
   timer.lap("ev");
   b.eee_arcs();
   timer.lap("eee");
+  b.window_plane_candidates();
+  b.contact_fan_candidates();
   add_footprint_candidates(scene, b.out);
   Skeleton sk = detail::canonical(scene, std::move(b.out), true);
   annotate_arcs(scene, sk);
@@ -339,6 +341,7 @@ Skeleton compute_skeleton(const Scene& scene, const Skeleton_options& opt) {
   // Phase 3: eee arcs and eeee nodes, walking from the vee nodes.
   main.eee_walk(nthreads);
   timer.lap("eee arcs + eeee nodes");
+  main.window_plane_candidates();
   add_footprint_candidates(scene, main.out);
   Skeleton sk = detail::canonical(scene, std::move(main.out), true);
   annotate_arcs(scene, sk, opt.scope);

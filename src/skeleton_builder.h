@@ -246,8 +246,28 @@ struct Builder {
   // Rule ev-plane-through-vertex (skeleton.h, Candidate_curve): the ev_plane candidate of objects
   // A and B in the plane n.(x - p) = 0, which supports both; appended to out.candidates when it
   // has a trace and a light among A, B. Returns the resolution text for the report.
+  // With `window`: A and B are occluders (the plane of two of their parallel edges, below), and
+  // the candidate goes to every light.
   std::string ev_plane_candidate(int A, int B, const V3<Rational>& n, const V3<Rational>& p,
-                                 const std::vector<Feature>& fs);
+                                 const std::vector<Feature>& fs, bool window = false);
+
+  // Rule window-plane (skeleton.h, Candidate_curve): two parallel edges of two occluders on
+  // distinct lines whose plane H supports both objects. The lines of H between the two edges
+  // form a slot through which a light may be seen from the trace of H, so that trace may bound an
+  // umbra (tests/data/degenerate/slot_window.json), which no ev or eee family of a light gives:
+  // an ev_plane candidate to every light. Both scopes and both algorithms (the pass does not
+  // depend on which families are walked); a generic scene has no parallel edges and pays one
+  // sort of its edge directions.
+  void window_plane_candidates();
+
+  // Rule contact-fan-window: v is a contact vertex of occluder A (it lies in another object A
+  // touches), e an edge of occluder B on B's silhouette seen from v, and plane(v, e) supports B
+  // but not A alone: the ev_plane candidate of that plane (the extent of the lines through A's
+  // and B's vertices in it), to every light. Called for every such (v, B, e) in both scopes.
+  void contact_fan_candidate(int A, int v, int B, int e);
+  // The same for every contact vertex (the reference algorithm; the product algorithm calls
+  // contact_fan_candidate from vertex_nodes, with the same silhouettes).
+  void contact_fan_candidates();
 
   template <class FT>
   void add_node(Node_kind kind, std::vector<Feature> fs, const std::vector<Contact_point<FT>>& c,
@@ -407,9 +427,14 @@ struct Builder {
       k2ua2 = detail::dot(k2u, a[2]);
     }
     // q(t) = qa t^2 + qb t + qc, whose roots are the meets, and sigma(t) = num(t) / den(t), the
-    // parameter on the fourth edge (pairs: constant, coefficient of t).
+    // parameter on the fourth edge (pairs: constant, coefficient of t) where it crosses the plane
+    // through P(t) and the second line; alt_num / alt_den: the same parameter from the plane
+    // through P(t) and the third line. q = den alt_num - num alt_den, so at a root both give
+    // sigma unless a denominator vanishes; den vanishes at a root only when the fourth line is
+    // parallel to the first plane (a fourth edge parallel to the second edge, in scenes not in
+    // general position), and then the meet, if any, is alt_num / alt_den.
     struct Lins {
-      std::pair<NT, NT> num, den;
+      std::pair<NT, NT> num, den, alt_num, alt_den;
       NT qa, qb, qc;
     };
     Lins lins(const V3<NT>& ad, const V3<NT>& ud) const {
@@ -421,6 +446,8 @@ struct Builder {
       L.qa = f.second * L.den.second + L.num.second * h.second;
       L.qb = f.first * L.den.second + f.second * L.den.first + L.num.first * h.second + L.num.second * h.first;
       L.qc = f.first * L.den.first + L.num.first * h.first;
+      L.alt_num = {-f.first, -f.second};
+      L.alt_den = h;
       return L;
     }
   };

@@ -507,10 +507,18 @@ void Builder::meet_cuts(const Family& F, int X, int ex, std::vector<Cut>& cuts, 
     // Keep only meets inside the edge segment: sigma(t) = num(t) / den(t) in [0, 1], decided by
     // signs (no division in Q(sqrt D)): sigma < 0 iff num and den have opposite signs, sigma > 1
     // iff num - den and den have the same strict sign.
-    const Root dn = Root(den.first) + Root(den.second) * c.t;
-    const CGAL::Sign sd = CGAL::sign(dn);
-    if (sd == CGAL::ZERO) continue;
-    const Root nm = Root(num.first) + Root(num.second) * c.t;
+    Root dn = Root(den.first) + Root(den.second) * c.t;
+    CGAL::Sign sd = CGAL::sign(dn);
+    Root nm = Root(num.first) + Root(num.second) * c.t;
+    if (sd == CGAL::ZERO) {
+      // The fourth line is parallel to the plane through P(t) and the second line (a fourth edge
+      // parallel to the second, as in boxes): sigma from the plane through the third line; both
+      // denominators zero means the fourth line is parallel to the family's line (no meet).
+      dn = Root(L.alt_den.first) + Root(L.alt_den.second) * c.t;
+      sd = CGAL::sign(dn);
+      if (sd == CGAL::ZERO) continue;
+      nm = Root(L.alt_num.first) + Root(L.alt_num.second) * c.t;
+    }
     if (CGAL::sign(nm) * sd < 0 || CGAL::sign(nm - dn) * sd > 0) continue;
     c.root = -1;  // resolved against the node set on demand
     cuts.push_back(c);

@@ -94,9 +94,18 @@ void Builder::eeee_line(const std::array<Edge_ref, 4>& E, const std::vector<Feat
   const V3<FT> ub = detail::lift<FT>(g[E[1].object].edges[E[1].edge].second);
   const V3<FT> ad = detail::lift<FT>(g[E[3].object].edges[E[3].edge].first);
   const V3<FT> ud = detail::lift<FT>(g[E[3].object].edges[E[3].edge].second);
-  const V3<FT> nb = detail::cross(ub, detail::sub(ab, P));
-  const FT dn = detail::dot(nb, ud);
-  if (CGAL::is_zero(dn)) return;  // meets the fourth line at infinity
+  V3<FT> nb = detail::cross(ub, detail::sub(ab, P));
+  FT dn = detail::dot(nb, ud);
+  if (CGAL::is_zero(dn)) {
+    // The fourth line is parallel to the plane through P and the second line (a fourth edge
+    // parallel to the second, as in boxes): its point from the plane through P and the third
+    // line; parallel to that one too, it is parallel to the line (no meet).
+    const V3<FT> ac = detail::lift<FT>(g[E[2].object].edges[E[2].edge].first);
+    const V3<FT> uc = detail::lift<FT>(g[E[2].object].edges[E[2].edge].second);
+    nb = detail::cross(uc, detail::sub(ac, P));
+    dn = detail::dot(nb, ud);
+    if (CGAL::is_zero(dn)) return;  // meets the fourth line at infinity
+  }
   const FT sigma = detail::dot(nb, detail::sub(P, ad)) / dn;
   const V3<FT> X = detail::add(ad, detail::scale(ud, sigma));
   const V3<FT> d = detail::sub(X, P);

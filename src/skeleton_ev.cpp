@@ -4,6 +4,8 @@
 #include "skeleton_builder.h"
 
 #include <algorithm>
+#include <set>
+#include <tuple>
 
 namespace penumbra::detail {
 
@@ -40,13 +42,13 @@ int Builder::plane_side(int o, const V3<Rational>& n, const V3<Rational>& p, int
 }
 
 std::string Builder::ev_plane_candidate(int A, int B, const V3<Rational>& n0, const V3<Rational>& p,
-                                        const std::vector<Feature>& fs) {
+                                        const std::vector<Feature>& fs, bool window) {
   // H: n . x = c, scaled so that its first non-zero coefficient is 1.
   Rational k = n0[0] != 0 ? n0[0] : n0[1] != 0 ? n0[1] : n0[2];
   const V3<Rational> n{n0[0] / k, n0[1] / k, n0[2] / k};
   const Rational c = detail::dot(n, p);
   const bool lightA = scene.objects[A].light, lightB = scene.objects[B].light;
-  if (!lightA && !lightB)
+  if (!lightA && !lightB && !window)
     return "resolved: no candidate (no light among its objects: by relevance_of an ev family bounds a shadow only "
            "with a light as its farther contact)";
   if (n[0] == 0 && n[1] == 0) return "resolved: no candidate (the plane is parallel to the receiving plane: no trace)";
@@ -56,8 +58,12 @@ std::string Builder::ev_plane_candidate(int A, int B, const V3<Rational>& n0, co
   cc.plane = {n[0], n[1], n[2], c};
   cc.direction = {-n[1], n[0]};
   cc.point = n[0] != 0 ? std::array<Rational, 2>{c / n[0], Rational(0)} : std::array<Rational, 2>{Rational(0), c / n[1]};
-  if (lightA) cc.light_objects.push_back(A);
-  if (lightB) cc.light_objects.push_back(B);
+  if (window) {
+    cc.light_objects = scene.light_indices();
+  } else {
+    if (lightA) cc.light_objects.push_back(A);
+    if (lightB) cc.light_objects.push_back(B);
+  }
   std::sort(cc.light_objects.begin(), cc.light_objects.end());
   // The vertices of each object in H (a face, an edge or a vertex of it: H supports it).
   std::vector<V3<Rational>> in[2];
@@ -97,6 +103,104 @@ std::string Builder::ev_plane_candidate(int A, int B, const V3<Rational>& n0, co
   text += "; to arrangements (a) and (b) of " + light_names + ")";
   out.candidates.push_back(std::move(cc));
   return text;
+}
+
+void Builder::window_plane_candidates() {
+  const int k = static_cast<int>(scene.objects.size());
+  // Every occluder edge with its direction scaled so that its first non-zero coordinate is 1:
+  // parallel edges get equal keys.
+  struct Dir_edge {
+    V3<Rational> key;
+    int obj, edge;
+  };
+  std::vector<Dir_edge> all;
+  for (int o = 0; o < k; ++o) {
+    if (scene.objects[o].light) continue;
+    for (int e = 0; e < static_cast<int>(g[o].edges.size()); ++e) {
+      const V3<Rational>& u = g[o].edges[e].second;
+      const Rational s = u[0] != 0 ? u[0] : u[1] != 0 ? u[1] : u[2];
+      all.push_back({{u[0] / s, u[1] / s, u[2] / s}, o, e});
+    }
+  }
+  const auto less = [](const Dir_edge& a, const Dir_edge& b) {
+    if (a.key[0] != b.key[0]) return a.key[0] < b.key[0];
+    if (a.key[1] != b.key[1]) return a.key[1] < b.key[1];
+    if (a.key[2] != b.key[2]) return a.key[2] < b.key[2];
+    return std::make_pair(a.obj, a.edge) < std::make_pair(b.obj, b.edge);
+  };
+  std::sort(all.begin(), all.end(), less);
+  std::set<std::tuple<int, int, Rational, Rational, Rational>> seen;  // (A, B, plane) emitted
+  for (std::size_t i = 0; i < all.size();) {
+    std::size_t j = i;
+    while (j < all.size() && all[j].key == all[i].key) ++j;
+    for (std::size_t x = i; x < j; ++x)
+      for (std::size_t y = x + 1; y < j; ++y) {
+        const int A = all[x].obj, B = all[y].obj;
+        if (A == B) continue;
+        const auto& [a0, u] = g[A].edges[all[x].edge];
+        const auto& [b0, w] = g[B].edges[all[y].edge];
+        // H supports both (the interval pass first: almost every pair is cut by one of them).
+        const bool cut = filtered(
+            [&]() -> bool {
+              const V3<Interval> in = detail::cross(g[A].iedges[all[x].edge].second,
+                                                    detail::sub(g[B].iedges[all[y].edge].first, g[A].iedges[all[x].edge].first));
+              for (int o : {A, B}) {
+                bool pos = false, neg = false;
+                for (const auto& v : g[o].ivertices) {
+                  const Interval h = detail::dot(in, detail::sub(v, g[A].iedges[all[x].edge].first));
+                  pos = pos || h.inf() > 0;
+                  neg = neg || h.sup() < 0;
+                }
+                if (pos && neg) return true;
+              }
+              return false;
+            },
+            [] { return false; });
+        if (cut) continue;
+        const V3<Rational> n = detail::cross(u, detail::sub(b0, a0));
+        if (detail::is_zero(n)) continue;  // one line: no single plane
+        const int total = 1 << 20;
+        if (plane_side(A, n, a0, total) == 2 || plane_side(B, n, a0, total) == 2) continue;
+        if (n[0] == 0 && n[1] == 0) continue;  // H parallel to the receiving plane: no trace
+        const Rational s = n[0] != 0 ? n[0] : n[1];
+        const Rational c = detail::dot(n, a0) / s;
+        if (!seen.insert({A, B, n[1] / s, n[2] / s, c}).second) continue;
+        const std::vector<Feature> fs{{A, false, all[x].edge}, {B, false, all[y].edge}};
+        degenerate("window-plane", fs, "two parallel edges of occluders in a plane that supports both",
+                   ev_plane_candidate(A, B, n, a0, fs, true));
+      }
+    i = j;
+  }
+}
+
+void Builder::contact_fan_candidate(int A, int v, int B, int e) {
+  const V3<Rational>& pv = g[A].vertices[v];
+  const auto& [e0, u] = g[B].edges[e];
+  const V3<Rational> n = detail::cross(u, detail::sub(e0, pv));
+  if (detail::is_zero(n)) return;
+  const Edge& EB = scene.objects[B].shape.edges[e];
+  const int sb = plane_side(B, n, pv, 2, EB.v0, EB.v1);
+  if (sb == 2) return;  // the plane cuts B: the fan's lines cross B's image
+  const int sa = plane_side(A, n, pv, 1, v);
+  if (sa == 1 || sa == -1) return;  // supports A at v alone: an ordinary fan (relevant only with a light)
+  const std::vector<Feature> fs{{A, true, v}, {B, false, e}};
+  degenerate("contact-fan-window", fs, "a fan through a contact vertex of an occluder and another occluder's edge",
+             ev_plane_candidate(A, B, n, pv, fs, true));
+}
+
+void Builder::contact_fan_candidates() {
+  if (contact_vertices.empty()) return;
+  const int k = static_cast<int>(scene.objects.size());
+  for (int A = 0; A < k; ++A) {
+    if (scene.objects[A].light) continue;
+    for (int v = 0; v < static_cast<int>(g[A].vertices.size()); ++v) {
+      if (!contact_vertices[A][v]) continue;
+      for (int B = 0; B < k; ++B) {
+        if (B == A || scene.objects[B].light) continue;
+        for (int e : silhouette(B, g[A].vertices[v], g[A].ivertices[v])) contact_fan_candidate(A, v, B, e);
+      }
+    }
+  }
 }
 
 void Builder::ev_arcs() {

@@ -237,6 +237,15 @@ void Builder::vertex_nodes(int A, int v, bool arcs) {
     return s;
   };
   if (arcs) {
+    // A contact vertex of an occluder: the fans through it and the edges of another occluder
+    // may close a slot of the union of the touching objects (the gap beside a box's corner on
+    // the box it touches, seen through a third object's edge), which no fan of a light gives:
+    // rule contact-fan-window, a candidate in both scopes (window_plane_candidates' reason).
+    if (!scene.objects[A].light && !contact_vertices.empty() && contact_vertices[A][v])
+      for (int B = 0; B < k; ++B) {
+        if (B == A || scene.objects[B].light) continue;
+        for (int e : sil_of(B).edges) contact_fan_candidate(A, v, B, e);
+      }
     for (int B = 0; B < k; ++B) {
       if (B == A || !pair_wanted(A, B)) continue;
       const Sil& sb = sil_of(B);

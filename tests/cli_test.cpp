@@ -514,18 +514,14 @@ TEST(Cli, ShadowsRejectsBadInputWithoutWriting) {
   const std::string scene = penumbra::testing::data("four_triangles.json");
   for (const std::string& args : {"shadows " + d + "/missing.json -o " + out, "shadows " + scene + " --light nobody -o " + out,
                                   "shadows " + scene + " --window 1 0 0 1 -o " + out, "shadows " + scene + " --tolerance -1 -o " + out,
-                                  "shadows " + scene, "shadows " + penumbra::testing::data("degenerate/unresolved_boxes.json") + " -o " + out}) {
+                                  "shadows " + scene}) {
     const auto r = run_cli(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args << ": no partial output";
   }
-  // A degenerate scene the skeleton does not resolve yet (degenerate/unresolved_boxes.json: two
-  // boxes with coplanar faces, vee- and eee-level configurations): the message names the file and
-  // the defect of general position.
-  const auto r = run_cli("shadows " + penumbra::testing::data("degenerate/unresolved_boxes.json") + " -o " + out);
-  EXPECT_NE(r.err.find("unresolved_boxes.json"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("general position"), std::string::npos) << r.err;
+  // A scene the self-check refuses gives exit 2 and no file either; no scene of tests/data is
+  // refused any more (Pipeline.AnIncompleteSkeletonIsRefusedNamingWhatItSkipped makes one).
 }
 
 // The README's example (single_occluder.json, degenerate at the ev level: issue 13 step 4) now
@@ -605,19 +601,21 @@ TEST(Cli, ShadowsRejectsBadOptions) {
   }
 }
 
-// A scene out of general position is refused as not supported (exit 2, naming the cause), also
-// with a window given, where the missing boundary shows as a face sample on it (an internal error,
-// exit 1, before issue 13).
-TEST(Cli, SceneOutOfGeneralPositionIsExit2WithAnyWindow) {
+// A degenerate scene with a window of its own (an internal error, exit 1, before issue 13; then
+// the tests' example of a refusal, exit 2, until 2026-12-22): degenerate/packed_boxes.json, seven
+// packed boxes, many touching, four on the floor, is answered with the default window and with
+// --window -2 -1 3 5, its map passing the self-check (its agreement with the classifier:
+// ShadowsDegenerate.ScenesBeyondTheEvLevelAgreeWithTheClassifier).
+TEST(Cli, PackedBoxesAreAnsweredWithAnyWindow) {
   const std::string d = penumbra::testing::temp_dir();
-  // degenerate/unresolved_boxes.json: degenerate beyond the ev level (single_occluder.json and
-  // joint_umbra.json, once this test's scenes, are resolved now: Cli.ResolvedDegenerateSceneSucceeds,
-  // Cli.DegenerateScenesHaveTheirHandDerivedBoundaries).
-  const auto r = run_cli("shadows " + penumbra::testing::data("degenerate/unresolved_boxes.json") + " --window -2 -1 3 5 -o " + d + "/r.json");
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("not in general position"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(d + "/r.json"));
+  for (const std::string& window : {std::string(), std::string(" --window -2 -1 3 5")}) {
+    const auto r = run_cli("shadows " + penumbra::testing::data("degenerate/packed_boxes.json") + window + " -o " + d + "/r.json");
+    EXPECT_EQ(r.status, 0) << window << ": " << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("passed the self-check"), std::string::npos) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(d + "/r.json")) << window;
+    std::filesystem::remove(d + "/r.json");
+  }
 }
 
 TEST(Cli, ClassifyReadsPointsFromAFileOrStandardInput) {

@@ -138,14 +138,32 @@ TEST(Pipeline, PhaseNamesAreTheOnesResultJsonAlwaysHad) {
                                              "arrangement_b", "filter_b", "map", "verify", "output", "combined"}));
 }
 
-TEST(Pipeline, ASceneOutOfGeneralPositionIsNotSupported) {
-  // degenerate/unresolved_boxes.json: degenerate beyond the ev level (single_occluder.json, the ev
-  // level, and joint_umbra.json, two coplanar edges, are resolved now).
-  const Scene scene = load("degenerate/unresolved_boxes.json");
-  const auto [kind, what] = error_of([&] { shadows_of_scene(scene, Pipeline_options()); });
-  EXPECT_EQ(kind, Error_kind::not_supported) << what;
-  EXPECT_NE(what.find("unresolved_boxes.json"), std::string::npos) << what;
-  EXPECT_NE(what.find("general position"), std::string::npos) << what;
+TEST(Pipeline, AnIncompleteSkeletonIsRefusedNamingWhatItSkipped) {
+  // No scene of tests/data is refused any more (degenerate/packed_boxes.json was the example until
+  // 2026-12-22), so the refusal is made by hand: the skeleton of that degenerate scene without its
+  // candidate curves (footprints, ev planes, windows) leaves boundaries out, the self-check finds
+  // one, and the message users see (inconsistency_message, as shadows_of_scene and the CLI build
+  // it) names the file, what the skeleton skipped and the first defect of general position.
+  const Scene scene = load("degenerate/packed_boxes.json");
+  Skeleton_options so;
+  so.scope = Skeleton_scope::shadows;
+  Skeleton sk = compute_skeleton(scene, so);
+  ASSERT_FALSE(sk.candidates.empty());
+  sk.candidates.clear();
+  const View_classifier vc(scene);
+  Shadow_options o;
+  o.verify_grid = 40;
+  try {
+    (void)compute_shadows(scene, sk, vc, o);
+    ADD_FAILURE() << "a map without its footprints passed the self-check";
+  } catch (const Inconsistent_shadows& e) {
+    const std::string what = inconsistency_message(scene, sk, e);
+    EXPECT_NE(what.find("packed_boxes.json"), std::string::npos) << what;
+    EXPECT_NE(what.find("the skeleton skipped"), std::string::npos) << what;
+    EXPECT_NE(what.find("not in general position"), std::string::npos) << what;
+  }
+  // The whole skeleton passes: the same scene through the pipeline is answered.
+  EXPECT_NO_THROW((void)shadows_of_scene(scene, Pipeline_options()));
 }
 
 TEST(Pipeline, ALightRankOutOfRangeIsBadInput) {

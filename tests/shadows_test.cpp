@@ -313,8 +313,9 @@ TEST(ShadowsDegenerate, EvLevelScenesAgreeWithTheClassifier) {
 
 // Degenerate scenes beyond the ev level (vee, eee configurations; some still skipped, the others
 // resolved: two coplanar edge lines, ev samples in a face plane): answered (a refusal fails the
-// test), and right at 1500 random points per layer, maps and result.json. Scenes still refused are
-// tested as such (degenerate/unresolved_boxes.json: Cli, Pipeline).
+// test), and right at 1500 random points per layer, maps and result.json. packed_boxes.json was
+// the tests' example of a refused scene until the rules window-plane and contact-fan-window; no
+// scene is refused now (the refusal itself: Pipeline.AnIncompleteSkeletonIsRefusedNamingWhatItSkipped).
 TEST(ShadowsDegenerate, ScenesBeyondTheEvLevelAgreeWithTheClassifier) {
   std::uint32_t seed = 60;
   for (const char* name : {"degenerate/grid_3x3.json", "degenerate/equal_heights.json", "degenerate/three_collinear.json",
@@ -323,7 +324,7 @@ TEST(ShadowsDegenerate, ScenesBeyondTheEvLevelAgreeWithTheClassifier) {
                            "triangle_light.json", "light_behind_light.json", "tilted_plane.json",
                            "degenerate/panel_under_light.json", "resting/lamp_on_edge.json",
                            "degenerate/coplanar_box_faces.json", "degenerate/edge_touching_boxes.json",
-                           "degenerate/trace_parameter_at_infinity.json"}) {
+                           "degenerate/trace_parameter_at_infinity.json", "degenerate/packed_boxes.json"}) {
     SCOPED_TRACE(name);
     const Scene s = load(name);
     std::unique_ptr<Computed> c;
@@ -401,6 +402,61 @@ TEST(ShadowsTouching, TouchingObjectsAgreeWithTheClassifier) {
       for (int i = 0; i < 500; ++i) pts.push_back(random_point(full->result.window, rng));
       EXPECT_EQ(full->result.maps[L].labels_at(pts), part->result.maps[L].labels_at(pts)) << "layer " << L;
     }
+  }
+}
+
+// Scenes of boxes that the rules of 2026-12-22 resolved (each comment says which configuration
+// bounds the shadow there and derives its labels): answered with the self-check, right at random
+// points (maps and result.json), and at the hand-derived points beside the boundary that was
+// missing, where the map, the classifier and the derivation must agree. Such a strip is too thin
+// for random points to find: these points are what would fail without the rule.
+TEST(ShadowsDegenerate, BoxScenesWithSlotsAndParallelEdgesHaveTheirHandDerivedLabels) {
+  struct Expected {
+    const char* x;
+    const char* y;
+    Label label;
+  };
+  struct Case {
+    const char* name;
+    const char* light;
+    std::vector<Expected> points;
+  };
+  const std::vector<Case> cases{
+      {"degenerate/fourth_edge_parallel.json", "L0",
+       {{"301284/100000", "319984/100000", Label::umbra},
+        {"1897/600", "318/100", Label::umbra},
+        {"1903/600", "318/100", Label::penumbra}}},
+      {"degenerate/contact_slot.json", "L0",
+       {{"997/300", "4/5", Label::umbra}, {"1003/300", "4/5", Label::penumbra}}},
+      {"degenerate/parallel_window.json", "L0", {{"46326/10000", "78351/100000", Label::penumbra}}},
+  };
+  std::uint32_t seed = 90;
+  for (const Case& k : cases) {
+    SCOPED_TRACE(k.name);
+    const Scene s = load(k.name);
+    std::unique_ptr<Computed> c;
+    try {
+      c = compute(s, Skeleton_scope::shadows, 40);  // with the self-check, as penumbra shadows
+    } catch (const Inconsistent_shadows& e) {
+      ADD_FAILURE() << k.name << ": refused: " << e.what();
+      continue;
+    }
+    std::size_t layer = 0;
+    while (layer < c->result.layers.size() && c->result.layers[layer].light != k.light) ++layer;
+    ASSERT_LT(layer, c->result.layers.size()) << k.light;
+    for (const Expected& e : k.points) {
+      const Rational x = parse_rational(e.x), y = parse_rational(e.y);
+      EXPECT_EQ(truth(*c, k.light, x, y), e.label) << "classifier at " << e.x << " " << e.y;
+      EXPECT_EQ(c->result.maps[layer].labels_at({{x, y}})[0], static_cast<int>(e.label)) << "map at " << e.x << " " << e.y;
+    }
+    std::mt19937 rng(seed++);
+    check_exact_maps(*c, 1500, rng, k.name);
+    check_json_regions(*c, 1500, rng, k.name);
+    // The full skeleton gives the same labels there.
+    const auto full = compute(s, Skeleton_scope::full, 40);
+    for (const Expected& e : k.points)
+      EXPECT_EQ(full->result.maps[layer].labels_at({{parse_rational(e.x), parse_rational(e.y)}})[0], static_cast<int>(e.label))
+          << "full skeleton, at " << e.x << " " << e.y;
   }
 }
 

@@ -263,17 +263,23 @@ class ShadowsTest(unittest.TestCase):
         self.assertEqual(table.resting, ["leg0", "leg1", "leg2", "leg3"])
         self.assertEqual(penumbra.read_scene(data("single_occluder.json")).resting, [])
 
-    def test_scene_out_of_general_position_names_the_cause(self):
-        # degenerate/unresolved_boxes.json: two boxes with coplanar faces, degenerate beyond the
-        # ev level (not resolved yet); refused like `penumbra shadows` does, naming what the
-        # skeleton skipped and the first defect of general position.
-        scene = penumbra.read_scene(data(os.path.join("degenerate", "unresolved_boxes.json")))
-        with self.assertRaises(ValueError) as e:
-            scene.shadows()
-        msg = str(e.exception)
-        self.assertIn("unresolved_boxes.json", msg)
-        self.assertIn("the skeleton skipped", msg)
-        self.assertIn("not in general position", msg)
+    def test_formerly_refused_packed_boxes_agree_with_the_classifier(self):
+        # degenerate/packed_boxes.json: seven packed boxes, many touching, four on the floor; the
+        # tests' example of a refused scene until 2026-12-22 (the rules window-plane and
+        # contact-fan-window). Answered now, and its regions have the classifier's labels at
+        # random points away from the boundaries.
+        scene = penumbra.read_scene(data(os.path.join("degenerate", "packed_boxes.json")))
+        r = scene.shadows()
+        x0, y0, x1, y1 = r["window"]
+        rng = random.Random(11)
+        checked = 0
+        for _ in range(300):
+            x, y = rng.uniform(x0, x1), rng.uniform(y0, y1)
+            if distance_to_boundaries(r, "L", x, y) < 3 * r["tolerance"]:
+                continue
+            self.assertEqual(region_at(r, "L", x, y), scene.classify(x, y)["L"], (x, y))
+            checked += 1
+        self.assertGreater(checked, 250)
 
 
 class OptionsTest(unittest.TestCase):
@@ -341,12 +347,15 @@ class ErrorKindsTest(unittest.TestCase):
         self.assertNotEqual(scene.classify(0.001, 0)["L"], "umbra")
         self.assertNotIn("lower_dimensional", penumbra.read_scene(data("four_triangles.json")).shadows())
 
-    def test_unresolved_degenerate_scene_raises_value_error(self):
-        scene = penumbra.read_scene(data(os.path.join("degenerate", "unresolved_boxes.json")))
+    def test_scene_the_library_refuses_raises_value_error(self):
+        # Scenes penumbra does not support raise ValueError with the CLI's message, naming the
+        # file: here a scene without a light (no scene of tests/data is refused by the self-check any more; that
+        # refusal is tested in C++: Pipeline.AnIncompleteSkeletonIsRefusedNamingWhatItSkipped).
+        text = '{"objects": [{"name": "A", "vertices": [[0, 0, 1], [1, 0, 1], [0, 1, 1], [0, 0, 2]]}]}'
         with self.assertRaises(ValueError) as e:
-            scene.shadows()
-        self.assertIn("unresolved_boxes.json", str(e.exception))
-        self.assertIn("general position", str(e.exception))
+            penumbra.parse_scene(text, "dark.json").shadows()
+        self.assertIn("dark.json", str(e.exception))
+        self.assertIn("no light", str(e.exception))
 
 
 if __name__ == "__main__":
