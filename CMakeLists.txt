@@ -185,7 +185,7 @@ if(PENUMBRA_BUILD_TESTS)
     # Not under the sanitizers: its memory-limit test caps the address space (RLIMIT_AS), which
     # AddressSanitizer's shadow memory cannot live in.
     if(NOT PENUMBRA_SANITIZE)
-      add_test(NAME python_sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh test_sweep.py dask.distributed)
+      add_test(NAME python_sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tools/python-tests.sh test_sweep.py dask.distributed pandas pyarrow)
       set_tests_properties(python_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT
         "PENUMBRA_BINARY=$<TARGET_FILE:penumbra>")
       # The paper's Figures 4 and 5 (python/paper_figures.py --quick) against Mitsuba 3.

@@ -13,7 +13,8 @@ One row per finished task is appended to TABLE.csv (flushed at once): the task's
 status and message, wall seconds, the child's peak RSS, the measured columns (those of
 bench/skeleton_bench and bench/shadows_bench), the machine and the build. A rerun with the same
 --out skips every task that already has a row (ok or failed) and reruns the failed ones only with
---retry-failed. --export PREFIX writes PREFIX-skeleton.csv and PREFIX-shadows.csv, the ok rows of
+--retry-failed. --parquet FILE also writes the whole table as Parquet (pandas, pyarrow).
+--export PREFIX writes PREFIX-skeleton.csv and PREFIX-shadows.csv, the ok rows of
 the grid in the two CSV formats of bench/paper_sweep.sh (read by python/plot_experiments.py and
 python/plot_benchmarks.py). docs/experiments.md, "Running sweeps (Dask)", says more.
 
@@ -676,6 +677,8 @@ def parse_args(argv):
                    help="the table, appended per finished task (resumed when it exists)")
     o.add_argument("--export", metavar="PREFIX", help="then write PREFIX-skeleton.csv and PREFIX-shadows.csv "
                    "(the grid's ok rows, in bench/paper_sweep.sh's formats)")
+    o.add_argument("--parquet", metavar="FILE.parquet",
+                   help="then write the whole table as Parquet (typed columns; needs pandas and pyarrow)")
     o.add_argument("--retry-failed", action="store_true", help="rerun the tasks whose rows are not ok")
     o.add_argument("--fresh", action="store_true", help="start a new table (the old one is renamed TABLE.csv.old)")
     o.add_argument("--dry-run", action="store_true", help="list the tasks that would run, run nothing")
@@ -739,6 +742,12 @@ def main(argv=None):
         penumbra = os.path.abspath(a.penumbra or default_penumbra())
         if not (os.path.isfile(penumbra) and os.access(penumbra, os.X_OK)):
             raise UsageError("%s: no penumbra binary there (build it: make build; or --penumbra PATH)" % penumbra)
+        if a.parquet:
+            try:
+                import pandas  # noqa: F401
+                import pyarrow  # noqa: F401
+            except ImportError as e:
+                raise UsageError("--parquet needs pandas and pyarrow (%s; pip install -r python/requirements.txt)" % e)
         if a.fresh and os.path.exists(a.out):
             os.replace(a.out, a.out + ".old")
         table = Table(a.out)
@@ -782,7 +791,28 @@ def main(argv=None):
     if a.export:
         for path, n in export(table, tasks, a.export):
             print("sweep.py: wrote %s (%d row(s))" % (path, n), file=sys.stderr)
+    if a.parquet:
+        n = write_parquet(a.out, a.parquet)
+        print("sweep.py: wrote %s (%d row(s))" % (a.parquet, n), file=sys.stderr)
     return 1 if bad else 0
+
+
+def write_parquet(table_csv, path):
+    """The whole table (every row, every run) as Parquet: numeric columns typed (empty cells are
+    missing values), the others strings; written to a temporary file, then renamed."""
+    import pandas as pd
+    df = pd.read_csv(table_csv, dtype=str, keep_default_na=False)
+    for c in df.columns:
+        if c in ("message", "hostname", "machine", "build", "commit", "version", "started", "status",
+                 "measurement", "family", "skeleton_scope"):
+            continue
+        converted = pd.to_numeric(df[c].replace("", None), errors="coerce")
+        if converted.notna().sum() == (df[c] != "").sum():  # every non-empty cell is a number
+            df[c] = converted
+    tmp = path + ".tmp"
+    df.to_parquet(tmp, index=False)
+    os.replace(tmp, path)
+    return len(df)
 
 
 def run_all(a, todo, cfg, table):

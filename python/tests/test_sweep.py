@@ -152,10 +152,22 @@ class TinyGrid(TempDirTest):
         out = self.path("runs.csv")
         code, err = run_sweep("--penumbra", PENUMBRA, "--scheduler", scheduler(), "--families", "cube", "--k", 3, 4,
                               "--p", 4, 5, "--seeds", 1, "--measurements", "skeleton", "classical", "shadows",
-                              "--out", out, "--export", self.path("paper"), "--quiet")
+                              "--out", out, "--export", self.path("paper"), "--parquet", self.path("runs.parquet"),
+                              "--quiet")
         self.assertEqual(code, 0, err)
         rows = read_rows(out)
         self.assertEqual(len(rows), 12)
+        # The Parquet copy: the same rows, the counts typed as numbers.
+        import pandas as pd
+        pq = pd.read_parquet(self.path("runs.parquet"))
+        self.assertEqual(len(pq), 12)
+        self.assertEqual(sorted(zip(pq["measurement"], pq["k"].astype(int), pq["p"].astype(int))),
+                         sorted((r["measurement"], int(r["k"]), int(r["p"])) for r in rows))
+        self.assertTrue(pd.api.types.is_numeric_dtype(pq["wall_s"]))
+        for r in rows:
+            if r["measurement"] == "classical":
+                got = pq[(pq["measurement"] == "classical") & (pq["k"] == int(r["k"])) & (pq["p"] == int(r["p"]))]
+                self.assertEqual(int(got["nodes"].iloc[0]), int(r["nodes"]))
         by = {(r["measurement"], int(r["k"]), int(r["p"])): r for r in rows}
         self.assertEqual(len(by), 12)
         for r in rows:
