@@ -58,6 +58,23 @@ def distance_to_boundaries(result, layer, x, y):
     return best
 
 
+def regions_against_classifier(test, scene, result, layers, n, seed):
+    """At n random points of the window, away from the boundaries (3 tolerances), the region of
+    `result` containing the point has the classifier's label, per layer; returns the checks made."""
+    x0, y0, x1, y1 = result["window"]
+    rng = random.Random(seed)
+    checked = 0
+    for _ in range(n):
+        x, y = rng.uniform(x0, x1), rng.uniform(y0, y1)
+        labels = scene.classify(x, y)
+        for layer in layers:
+            if distance_to_boundaries(result, layer, x, y) < 3 * result["tolerance"]:
+                continue
+            test.assertEqual(region_at(result, layer, x, y), labels[layer], (layer, x, y))
+            checked += 1
+    return checked
+
+
 class ClassifyTest(unittest.TestCase):
     # single_occluder.json: umbra max(|x|, |y|) <= 1 (closed), penumbra up to 3, the penumbra/full
     # boundary max(|x|, |y|) = 3, full light beyond.
@@ -142,18 +159,7 @@ class ShadowsTest(unittest.TestCase):
         # point has the classifier's label, for each light and combined.
         scene = penumbra.generate("cube", k=6, p=6, seed=3, lights=2)
         self.assertEqual(len(scene.lights), 2)
-        r = scene.shadows()
-        x0, y0, x1, y1 = r["window"]
-        rng = random.Random(7)
-        checked = 0
-        for _ in range(400):
-            x, y = rng.uniform(x0, x1), rng.uniform(y0, y1)
-            labels = scene.classify(x, y)
-            for layer in scene.lights + ["*"]:
-                if distance_to_boundaries(r, layer, x, y) < 3 * r["tolerance"]:
-                    continue
-                self.assertEqual(region_at(r, layer, x, y), labels[layer], (layer, x, y))
-                checked += 1
+        checked = regions_against_classifier(self, scene, scene.shadows(), scene.lights + ["*"], 400, 7)
         self.assertGreater(checked, 900)
 
     def test_generate_boxes_and_city(self):
@@ -269,16 +275,7 @@ class ShadowsTest(unittest.TestCase):
         # contact-fan-window). Answered now, and its regions have the classifier's labels at
         # random points away from the boundaries.
         scene = penumbra.read_scene(data(os.path.join("degenerate", "packed_boxes.json")))
-        r = scene.shadows()
-        x0, y0, x1, y1 = r["window"]
-        rng = random.Random(11)
-        checked = 0
-        for _ in range(300):
-            x, y = rng.uniform(x0, x1), rng.uniform(y0, y1)
-            if distance_to_boundaries(r, "L", x, y) < 3 * r["tolerance"]:
-                continue
-            self.assertEqual(region_at(r, "L", x, y), scene.classify(x, y)["L"], (x, y))
-            checked += 1
+        checked = regions_against_classifier(self, scene, scene.shadows(), ["L"], 300, 11)
         self.assertGreater(checked, 250)
 
 
