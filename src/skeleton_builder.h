@@ -259,6 +259,11 @@ struct Builder {
   // depend on which families are walked); a generic scene has no parallel edges and pays one
   // sort of its edge directions.
   void window_plane_candidates();
+  // The candidates of an occluder-only plane (window-plane, contact-fan-window), one per light
+  // whose section of H can be seen through both objects' parts in H (`in`), each with the extent
+  // of the traces of the lines from that section through both parts.
+  std::string window_extents(Candidate_curve cc, const V3<Rational>& n, const Rational& c,
+                             const std::vector<V3<Rational>> in[2]);
 
   // Rule contact-fan-window: v is a contact vertex of occluder A (it lies in another object A
   // touches), e an edge of occluder B on B's silhouette seen from v, and plane(v, e) supports B

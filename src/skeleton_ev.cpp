@@ -95,6 +95,7 @@ std::string Builder::ev_plane_candidate(int A, int B, const V3<Rational>& n0, co
       }
     if (!(cc.s0 < cc.s1)) return "resolved: no candidate (its lines trace a single point)";
   }
+  if (window) return window_extents(std::move(cc), n, c, in);
   std::string light_names;
   for (int l : cc.light_objects) light_names += (light_names.empty() ? "" : ", ") + scene.objects[l].name;
   std::string text = "resolved: emitted 1 candidate (ev_plane on the line " + to_string(n[0]) + " x + " + to_string(n[1]) +
@@ -102,6 +103,65 @@ std::string Builder::ev_plane_candidate(int A, int B, const V3<Rational>& n0, co
   text += cc.unbounded ? std::string("the whole line") : "s in [" + to_string(cc.s0) + ", " + to_string(cc.s1) + "]";
   text += "; to arrangements (a) and (b) of " + light_names + ")";
   out.candidates.push_back(std::move(cc));
+  return text;
+}
+
+std::string Builder::window_extents(Candidate_curve cc, const V3<Rational>& n, const Rational& c,
+                                    const std::vector<V3<Rational>> in[2]) {
+  // Per light: the lines that matter meet both occluders' parts in H and the light's section
+  // L ∩ H, so their traces lie in the traces of the lines from L ∩ H through A ∩ H, and in those
+  // through B ∩ H. With every point of L ∩ H above every point of X ∩ H, the traces of the lines
+  // from a segment through a segment (or a point) form the interval spanned by the endpoint pairs
+  // (a projective map of each end); otherwise that set is unbounded (the whole line, as before).
+  const Rational dd = cc.direction[0] * cc.direction[0] + cc.direction[1] * cc.direction[1];
+  const auto param = [&](const V3<Rational>& q) {
+    return ((q[0] - cc.point[0]) * cc.direction[0] + (q[1] - cc.point[1]) * cc.direction[1]) / dd;
+  };
+  std::string text = "resolved:";
+  int emitted = 0;
+  for (int L : scene.light_indices()) {
+    std::vector<V3<Rational>> sec;  // the extreme points of L ∩ H
+    for (const auto& w : g[L].vertices)
+      if (detail::dot(n, w) == c) sec.push_back(w);
+    for (const auto& [a, u] : g[L].edges) {
+      const Rational h0 = detail::dot(n, a) - c, h1 = detail::dot(n, detail::add(a, u)) - c;
+      if ((h0 < 0 && h1 > 0) || (h0 > 0 && h1 < 0)) sec.push_back(detail::add(a, detail::scale(u, h0 / (h0 - h1))));
+    }
+    if (sec.empty()) continue;  // H misses the light: no line of H reaches it
+    bool bounded[2] = {true, true};
+    Rational lo[2], hi[2];
+    for (int i = 0; i < 2; ++i) {
+      bool first = true;
+      for (const auto& l : sec)
+        for (const auto& a : in[i]) {
+          if (!(l[2] > a[2])) {
+            bounded[i] = false;
+            continue;
+          }
+          const Rational t = l[2] / (l[2] - a[2]);
+          const Rational s = param(detail::add(l, detail::scale(detail::sub(a, l), t)));
+          if (first || s < lo[i]) lo[i] = s;
+          if (first || s > hi[i]) hi[i] = s;
+          first = false;
+        }
+    }
+    Candidate_curve one = cc;
+    one.light_objects = {L};
+    one.unbounded = !bounded[0] && !bounded[1];
+    if (!one.unbounded) {
+      const int only = bounded[0] && bounded[1] ? -1 : bounded[0] ? 0 : 1;
+      one.s0 = only < 0 ? CGAL::max(lo[0], lo[1]) : lo[only];
+      one.s1 = only < 0 ? CGAL::min(hi[0], hi[1]) : hi[only];
+      if (!(one.s0 < one.s1)) continue;  // no common trace (or a single point)
+    }
+    text += std::string(emitted ? ";" : "") + " candidate for " + scene.objects[L].name + " (ev_plane on the line " +
+            to_string(n[0]) + " x + " + to_string(n[1]) + " y = " + to_string(c) + ", " +
+            (one.unbounded ? std::string("the whole line") : "s in [" + to_string(one.s0) + ", " + to_string(one.s1) + "]") +
+            ")";
+    out.candidates.push_back(std::move(one));
+    ++emitted;
+  }
+  if (!emitted) text += " no candidate (no light's section of the plane sees both objects' parts in it)";
   return text;
 }
 

@@ -725,14 +725,13 @@ TEST(SkeletonDegenerate, ProductAndReferenceEmitTheSameCandidates) {
     const Skeleton ref = brute_force_skeleton(s);
     const Skeleton prod = compute_skeleton(s);
     // three_collinear: its ev planes through further vertices are all of two occluders (no
-    // ev_plane candidate of a light); its candidates are the window planes of the occluders'
-    // parallel edges (rule window-plane), each to every light.
-    EXPECT_FALSE(ref.candidates.empty()) << name;
-    if (std::string(name) == "degenerate/three_collinear.json")
-      for (const Candidate_curve& c : ref.candidates) {
-        EXPECT_FALSE(s.objects[c.objects[0]].light || s.objects[c.objects[1]].light) << name;
-        EXPECT_EQ(c.light_objects, s.light_indices()) << name;
-      }
+    // ev_plane candidate of a light), and none of the planes of its occluders' parallel edges
+    // (rule window-plane) meets the light where lines from it pass both edges: no candidate.
+    EXPECT_EQ(ref.candidates.empty(), std::string(name) == "degenerate/three_collinear.json") << name;
+    // Window candidates (both objects occluders) go to one light each.
+    for (const Candidate_curve& c : ref.candidates)
+      if (!s.objects[c.objects[0]].light && !s.objects[c.objects[1]].light && c.kind == "ev_plane")
+        EXPECT_EQ(c.light_objects.size(), 1u) << name;
     EXPECT_EQ(candidate_set(ref), candidate_set(prod)) << name;
     EXPECT_EQ(node_set(s, ref), node_set(s, prod)) << name;
     EXPECT_EQ(arc_set(s, ref), arc_set(s, prod)) << name;

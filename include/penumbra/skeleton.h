@@ -163,12 +163,14 @@ enum class Skeleton_scope { full, shadows };
 //             each) trace the segment of H ∩ Π between the traces of the extreme lines through
 //             pairs of vertices of V ∩ H and E ∩ H; when some such line is parallel to Π (the
 //             height ranges of V ∩ H and E ∩ H overlap) the whole line H ∩ Π (`unbounded`),
-//             clipped by the window when the traces are made. Also emitted, with the same extent
-//             rule and to every light, by the occluder-only rules window-plane (two parallel
+//             clipped by the window when the traces are made. Also emitted by the occluder-only
+//             rules window-plane (two parallel
 //             edges of two occluders in a plane supporting both: a slot between them) and
 //             contact-fan-window (a contact vertex of an occluder and another occluder's edge
 //             whose plane supports that one but not the vertex's object alone: the gap beside
-//             touching objects); docs/skeleton.md, "Degenerate configurations".
+//             touching objects), one candidate per light, cut to the traces of the lines from
+//             the light's section of H through both objects' parts in H; docs/skeleton.md,
+//             "Degenerate configurations".
 // Exact: the plane, the line and the extent are rationals from the scene's coordinates.
 struct Candidate_curve {
   std::string kind = "ev_plane";
