@@ -748,6 +748,9 @@ def main(argv=None):
                 import pyarrow  # noqa: F401
             except ImportError as e:
                 raise UsageError("--parquet needs pandas and pyarrow (%s; pip install -r python/requirements.txt)" % e)
+            folder = os.path.dirname(os.path.abspath(a.parquet))
+            if not os.path.isdir(folder):
+                raise UsageError("--parquet %s: no folder %s" % (a.parquet, folder))
         if a.fresh and os.path.exists(a.out):
             os.replace(a.out, a.out + ".old")
         table = Table(a.out)

@@ -124,6 +124,13 @@ class GridAndTable(TempDirTest):
         self.assertEqual(r.returncode, 2)
         self.assertIn("unknown family 'sphere'", r.stderr)
         self.assertFalse(os.path.exists(self.path("t.csv")))
+        # --parquet into a missing folder: refused before anything runs or is written.
+        r = subprocess.run([sys.executable, SWEEP, "--out", self.path("t.csv"), "--k", "3", "--p", "4",
+                            "--parquet", self.path("no/such/t.parquet"), "--penumbra", PENUMBRA],
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("--parquet", r.stderr)
+        self.assertFalse(os.path.exists(self.path("t.csv")))
 
 
 # One 2-worker LocalCluster for the tests below (started once: it takes seconds), given to the
